@@ -29,7 +29,8 @@ target_include_directories(driftflow PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(driftflow
   PUBLIC protobuf::libprotobuf Boost::headers Eigen3::Eigen
-  PRIVATE Boost::filesystem PkgConfig::ZMQ Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE Boost::filesystem PkgConfig::ZMQ Threads::Threads nlohmann_json::nlohmann_json
+    ${CMAKE_DL_LIBS})
 target_compile_definitions(driftflow PRIVATE
   DRIFTFLOW_BUILD_PLUGIN_DIR="${DRIFTFLOW_BUILD_PLUGIN_DIR}"
   DRIFTFLOW_VERSION="${PROJECT_VERSION}")

@@ -5,19 +5,12 @@
 // time includes handshake, acknowledgements and end of stream.
 #include <benchmark/benchmark.h>
 
-#include <condition_variable>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
-#include <thread>
 
-#include "engine.hpp"
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "linked_graphs.hpp"
 
 namespace {
-
-using namespace driftflow;
 
 std::filesystem::path input_file(std::size_t samples) {
   const auto path = std::filesystem::temp_directory_path() /
@@ -36,7 +29,6 @@ void BM_TcpLoopbackGraph(benchmark::State& state) {
   const auto batch = static_cast<std::size_t>(state.range(0));
   const std::size_t samples = batch == 1 ? 20000 : 1000000;
   const auto input = input_file(samples);
-  static Registry registry;
   const auto out = std::filesystem::temp_directory_path() / "driftflow_bench_net_out";
   for (auto _ : state) {
     const std::string capture =
@@ -50,37 +42,12 @@ void BM_TcpLoopbackGraph(benchmark::State& state) {
         "\" } }\n"
         "network { stream: \"raw\" endpoint: \"tcp://127.0.0.1:*\" insecure: true "
         "replay_seconds: 100000 }\n";
-    const auto capture_graph = resolve_graph(parse_graph_text(capture, "capture"), registry);
-    std::mutex mutex;
-    std::condition_variable bound;
-    std::string endpoint;
-    RunOptions sender;
-    sender.output_dir = out / "capture";
-    sender.log = [&](const std::string& line) {
-      const auto at = line.find("bound at ");
-      if (at == std::string::npos) return;
-      std::lock_guard lock(mutex);
-      endpoint = line.substr(at + 9);
-      bound.notify_all();
-    };
-    RunResult sent;
-    std::thread capture_thread([&] { sent = run_graph(capture_graph, sender); });
-    {
-      std::unique_lock lock(mutex);
-      bound.wait(lock, [&] { return !endpoint.empty(); });
-    }
     const std::string process =
         "name: \"process\"\nnode { name: \"sink\" plugin: \"null_sink\" input_stream: \"raw\" "
-        "}\nnetwork { stream: \"raw\" endpoint: \"" +
-        endpoint + "\" insecure: true }\n";
-    RunOptions receiver;
-    receiver.output_dir = out / "process";
-    receiver.log = [](const std::string&) {};
-    const RunResult received =
-        run_graph(resolve_graph(parse_graph_text(process, "process"), registry), receiver);
-    capture_thread.join();
-    if (sent.exit_code != 0 || received.exit_code != 0) {
-      state.SkipWithError((sent.error + " " + received.error).c_str());
+        "}\nnetwork { stream: \"raw\" endpoint: \"ENDPOINT\" insecure: true }\n";
+    const auto run = benchnet::run_linked(capture, out / "capture", process, out / "process");
+    if (!run.ok()) {
+      state.SkipWithError(run.error().c_str());
       break;
     }
   }
@@ -99,4 +66,3 @@ BENCHMARK(BM_TcpLoopbackGraph)
     ->Iterations(3);
 
 }  // namespace
-BENCHMARK_MAIN();

@@ -1,10 +1,13 @@
 // mems_sim_source: the MEMS accelerometer simulator as a graph source. The
 // model and its parameters are documented in docs/noise_model.md; this file
 // only maps parameters to mems_sim::SimConfig and samples to Batch messages.
+#include <chrono>
 #include <cmath>
 #include <driftflow/plugin.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "mems_sim.hpp"
 
@@ -66,27 +69,48 @@ mems_sim::SimConfig config_from(const Params& p) {
   return c;
 }
 
+// Stream time of sample `index`, ns.
+std::int64_t offset_ns(std::uint64_t index, double sample_rate_hz) {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(index) / sample_rate_hz * 1e9));
+}
+
 class MemsSimSource : public driftflow::Node {
  public:
   explicit MemsSimSource(const Params& p)
       : sim_(config_from(p)),
         batch_size_(static_cast<std::size_t>(p.get_int("batch_size"))),
         unit_(p.get_string("unit")),
-        label_(p.get_string("label")) {}
+        label_(p.get_string("label")),
+        realtime_(p.get_bool("realtime")) {}
 
   bool produce(driftflow::Context& ctx) override {
     if (ctx.stop_requested() || sim_.remaining() == 0) return false;
     const auto& c = sim_.config();
+    const std::size_t n =
+        static_cast<std::size_t>(std::min<std::uint64_t>(batch_size_, sim_.remaining()));
+    std::int64_t first_ns = offset_ns(sim_.produced(), c.sample_rate_hz);
+    if (realtime_) {
+      // As a live sensor: a batch leaves when its last sample is measured,
+      // stamped on the host's monotonic clock (as serial_source's host
+      // timestamps), so a sink downstream can tell how late it is.
+      using Clock = std::chrono::steady_clock;
+      if (!start_) start_ = Clock::now();
+      const auto due =
+          *start_ + std::chrono::nanoseconds(offset_ns(sim_.produced() + n - 1, c.sample_rate_hz));
+      while (Clock::now() < due) {
+        if (ctx.stop_requested()) return false;
+        std::this_thread::sleep_until(std::min(due, Clock::now() + std::chrono::milliseconds(100)));
+      }
+      first_ns +=
+          std::chrono::duration_cast<std::chrono::nanoseconds>(start_->time_since_epoch()).count();
+    }
     driftflow::msg::Batch batch;
     batch.set_channels(c.channels);
     batch.set_sample_rate_hz(c.sample_rate_hz);
     batch.set_first_index(sim_.produced());
-    batch.set_first_timestamp_ns(static_cast<std::int64_t>(
-        std::llround(static_cast<double>(sim_.produced()) / c.sample_rate_hz * 1e9)));
+    batch.set_first_timestamp_ns(first_ns);
     batch.set_unit(unit_);
     batch.set_label(label_);
-    const std::size_t n =
-        static_cast<std::size_t>(std::min<std::uint64_t>(batch_size_, sim_.remaining()));
     batch.mutable_values()->Resize(static_cast<int>(n * c.channels), 0.0);
     sim_.generate({batch.mutable_values()->mutable_data(), n * c.channels}, n);
     ctx.emit("out", batch);
@@ -98,6 +122,8 @@ class MemsSimSource : public driftflow::Node {
   std::size_t batch_size_;
   std::string unit_;
   std::string label_;
+  bool realtime_;
+  std::optional<std::chrono::steady_clock::time_point> start_;
 };
 
 driftflow::PluginInfo describe() {
@@ -154,6 +180,10 @@ driftflow::PluginInfo describe() {
       param("batch_size", ParamType::kInt, "100", "samples per emitted batch").range(1, 1e7),
       param("unit", ParamType::kString, "m/s^2", "unit written into the batches"),
       param("label", ParamType::kString, "", "stream label written into the batches"),
+      param("realtime", ParamType::kBool, "false",
+            "pace the output at sample_rate_hz as a live sensor: each batch leaves when its last "
+            "sample is due, timestamps on the host's monotonic clock (default: as fast as the "
+            "graph takes them, timestamps from 0)"),
   };
   info.description =
       "Every term of every channel draws from its own std::mt19937_64 engine (seeded from "

@@ -1,24 +1,41 @@
 // null_sink: counts and discards samples; prints the count and the rate at
-// end of stream. The cheapest possible consumer, for measuring a graph.
+// end of stream. The cheapest possible consumer, for measuring a graph;
+// with `latency`, also how late samples arrive (latency_recorder.hpp).
 #include <chrono>
 #include <cstdio>
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
+#include <driftflow/result_file.hpp>
+#include <nlohmann/json.hpp>
 #include <optional>
+
+#include "latency_recorder.hpp"
 
 namespace {
 
 class NullSink : public driftflow::Node {
  public:
-  explicit NullSink(const driftflow::Params& params) : quiet_(params.get_bool("quiet")) {}
+  explicit NullSink(const driftflow::Params& params)
+      : quiet_(params.get_bool("quiet")),
+        latency_(params.get_bool("latency")),
+        warmup_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(params.get_double("latency_warmup_s")))) {}
 
   void on_batch(const std::string&, const driftflow::msg::Batch& batch,
                 driftflow::Context&) override {
-    if (!started_) started_ = std::chrono::steady_clock::now();
-    samples_ += driftflow::sample_count(batch);
+    const auto now = std::chrono::steady_clock::now();
+    if (!started_) started_ = now;
+    const std::uint64_t n = driftflow::sample_count(batch);
+    samples_ += n;
+    if (latency_ && n > 0 && now - *started_ >= warmup_) {
+      recorder_.add(
+          batch.first_timestamp_ns(), n, batch.sample_rate_hz(),
+          std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count());
+    }
   }
 
   void finish(driftflow::Context& ctx) override {
+    if (latency_) report_latency(ctx);
     if (quiet_) return;
     const double seconds =
         started_
@@ -32,20 +49,60 @@ class NullSink : public driftflow::Node {
   }
 
  private:
+  // <out>/<node>_latency.json, and one line in the log.
+  void report_latency(driftflow::Context& ctx) {
+    const auto summary = recorder_.summary();
+    if (recorder_.rejected() > 0) {
+      ctx.log("latency: " + std::to_string(recorder_.rejected()) +
+              " batches had timestamps not on this host's monotonic clock (a file or a remote "
+              "host's clock?) and were not measured");
+    }
+    if (!summary) return;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "latency of %zu batches (arrival - last sample's timestamp): p50 %.1f us, "
+                  "p99 %.1f us, max %.1f us",
+                  summary->batches, summary->p50_us, summary->p99_us, summary->max_us);
+    ctx.log(line);
+    const nlohmann::ordered_json json = {{"node", ctx.node_name()},
+                                         {"clock", "host monotonic"},
+                                         {"batches", summary->batches},
+                                         {"not_measured_beyond_capacity", recorder_.skipped()},
+                                         {"not_on_this_clock", recorder_.rejected()},
+                                         {"p50_us", summary->p50_us},
+                                         {"p99_us", summary->p99_us},
+                                         {"max_us", summary->max_us},
+                                         {"mean_us", summary->mean_us}};
+    driftflow::write_file_atomically(ctx.output_dir() / (ctx.node_name() + "_latency.json"),
+                                     json.dump(2) + "\n");
+  }
+
   bool quiet_;
+  bool latency_;
+  std::chrono::steady_clock::duration warmup_;
   unsigned long long samples_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_;
+  null_sink::LatencyRecorder recorder_;
 };
 
 driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "null_sink";
-  info.version = "1.0.0";
+  info.version = "1.1.0";
   info.summary = "Counts and discards samples; prints samples and samples/s at the end";
   info.role = NodeRole::kSink;
   info.ports = {input("in", MessageKind::kBatch, "samples to count")};
-  info.params = {param("quiet", ParamType::kBool, "false", "print nothing at the end")};
+  info.params = {
+      param("quiet", ParamType::kBool, "false", "print nothing at the end"),
+      param("latency", ParamType::kBool, "false",
+            "measure how late batches arrive (arrival minus the last sample's timestamp, host "
+            "monotonic clock: live sources on this host); writes <out>/<node>_latency.json "
+            "with p50/p99/max"),
+      param("latency_warmup_s", ParamType::kDouble, "0",
+            "with latency: do not measure batches that arrive within this many seconds of the "
+            "first (connection set-up and start-up backlog)")
+          .range(0, {})};
   return info;
 }
 

@@ -2,12 +2,13 @@
 # a hand-made ZeroMQ peer) on 127.0.0.1 with ephemeral ports.
 driftflow_add_test(test_network SOURCES network_e2e_test.cpp network_peer_test.cpp process.cpp
   link_helpers.cpp
-  LIBS driftflow::host)
+  LIBS driftflow::host nlohmann_json::nlohmann_json)
 add_dependencies(test_network driftflow_cli file_source csv_sink null_sink)
 
 # The link cut and restored by a TCP proxy the test controls, and two hosts
 # made of network namespaces (root only; skipped otherwise).
 driftflow_add_test(test_network_links
   SOURCES network_link_cut_test.cpp network_netns_test.cpp tcp_proxy.cpp link_helpers.cpp
-          process.cpp)
+          process.cpp
+  LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_network_links driftflow_cli file_source csv_sink)

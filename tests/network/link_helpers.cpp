@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
@@ -40,13 +41,6 @@ std::uint16_t port_of(const std::string& endpoint) {
   return static_cast<std::uint16_t>(std::stoul(endpoint.substr(colon + 1)));
 }
 
-bool exited(const Child& child) {
-  if (child.pid <= 0) return true;
-  const std::string stat = read_text("/proc/" + std::to_string(child.pid) + "/stat");
-  const auto paren = stat.rfind(')');
-  return paren == std::string::npos || stat.size() < paren + 3 || stat[paren + 2] == 'Z';
-}
-
 int wait_exit_within(Child& child, int seconds) {
   if (child.pid <= 0) return -2;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
@@ -58,9 +52,7 @@ int wait_exit_within(Child& child, int seconds) {
       return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     }
     if (got < 0) {
-      // Already reaped elsewhere (process.cpp's running() reaps): the exit
-      // code is gone.
-      child.pid = -1;
+      child.pid = -1;  // not our child any more: no exit code to report
       return -2;
     }
     if (std::chrono::steady_clock::now() > deadline) {
@@ -101,10 +93,32 @@ std::vector<Range> missing_ranges(const std::vector<Row>& rows, std::uint64_t to
   return out;
 }
 
+namespace {
+
+nlohmann::json first_stream(const std::string& json) {
+  const auto parsed = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (parsed.is_discarded() || !parsed.contains("network") || parsed["network"].empty()) return {};
+  return parsed["network"][0];
+}
+
+}  // namespace
+
 std::uint64_t json_field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": ([0-9]+)"))) return UINT64_MAX;
-  return std::stoull(m[1]);
+  const auto stream = first_stream(json);
+  if (!stream.is_object() || !stream.contains(key) || !stream[key].is_number_unsigned()) {
+    return UINT64_MAX;
+  }
+  return stream[key].get<std::uint64_t>();
+}
+
+std::vector<Range> json_gap_ranges(const std::string& json) {
+  std::vector<Range> out;
+  const auto stream = first_stream(json);
+  if (!stream.is_object() || !stream.contains("gap_ranges")) return out;
+  for (const auto& g : stream["gap_ranges"]) {
+    out.push_back({g.at("first").get<std::uint64_t>(), g.at("end").get<std::uint64_t>()});
+  }
+  return out;
 }
 
 }  // namespace nettest

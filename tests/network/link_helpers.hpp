@@ -23,9 +23,6 @@ std::string process_graph_text(const std::string& endpoint, const std::string& b
 std::string bound_endpoint(const Child& sender);
 std::uint16_t port_of(const std::string& endpoint);
 
-// True once the child has ended (a zombie not yet reaped); does not reap.
-bool exited(const Child& child);
-
 // Exit code, or -1 after `seconds` (the child is then killed).
 int wait_exit_within(Child& child, int seconds);
 
@@ -52,6 +49,9 @@ std::vector<Range> reported_gaps(const std::string& log);
 // Missing index ranges of [0, total) in rows whose indices strictly rise.
 std::vector<Range> missing_ranges(const std::vector<Row>& rows, std::uint64_t total);
 
+// From network.json (one stream): a counter of its entry, or UINT64_MAX
+// when the file does not parse or has no such counter; its gap ranges.
 std::uint64_t json_field(const std::string& json, const std::string& key);
+std::vector<Range> json_gap_ranges(const std::string& json);
 
 }  // namespace nettest

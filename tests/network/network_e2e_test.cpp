@@ -35,12 +35,6 @@ void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_
   }
 }
 
-std::uint64_t json_number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": ([0-9]+)"))) return UINT64_MAX;
-  return std::stoull(m[1]);
-}
-
 // 10^6 samples, paced at 400 kHz so the receiver can be killed mid-stream;
 // the whole stream fits the replay buffer, so a receiver restarted without
 // a state file gets it all again from sample 0.
@@ -75,11 +69,11 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   std::cout << "receiver killed mid-stream " << mid_stream_kills << " of 2 times\n";
   expect_ramp(read_sink_csv(dir / "final" / "out.csv"), 0, kSamples);
   const std::string received = read_text(dir / "final" / "network.json");
-  EXPECT_EQ(json_number(received, "samples"), kSamples);
-  EXPECT_EQ(json_number(received, "gaps"), 0u);
+  EXPECT_EQ(json_field(received, "samples"), kSamples);
+  EXPECT_EQ(json_field(received, "gaps"), 0u);
   const std::string sent = read_text(dir / "cap_out" / "network.json");
-  EXPECT_EQ(json_number(sent, "samples"), kSamples);
-  EXPECT_GE(json_number(sent, "retransmissions"), 1u) << sent;
+  EXPECT_EQ(json_field(sent, "samples"), kSamples);
+  EXPECT_GE(json_field(sent, "retransmissions"), 1u) << sent;
 }
 
 // With a state file the restarted receiver continues from its saved
@@ -147,10 +141,13 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
       << read_text(receiver.log);
   expect_ramp(read_sink_csv(dir / "run" / "out.csv"), 9000, kSamples);
   const std::string received = read_text(dir / "run" / "network.json");
-  EXPECT_EQ(json_number(received, "gaps"), 1u);
-  EXPECT_EQ(json_number(received, "lost_samples"), 9000u);
-  EXPECT_EQ(json_number(read_text(dir / "cap_out" / "network.json"), "dropped_oldest_samples"),
-            9000u);
+  EXPECT_EQ(json_field(received, "gaps"), 1u);
+  EXPECT_EQ(json_field(received, "lost_samples"), 9000u);
+  EXPECT_EQ(json_gap_ranges(received), (std::vector<Range>{{0, 9000}})) << received;
+  // No receiver was there: every evicted sample was never sent.
+  const std::string sent = read_text(dir / "cap_out" / "network.json");
+  EXPECT_EQ(json_field(sent, "dropped_oldest_samples"), 9000u) << sent;
+  EXPECT_EQ(json_field(sent, "dropped_oldest_unsent_samples"), 9000u) << sent;
 }
 
 TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
@@ -158,7 +155,7 @@ TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
   write_ramp_csv(dir / "in.csv", 10);
   write_text(dir / "capture.pbtxt", capture_graph(dir / "in.csv", "", ""));
   Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
-  EXPECT_EQ(wait_exit(sender), 1);
+  EXPECT_EQ(wait_exit(sender), 2) << "a graph problem, found before anything runs";
   EXPECT_NE(read_text(sender.log).find("tcp endpoint without keys"), std::string::npos)
       << read_text(sender.log);
 }

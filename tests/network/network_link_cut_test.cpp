@@ -36,7 +36,7 @@ bool wait_cuts(const TcpProxy& proxy, int n, const Child& receiver) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (proxy.cuts() < n) {
     if (std::chrono::steady_clock::now() > deadline) return false;
-    if (exited(receiver)) return false;
+    if (!running(receiver)) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return true;
@@ -144,18 +144,22 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
   const auto missing = missing_ranges(rows, kSamples);
   ASSERT_FALSE(missing.empty()) << "the outage lost nothing\n" << log;
   EXPECT_EQ(reported, missing) << log;
+  EXPECT_EQ(json_gap_ranges(read_text(dir / "run" / "network.json")), missing);
   std::uint64_t lost = 0;
   for (const auto& r : missing) lost += r.end - r.first;
   const std::string received = read_text(dir / "run" / "network.json");
   EXPECT_EQ(json_field(received, "gaps"), missing.size()) << received;
   EXPECT_EQ(json_field(received, "lost_samples"), lost) << received;
   EXPECT_EQ(json_field(received, "samples"), kSamples - lost) << received;
-  // Whatever was lost was evicted unacknowledged (some evicted messages
-  // may have reached the receiver before their acknowledgement left).
+  // The sender's two bounds hold the receiver's exact account: what was
+  // lost was evicted unacknowledged (some of that may have arrived before
+  // its acknowledgement left), and includes all it evicted unsent.
   const std::string sent = read_text(dir / "cap_out" / "network.json");
   EXPECT_GE(json_field(sent, "dropped_oldest_samples"), lost) << sent;
+  EXPECT_LE(json_field(sent, "dropped_oldest_unsent_samples"), lost) << sent;
   std::cout << missing.size() << " gap(s), " << lost << " samples lost; sender evicted "
-            << json_field(sent, "dropped_oldest_samples") << " unacknowledged samples\n";
+            << json_field(sent, "dropped_oldest_samples") << " unacknowledged samples, "
+            << json_field(sent, "dropped_oldest_unsent_samples") << " of them unsent\n";
 }
 
 }  // namespace

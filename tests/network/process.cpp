@@ -55,10 +55,15 @@ void kill_hard(Child& child) {
   wait_exit(child);
 }
 
+// WNOWAIT leaves an exited child a zombie, so wait_exit() still gets its
+// status.
 bool running(const Child& child) {
   if (child.pid <= 0) return false;
-  int status = 0;
-  return waitpid(child.pid, &status, WNOHANG) == 0;
+  siginfo_t info{};
+  if (waitid(P_PID, static_cast<id_t>(child.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) {
+    return false;
+  }
+  return info.si_pid == 0;
 }
 
 std::string read_text(const std::filesystem::path& path) {

@@ -20,9 +20,9 @@ Child spawn(std::vector<std::string> args, const std::filesystem::path& log);
 // `driftflow run GRAPH --out OUT`, stdout and stderr to LOG.
 Child run_graph(const std::filesystem::path& graph, const std::filesystem::path& out,
                 const std::filesystem::path& log);
-int wait_exit(Child& child);   // exit code, or 128 + signal
-void kill_hard(Child& child);  // SIGKILL and reap
-bool running(const Child& child);
+int wait_exit(Child& child);       // exit code, or 128 + signal
+void kill_hard(Child& child);      // SIGKILL and reap
+bool running(const Child& child);  // does not reap
 
 std::string read_text(const std::filesystem::path& path);
 // Polls `path` until it contains `needle` (or the child died, or 15 s):

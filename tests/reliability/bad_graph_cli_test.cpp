@@ -85,17 +85,36 @@ TEST(BadGraphCli, MissingGraphFileIsNamed) {
   EXPECT_TRUE(has(r, (dir / "nope.pbtxt").string() + ": cannot open graph file")) << r.out;
 }
 
-TEST(BadGraphCli, BadNetworkEndpointStopsBeforeAnySampleFlows) {
+TEST(BadGraphCli, BadNetworkEndpointIsFoundAtValidationWithItsLine) {
   const auto dir = testing::scratch_dir("rel_bad_endpoint");
   const auto r = run_graph_text(
       dir, "name: \"x\"\n" + kCounterAndSink + "network { stream: \"a\" endpoint: \"udp://x\" }\n");
-  // Found when the links are made, after validation: exit 1, not 2.
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r,
-                  "failed: node '(network)': network stream 'a': endpoint 'udp://x' must "
-                  "start with tcp:// or ipc://"))
+                  "g.pbtxt:5:1: network stream 'a': endpoint 'udp://x' must start with tcp:// or "
+                  "ipc://"))
       << r.out;
   EXPECT_FALSE(has(r, "samples in")) << "the sink must not have run: " << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "nothing ran";
+}
+
+// `validate` finds the same problems as `run`, each with its line.
+TEST(BadGraphCli, ValidateNamesEveryBadNetworkBinding) {
+  const auto dir = testing::scratch_dir("rel_bad_bindings");
+  testing::write_file(dir / "g.pbtxt",
+                      "name: \"x\"\n" + kCounterAndSink +
+                          "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:5\" insecure: true"
+                          " state_file: \"pos\" }\n"
+                          "network { stream: \"nobody\" endpoint: \"tcp://127.0.0.1:6\" }\n"
+                          "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:7\" }\n");
+  const auto r = testing::run_command(testing::cli() + "validate " + (dir / "g.pbtxt").string() +
+                                      kTestPlugins);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r, "g.pbtxt:5:1: network stream 'a': state_file is for input streams")) << r.out;
+  EXPECT_TRUE(
+      has(r, "g.pbtxt:6:1: network binding of stream 'nobody': no node produces or reads it"))
+      << r.out;
+  EXPECT_TRUE(has(r, "g.pbtxt:7:1: stream 'a' is bound twice")) << r.out;
 }
 
 }  // namespace

@@ -106,13 +106,14 @@ std::string end_envelope(std::uint64_t samples) {
 }
 
 // A receiving graph: the stream "raw" from the fake sender into a sink.
+// The fake sender never confirms the end (BYE): the receiver waits 500 ms.
 Child start_receiver(const std::filesystem::path& dir, const std::string& endpoint,
                      const std::string& sink) {
   const std::string param = sink == "csv_sink" ? " param { key: \"file\" value: \"r.csv\" }" : "";
   write_text(dir / "rx.pbtxt", "name: \"rx\"\nnode { name: \"sink\" plugin: \"" + sink +
                                    "\" input_stream: \"raw\"" + param +
                                    " }\nnetwork { stream: \"raw\" endpoint: \"" + endpoint +
-                                   "\" insecure: true }\n");
+                                   "\" insecure: true drain_timeout_ms: 500 }\n");
   return run_graph(dir / "rx.pbtxt", dir / "out", dir / "rx.log");
 }
 

@@ -71,12 +71,12 @@ TEST(OutputFaultCli, OutputFolderThatIsAFileIsNamed) {
   const auto dir = testing::scratch_dir("rel_out_is_file");
   testing::write_file(dir / "out", "not a folder\n");
   const auto r = run_graph_text(dir, ramp_to_csv(dir));
-  EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(has(r,
-                  "failed: node 'sink': filesystem error: cannot create directories: Not a "
-                  "directory [" +
-                      (dir / "out").string() + "]"))
+  // Found before any node starts: a usage error, like a bad graph.
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r, "driftflow: output folder " + (dir / "out").string() +
+                         ": cannot create it: Not a directory (give another with --out)"))
       << r.out;
+  EXPECT_FALSE(has(r, "[source]")) << "no node may have run: " << r.out;
   EXPECT_EQ(read_all(dir / "out"), "not a folder\n");
 }
 

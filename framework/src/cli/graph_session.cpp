@@ -1,5 +1,8 @@
 #include "graph_session.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "engine.hpp"
@@ -80,11 +83,35 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
   }
 }
 
+namespace {
+
+// Made and tried before any node starts, so a bad --out costs no work:
+// nullopt when a file can be created in it.
+std::optional<std::string> unusable_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return "cannot create it: " + ec.message();
+  const auto probe = dir / ".driftflow-write-test";
+  if (std::FILE* file = std::fopen(probe.c_str(), "wb")) {
+    std::fclose(file);
+    std::filesystem::remove(probe, ec);
+    return std::nullopt;
+  }
+  return std::string("cannot write in it: ") + std::strerror(errno);
+}
+
+}  // namespace
+
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
   RunOptions run;
   run.output_dir = options.out_dir.empty() ? std::filesystem::path("out") / graph.name
                                            : std::filesystem::path(options.out_dir);
   run.stop_signal = &stop_signal();
+  if (const auto problem = unusable_output_folder(run.output_dir)) {
+    std::cerr << "driftflow: output folder " << run.output_dir.string() << ": " << *problem
+              << " (give another with --out)\n";
+    return 2;
+  }
   const RunResult result = run_graph(graph, run);
   if (result.exit_code == 1) {
     std::cerr << "driftflow: graph '" << graph.name << "' failed: " << result.error << '\n';

@@ -38,7 +38,8 @@ struct ParsedNode {
 struct ParsedGraph {
   graph::Graph config;
   std::string file;
-  std::vector<ParsedNode> nodes;  // parallel to config.node()
+  std::vector<ParsedNode> nodes;              // parallel to config.node()
+  std::vector<SourceLocation> network_where;  // parallel to config.network()
 };
 
 // Throws GraphError "file:line:column: message" on a syntax error.

@@ -6,6 +6,7 @@
 
 #include "close_matches.hpp"
 #include "graph_model.hpp"
+#include "network_protocol.hpp"
 
 namespace driftflow {
 namespace {
@@ -206,6 +207,36 @@ void order_nodes(ResolvedGraph& graph, Problems& problems) {
   }
 }
 
+// Each network binding names a stream a node produces or reads, at most
+// once, and resolves (endpoint, mode, backpressure, keys, ...) as it will
+// when the links are made, so `validate` finds what `run` would.
+void check_network(const ParsedGraph& parsed, const ResolvedGraph& graph, Problems& problems) {
+  std::set<std::string> bound;
+  for (int i = 0; i < parsed.config.network_size(); ++i) {
+    const auto& binding = parsed.config.network(i);
+    const auto index = static_cast<std::size_t>(i);
+    const SourceLocation where = index < parsed.network_where.size()
+                                     ? parsed.network_where[index]
+                                     : SourceLocation{parsed.file, 0, 0};
+    const auto stream = graph.streams.find(binding.stream());
+    if (stream == graph.streams.end() ||
+        (!stream->second.producer && stream->second.consumers.empty())) {
+      problems.add(where, "network binding of stream " + in_quotes(binding.stream()) +
+                              ": no node produces or reads it");
+      continue;
+    }
+    if (!bound.insert(binding.stream()).second) {
+      problems.add(where, "stream " + in_quotes(binding.stream()) + " is bound twice");
+      continue;
+    }
+    try {
+      (void)net::resolve_binding(binding, stream->second.producer.has_value(), graph.name);
+    } catch (const std::exception& e) {
+      problems.add(where, e.what());
+    }
+  }
+}
+
 }  // namespace
 
 ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry) {
@@ -259,6 +290,7 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
   }
   if (problems.lines.empty()) {
     wire_streams(graph, problems);
+    check_network(parsed, graph, problems);
     order_nodes(graph, problems);
   }
   if (!problems.lines.empty()) {

@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace driftflow::net {
@@ -134,18 +135,26 @@ StreamConfig resolve_binding(const graph::StreamBinding& binding, bool is_output
 }
 
 std::string to_json(const std::string& stream, const std::string& direction, const LinkStats& s) {
-  auto field = [](const char* name, std::uint64_t value) {
-    return std::string("\"") + name + "\": " + std::to_string(value);
-  };
-  return "{\"stream\": \"" + stream + "\", \"direction\": \"" + direction + "\", " +
-         field("messages", s.messages) + ", " + field("samples", s.samples) + ", " +
-         field("wire_messages", s.wire_messages) + ", " + field("wire_bytes", s.wire_bytes) + ", " +
-         field("retransmissions", s.retransmissions) + ", " +
-         field("duplicates_dropped", s.duplicates) + ", " + field("gaps", s.gaps) + ", " +
-         field("lost_samples", s.lost_samples) + ", " +
-         field("dropped_oldest_messages", s.dropped_messages) + ", " +
-         field("dropped_oldest_samples", s.dropped_samples) + ", " +
-         field("reconnects", s.reconnects) + "}";
+  nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
+  for (const auto& g : s.gap_ranges) {
+    ranges.push_back({{"producer", g.producer}, {"first", g.first}, {"end", g.end}});
+  }
+  const nlohmann::ordered_json out = {{"stream", stream},
+                                      {"direction", direction},
+                                      {"messages", s.messages},
+                                      {"samples", s.samples},
+                                      {"wire_messages", s.wire_messages},
+                                      {"wire_bytes", s.wire_bytes},
+                                      {"retransmissions", s.retransmissions},
+                                      {"duplicates_dropped", s.duplicates},
+                                      {"gaps", s.gaps},
+                                      {"lost_samples", s.lost_samples},
+                                      {"gap_ranges", ranges},
+                                      {"dropped_oldest_messages", s.dropped_messages},
+                                      {"dropped_oldest_samples", s.dropped_samples},
+                                      {"dropped_oldest_unsent_samples", s.dropped_unsent_samples},
+                                      {"reconnects", s.reconnects}};
+  return out.dump();
 }
 
 std::string summary(const LinkStats& s) {

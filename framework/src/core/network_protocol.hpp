@@ -16,7 +16,7 @@ namespace driftflow::net {
 // A peer with another major version is refused at connect time; minor
 // versions only add fields, which protobuf lets older readers skip.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 0;
+inline constexpr std::uint32_t kProtocolMinor = 1;  // 1.1: BYE
 
 enum class Backpressure { kBlock, kDropOldest };
 
@@ -56,13 +56,27 @@ struct LinkStats {
   std::uint64_t samples = 0;
   std::uint64_t wire_messages = 0;  // data messages put on / taken off the wire
   std::uint64_t wire_bytes = 0;
-  std::uint64_t retransmissions = 0;   // sender: data messages sent again after a resume
-  std::uint64_t duplicates = 0;        // receiver: data messages already held, dropped
-  std::uint64_t gaps = 0;              // receiver: ranges lost (buffer overflow upstream)
-  std::uint64_t lost_samples = 0;      // receiver: samples in those ranges
-  std::uint64_t dropped_messages = 0;  // sender, drop_oldest: unacknowledged messages evicted
+  std::uint64_t retransmissions = 0;  // sender: data messages sent again after a resume
+  std::uint64_t duplicates = 0;       // receiver: data messages already held, dropped
+  std::uint64_t gaps = 0;             // receiver: ranges lost (buffer overflow upstream)
+  std::uint64_t lost_samples = 0;     // receiver: samples in those ranges
+  // Sender, drop_oldest: messages evicted before every receiver acknowledged
+  // them (some may have arrived: an upper bound of what receivers lose) and,
+  // of their samples, those never sent to some receiver (a lower bound). A
+  // receiver's gaps are the exact account.
+  std::uint64_t dropped_messages = 0;
   std::uint64_t dropped_samples = 0;
+  std::uint64_t dropped_unsent_samples = 0;
   std::uint64_t reconnects = 0;  // handshakes after the first
+  // Receiver: the lost ranges [first, end) in sample indices, by producer,
+  // the first kMaxGapRanges of them (gaps counts them all).
+  struct GapRange {
+    std::string producer;
+    std::uint64_t first = 0;
+    std::uint64_t end = 0;
+  };
+  static constexpr std::size_t kMaxGapRanges = 1000;
+  std::vector<GapRange> gap_ranges;
 };
 
 std::string to_json(const std::string& stream, const std::string& direction,

@@ -1,5 +1,6 @@
 #include "network_receiver.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -9,9 +10,15 @@
 namespace driftflow::net {
 namespace {
 
+// Acknowledgements go out every kAckEvery messages under load and at most
+// kAckInterval after the last unacknowledged message otherwise: a sender
+// under `block` whose replay buffer is full waits no longer than that, and
+// a live stream's replay buffer holds only what is in flight.
 constexpr std::uint32_t kAckEvery = 32;  // messages
-constexpr auto kAckInterval = std::chrono::milliseconds(50);
+constexpr auto kAckInterval = std::chrono::milliseconds(1);
+constexpr auto kIdlePoll = std::chrono::milliseconds(20);
 constexpr auto kResumeRetry = std::chrono::milliseconds(200);
+constexpr auto kFinalAckRetry = std::chrono::milliseconds(200);
 
 }  // namespace
 
@@ -116,6 +123,7 @@ void NetworkReceiver::attach(Producer& p, const std::string& route, std::uint64_
     p.has_position = false;
     p.next_sequence = 0;
     p.next_sample = 0;
+    p.confirmed = false;
     if (p.ended) {
       p.ended = false;
       --ended_;
@@ -174,6 +182,12 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
       attach(p, in.route, h.session());
       break;
     }
+    case wire::WireHeader::BYE: {
+      auto r = routes_.find(in.route);
+      if (r == routes_.end()) return;
+      producers_[r->second].confirmed = true;
+      break;
+    }
     case wire::WireHeader::DATA: {
       auto r = routes_.find(in.route);
       if (r == routes_.end()) return;  // before the handshake: the sender resends anyway
@@ -209,6 +223,9 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
     const std::uint64_t to = h.first_sample();
     ++stats_.gaps;
     stats_.lost_samples += to > from ? to - from : 0;
+    if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
+      stats_.gap_ranges.push_back({p.id, from, std::max(from, to)});
+    }
     log("gap: producer '" + p.id + "' lost samples [" + std::to_string(from) + ", " +
         std::to_string(to) + ") = " + std::to_string(to > from ? to - from : 0) +
         " samples, sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
@@ -253,21 +270,25 @@ void NetworkReceiver::forward_end() {
   forward(message);
 }
 
+bool NetworkReceiver::acknowledgement_due(const Producer& p,
+                                          std::chrono::steady_clock::time_point now,
+                                          bool force) const {
+  if (!p.attached) return false;
+  if (p.unacked > 0) return force || p.unacked >= kAckEvery || now - p.last_ack >= kAckInterval;
+  // After the end: say it again until the sender confirms it heard it.
+  return closing_deadline_ && p.ended && !p.confirmed && now - p.last_ack >= kFinalAckRetry;
+}
+
 // The state file is written before the acknowledgement leaves, so the
 // sender never forgets what the saved position still needs.
 void NetworkReceiver::acknowledge(bool force) {
   const auto now = std::chrono::steady_clock::now();
   bool due = false;
-  for (auto& [id, p] : producers_) {
-    if (p.attached && p.unacked > 0 &&
-        (force || p.unacked >= kAckEvery || now - p.last_ack > kAckInterval)) {
-      due = true;
-    }
-  }
+  for (auto& [id, p] : producers_) due = due || acknowledgement_due(p, now, force);
   if (!due) return;
   save_state();
   for (auto& [id, p] : producers_) {
-    if (!p.attached || p.unacked == 0) continue;
+    if (!p.attached || (p.unacked == 0 && !acknowledgement_due(p, now, force))) continue;
     auto ack = control(wire::WireHeader::ACK, config_, wire::WireHeader::RECEIVER);
     ack.set_session(p.session);
     ack.set_next_sequence(p.next_sequence);
@@ -277,11 +298,44 @@ void NetworkReceiver::acknowledge(bool force) {
   }
 }
 
+// Short while an acknowledgement is pending, so it leaves on time.
+std::chrono::milliseconds NetworkReceiver::poll_timeout(
+    std::chrono::steady_clock::time_point now) const {
+  auto timeout = kIdlePoll;
+  for (const auto& [id, p] : producers_) {
+    if (!p.attached) continue;
+    if (p.unacked > 0) {
+      timeout = std::min(timeout, kAckInterval);
+    } else if (closing_deadline_ && p.ended && !p.confirmed) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(p.last_ack + kFinalAckRetry - now);
+      timeout = std::min(timeout, std::max(left, std::chrono::milliseconds(0)));
+    }
+  }
+  return timeout;
+}
+
+// Every producer ended: true once each confirmed, or the drain timeout passed.
+bool NetworkReceiver::closed(std::chrono::steady_clock::time_point now) {
+  std::uint32_t unconfirmed = 0;
+  for (const auto& [id, p] : producers_) {
+    if (p.ended && !p.confirmed) ++unconfirmed;
+  }
+  if (unconfirmed == 0) return true;
+  if (now < *closing_deadline_) return false;
+  log("warning: " + std::to_string(unconfirmed) +
+      " sender(s) did not confirm the acknowledgement of their end of stream within " +
+      std::to_string(config_.drain_timeout_ms) +
+      " ms (link down, or a sender older than protocol 1.1); every sample was received");
+  return true;
+}
+
 void NetworkReceiver::loop() {
   std::vector<zmq::pollitem_t> items;
   PeerSocket::Incoming in;
   while (!shared_.abort) {
     if (shared_.stopping()) {
+      if (closing_deadline_) return;  // everything was received and forwarded
       log("stopped by signal: ending the local stream; the position is kept");
       acknowledge(true);
       forward_end();
@@ -289,7 +343,7 @@ void NetworkReceiver::loop() {
     }
     items.clear();
     peer_->add_poll_items(items, true);
-    zmq::poll(items.data(), items.size(), std::chrono::milliseconds(20));
+    zmq::poll(items.data(), items.size(), poll_timeout(std::chrono::steady_clock::now()));
     for (auto event : peer_->events()) {
       if (config_.bind) continue;
       if (event == PeerSocket::Event::kHandshake) {
@@ -306,11 +360,13 @@ void NetworkReceiver::loop() {
     }
     for (int i = 0; i < 256 && peer_->receive(in); ++i) handle(in);
     acknowledge(false);
-    if (ended_ >= config_.producers) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!closing_deadline_ && ended_ >= config_.producers) {
       acknowledge(true);
       forward_end();
-      return;
+      closing_deadline_ = now + std::chrono::milliseconds(config_.drain_timeout_ms);
     }
+    if (closing_deadline_ && closed(now)) return;
   }
 }
 

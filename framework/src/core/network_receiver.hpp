@@ -8,6 +8,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -41,6 +42,7 @@ class NetworkReceiver {
     std::uint64_t next_sequence = 0;
     std::uint64_t next_sample = 0;
     bool ended = false;
+    bool confirmed = false;  // BYE: the sender has our acknowledgement of its end
     std::uint32_t unacked = 0;
     std::chrono::steady_clock::time_point last_ack{};
     std::chrono::steady_clock::time_point last_resume{};
@@ -53,6 +55,10 @@ class NetworkReceiver {
   void on_data(Producer& p, PeerSocket::Incoming& in);
   void send_resume(Producer& p);
   void acknowledge(bool force);
+  bool acknowledgement_due(const Producer& p, std::chrono::steady_clock::time_point now,
+                           bool force) const;
+  std::chrono::milliseconds poll_timeout(std::chrono::steady_clock::time_point now) const;
+  bool closed(std::chrono::steady_clock::time_point now);
   void forward(zmq::message_t& envelope);
   void forward_end();
   void load_state();
@@ -69,6 +75,11 @@ class NetworkReceiver {
   std::map<std::string, std::string> routes_;  // routing id -> producer id
   bool hello_pending_ = false;
   std::uint32_t ended_ = 0;
+  // Set once every producer ended: the end is forwarded, and the link
+  // stays up until each sender confirmed our last acknowledgement (BYE) or
+  // drain_timeout_ms passed, so a lost final ACK does not leave a sender
+  // waiting for a receiver that is gone.
+  std::optional<std::chrono::steady_clock::time_point> closing_deadline_;
   std::uint64_t local_sequence_ = 0;
   bool state_dirty_ = false;
   LinkStats stats_;

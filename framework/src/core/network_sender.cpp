@@ -12,6 +12,9 @@ namespace {
 using Kind = wire::WireHeader::Kind;
 using Role = wire::WireHeader::Role;
 constexpr int kTakePerRound = 64;  // messages taken from the producer per loop round
+constexpr auto kIdlePoll = std::chrono::milliseconds(20);
+constexpr auto kByeInterval = std::chrono::milliseconds(5);
+constexpr auto kByeWait = std::chrono::milliseconds(2000);
 
 std::uint64_t random_session() {
   std::random_device device;
@@ -86,21 +89,22 @@ bool NetworkSender::over_limit() const {
          (max_samples_ > 0 && buffer_samples_ > max_samples_);
 }
 
-std::uint64_t NetworkSender::min_acked() const {
-  std::uint64_t lowest = UINT64_MAX;
+// The lowest `field` over the receivers that ever attached (0 with none).
+std::uint64_t NetworkSender::lowest(std::uint64_t Session::*field) const {
+  std::uint64_t value = UINT64_MAX;
   bool any = false;
   for (const auto& [id, s] : sessions_) {
     if (!s.counted) continue;
     any = true;
-    lowest = std::min(lowest, s.acked);
+    value = std::min(value, s.*field);
   }
-  return any ? lowest : 0;
+  return any ? value : 0;
 }
 
 // Acknowledged entries stay while there is room, so a receiver that comes
 // back without a saved position still finds the oldest samples.
 void NetworkSender::make_room() {
-  const std::uint64_t acked = min_acked();
+  const std::uint64_t acked = lowest(&Session::acked);
   while (over_limit() && !buffer_.empty() && buffer_.front().sequence < acked) {
     buffer_bytes_ -= buffer_.front().bytes;
     buffer_samples_ -= buffer_.front().samples;
@@ -150,13 +154,15 @@ void NetworkSender::append(zmq::message_t envelope) {
   buffer_.push_back(std::move(entry));
   if (config_.backpressure != Backpressure::kDropOldest) return;
   make_room();
-  const std::uint64_t acked = min_acked();
+  const std::uint64_t acked = lowest(&Session::acked);
+  const std::uint64_t sent = lowest(&Session::high_sent);
   while (over_limit() && buffer_.size() > 1) {
     const Entry& old = buffer_.front();
     if (old.sequence >= acked) {
       ++stats_.dropped_messages;
       stats_.dropped_samples += old.samples;
     }
+    if (old.sequence >= sent) stats_.dropped_unsent_samples += old.samples;
     buffer_bytes_ -= old.bytes;
     buffer_samples_ -= old.samples;
     buffer_.pop_front();
@@ -248,6 +254,7 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       s.attached = true;
       s.counted = true;
       log("receiver '" + s.id + "' attached; sending from " + from);
+      confirm_if_complete(s);
       break;
     }
     case wire::WireHeader::ACK: {
@@ -255,10 +262,7 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       if (r == routes_.end()) return;
       Session& s = sessions_[r->second];
       s.acked = std::max(s.acked, h.next_sequence());
-      if (producer_ended_ && s.acked > end_sequence_ && !s.complete) {
-        s.complete = true;
-        log("receiver '" + s.id + "' has the whole stream");
-      }
+      confirm_if_complete(s);
       break;
     }
     case wire::WireHeader::REFUSE:
@@ -269,14 +273,47 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
   }
 }
 
+// A receiver that acknowledged the end hears BYE (again for every repeated
+// acknowledgement), so it can exit knowing this sender will not wait for it.
+void NetworkSender::confirm_if_complete(Session& s) {
+  if (!producer_ended_ || s.acked <= end_sequence_) return;
+  if (!s.complete) {
+    s.complete = true;
+    log("receiver '" + s.id + "' has the whole stream");
+  }
+  s.last_bye = {};  // answer this acknowledgement at once
+  s.left = false;
+}
+
+// BYE is repeated until the receiver has gone (it leaves on the first it
+// reads): ZeroMQ discards what a connecting socket has not read yet when
+// its peer disconnects, so a sender that closed right after one BYE could
+// take it away with it. The bound side learns "gone" from the send, the
+// connecting side from its socket monitor (on_events).
+void NetworkSender::send_byes() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto& [id, s] : sessions_) {
+    if (!s.complete || s.left || now - s.last_bye < kByeInterval) continue;
+    const auto result = peer_->send(
+        s.route, control(wire::WireHeader::BYE, config_, wire::WireHeader::SENDER), nullptr);
+    if (result == PeerSocket::SendResult::kGone) s.left = true;
+    if (result == PeerSocket::SendResult::kSent) s.last_bye = now;
+  }
+}
+
 void NetworkSender::on_events() {
   for (auto event : peer_->events()) {
     if (config_.bind) continue;
     if (event == PeerSocket::Event::kHandshake) {
       hello_pending_ = true;
     } else {
-      for (auto& [id, s] : sessions_) s.attached = false;
-      log("connection to " + config_.endpoint + " lost; reconnecting");
+      bool all_complete = !sessions_.empty();
+      for (auto& [id, s] : sessions_) {
+        s.attached = false;
+        s.left = s.complete;
+        all_complete = all_complete && s.complete;
+      }
+      if (!all_complete) log("connection to " + config_.endpoint + " lost; reconnecting");
     }
   }
   if (hello_pending_) {
@@ -324,11 +361,21 @@ bool NetworkSender::done() {
   if (!producer_ended_) return false;
   std::uint32_t complete = 0;
   bool attached_pending = false;
+  bool staying = false;
   for (const auto& [id, s] : sessions_) {
     if (s.complete) ++complete;
     if (s.attached && !s.complete) attached_pending = true;
+    staying = staying || (s.complete && !s.left);
   }
-  if (complete >= config_.receivers && !attached_pending) return true;
+  if (complete >= config_.receivers && !attached_pending) {
+    // The receivers hold everything: wait (bounded) until they have heard
+    // BYE and gone, as send_byes() says why.
+    const auto now = std::chrono::steady_clock::now();
+    if (!bye_deadline_) {
+      bye_deadline_ = now + std::min(kByeWait, std::chrono::milliseconds(config_.drain_timeout_ms));
+    }
+    return !staying || now >= *bye_deadline_;
+  }
   if (shared_.stopping()) {
     const auto now = std::chrono::steady_clock::now();
     if (!drain_deadline_) {
@@ -337,7 +384,7 @@ bool NetworkSender::done() {
     if (now >= *drain_deadline_) {
       log("stopping without the acknowledgement of " +
           std::to_string(config_.receivers - std::min(complete, config_.receivers)) +
-          " receiver(s); " + std::to_string(next_sequence_ - min_acked()) +
+          " receiver(s); " + std::to_string(next_sequence_ - lowest(&Session::acked)) +
           " messages were not acknowledged");
       return true;
     }
@@ -354,11 +401,12 @@ void NetworkSender::loop() {
     items.clear();
     peer_->add_poll_items(items, true);
     items.push_back({pull_.handle(), 0, static_cast<short>(want_producer ? ZMQ_POLLIN : 0), 0});
-    zmq::poll(items.data(), items.size(), std::chrono::milliseconds(20));
+    zmq::poll(items.data(), items.size(), bye_deadline_ ? kByeInterval : kIdlePoll);
     on_events();
     while (peer_->receive(in)) handle(in);
     take_from_producer();
     pump();
+    send_byes();
     const auto now = std::chrono::steady_clock::now();
     if (stats_.dropped_messages != drop_logged_ &&
         (now - last_drop_log_ > std::chrono::seconds(1) || producer_ended_)) {

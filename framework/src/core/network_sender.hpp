@@ -43,11 +43,13 @@ class NetworkSender {
     zmq::message_t payload;
   };
   struct Session {
-    std::string id;              // the receiver's peer id
-    std::string route;           // its current routing id (bound side)
-    bool attached = false;       // RESUME received on the current connection
-    bool counted = false;        // ever attached: its acknowledgements trim the buffer
-    bool complete = false;       // acknowledged the end of stream
+    std::string id;         // the receiver's peer id
+    std::string route;      // its current routing id (bound side)
+    bool attached = false;  // RESUME received on the current connection
+    bool counted = false;   // ever attached: its acknowledgements trim the buffer
+    bool complete = false;  // acknowledged the end of stream
+    bool left = false;      // complete, heard BYE and disconnected
+    std::chrono::steady_clock::time_point last_bye{};
     std::uint64_t cursor = 0;    // next sequence to send
     std::uint64_t expected = 0;  // what the receiver expects next from us
     std::uint64_t acked = 0;     // every sequence below is held by the receiver
@@ -60,8 +62,10 @@ class NetworkSender {
   void append(zmq::message_t envelope);
   bool over_limit() const;
   void make_room();
-  std::uint64_t min_acked() const;
+  std::uint64_t lowest(std::uint64_t Session::*field) const;
   void handle(PeerSocket::Incoming& in);
+  void confirm_if_complete(Session& s);
+  void send_byes();
   void on_events();
   void pump();
   bool done();
@@ -92,6 +96,7 @@ class NetworkSender {
   std::uint64_t drop_logged_ = 0;
   std::chrono::steady_clock::time_point last_drop_log_{};
   std::optional<std::chrono::steady_clock::time_point> drain_deadline_;
+  std::optional<std::chrono::steady_clock::time_point> bye_deadline_;
   msg::Envelope scratch_;
   wire::WireHeader header_;
   LinkStats stats_;

@@ -58,31 +58,34 @@ PeerSocket::~PeerSocket() { zmq_socket_monitor(socket_.handle(), nullptr, 0); }
 
 bool PeerSocket::receive(Incoming& in) {
   std::vector<zmq::message_t> frames;
+  // Undecodable messages are counted and skipped until a good one or none.
   while (true) {
-    zmq::message_t frame;
-    if (!socket_.recv(frame, zmq::recv_flags::dontwait)) {
-      if (frames.empty()) return false;
-      break;  // cannot happen mid-message (multipart is atomic); be safe
+    frames.clear();
+    while (true) {
+      zmq::message_t frame;
+      // Nothing waiting (multipart is atomic: never mid-message).
+      if (!socket_.recv(frame, zmq::recv_flags::dontwait)) break;
+      const bool more = frame.more();
+      frames.push_back(std::move(frame));
+      if (!more) break;
     }
-    const bool more = frame.more();
-    frames.push_back(std::move(frame));
-    if (!more) break;
+    if (frames.empty()) return false;
+    std::size_t at = 0;
+    in.route.clear();
+    if (config_.bind) in.route = frames[at++].to_string();
+    in.has_payload = false;
+    in.bytes = 0;
+    for (const auto& f : frames) in.bytes += f.size();
+    if (at >= frames.size() || !parse_header(frames[at], in.header)) {
+      ++malformed;
+      continue;
+    }
+    if (at + 1 < frames.size()) {
+      in.payload = std::move(frames[at + 1]);
+      in.has_payload = true;
+    }
+    return true;
   }
-  std::size_t at = 0;
-  in.route.clear();
-  if (config_.bind) in.route = frames[at++].to_string();
-  in.has_payload = false;
-  in.bytes = 0;
-  for (const auto& f : frames) in.bytes += f.size();
-  if (at >= frames.size() || !parse_header(frames[at], in.header)) {
-    ++malformed;
-    return receive(in);
-  }
-  if (at + 1 < frames.size()) {
-    in.payload = std::move(frames[at + 1]);
-    in.has_payload = true;
-  }
-  return true;
 }
 
 PeerSocket::SendResult PeerSocket::send(const std::string& route, const wire::WireHeader& header,

@@ -1,0 +1,1 @@
+driftflow_add_test(test_null_sink SOURCES latency_recorder_test.cpp LIBS null_sink_core)
