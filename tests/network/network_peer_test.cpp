@@ -3,9 +3,12 @@
 // time, and CURVE keeping strangers out.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <thread>
 #include <zmq.hpp>
 
 #include "driftflow/wire.pb.h"
+#include "link_helpers.hpp"
 #include "network_protocol.hpp"
 #include "network_security.hpp"
 #include "process.hpp"
@@ -26,11 +29,6 @@ std::string slow_capture(const std::filesystem::path& dir, const std::string& bi
          "  param { key: \"batch_size\" value: \"100\" } }\n"
          "network { stream: \"raw\" endpoint: \"tcp://127.0.0.1:*\" " +
          binding + " }\n";
-}
-
-std::string bound_endpoint(const Child& sender) {
-  const std::string line = wait_for(sender.log, "bound at ", &sender);
-  return line.empty() ? "" : line.substr(std::string("bound at ").size());
 }
 
 zmq::message_t frame(const WireHeader& h) {
@@ -117,6 +115,62 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
                       "1.1 (major versions differ"),
             std::string::npos)
       << read_text(receiver.log);
+}
+
+// The end of stream, as a receiver written from docs/network.md sees it:
+// its first acknowledgement of the end is "lost" (never sent), so the
+// sender keeps waiting; the repeated one gets BYE, again for every repeat;
+// once the receiver has gone the sender exits 0 without a stop signal.
+TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceiverLeaves) {
+  const auto dir = scratch("bye");
+  write_text(dir / "capture.pbtxt", slow_capture(dir, "insecure: true"));
+  Child sender = run_graph(dir / "capture.pbtxt", dir / "out", dir / "capture.log");
+  const std::string endpoint = bound_endpoint(sender);
+  ASSERT_FALSE(endpoint.empty()) << read_text(sender.log);
+  zmq::context_t context;
+  auto dealer = std::make_unique<zmq::socket_t>(context, zmq::socket_type::dealer);
+  dealer->set(zmq::sockopt::linger, 0);
+  dealer->connect(endpoint);
+  dealer->send(frame(hello(driftflow::net::kProtocolMajor)), zmq::send_flags::none);
+  const auto welcome = receive(*dealer, 10000);
+  ASSERT_TRUE(welcome.has_value());
+  ASSERT_EQ(welcome->kind(), WireHeader::WELCOME);
+  WireHeader resume = hello(driftflow::net::kProtocolMajor);
+  resume.set_kind(WireHeader::RESUME);
+  resume.set_session(welcome->session());
+  dealer->send(frame(resume), zmq::send_flags::none);
+  // 2000 samples in batches of 100 and the end: sequences 0..20.
+  std::uint64_t end_sequence = 0;
+  while (true) {
+    const auto data = receive(*dealer, 10000);
+    ASSERT_TRUE(data.has_value()) << read_text(sender.log);
+    if (data->kind() != WireHeader::DATA) continue;
+    if (data->end()) {
+      end_sequence = data->sequence();
+      break;
+    }
+  }
+  EXPECT_EQ(end_sequence, 20u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_TRUE(running(sender)) << "the end is not acknowledged yet\n" << read_text(sender.log);
+  WireHeader ack = hello(driftflow::net::kProtocolMajor);
+  ack.set_kind(WireHeader::ACK);
+  ack.set_session(welcome->session());
+  ack.set_next_sequence(end_sequence + 1);
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    dealer->send(frame(ack), zmq::send_flags::none);
+    std::optional<WireHeader> reply;
+    do {
+      reply = receive(*dealer, 5000);
+    } while (reply && reply->kind() != WireHeader::BYE);
+    ASSERT_TRUE(reply.has_value()) << "no BYE after acknowledgement " << repeat << "\n"
+                                   << read_text(sender.log);
+  }
+  dealer.reset();  // the receiver leaves
+  EXPECT_EQ(wait_exit_within(sender, 10), 0) << read_text(sender.log);
+  EXPECT_NE(read_text(sender.log).find("receiver 'test-peer' has the whole stream"),
+            std::string::npos)
+      << read_text(sender.log);
 }
 
 // Keys for a CURVE test: the capture host, the trusted processing host,

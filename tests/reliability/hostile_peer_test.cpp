@@ -71,6 +71,25 @@ class FakeSender {
     send({h.SerializeAsString(), payload});
   }
 
+  // The next message from the receiver within `ms`: its header.
+  std::optional<WireHeader> next(int ms) {
+    zmq::pollitem_t item{router_.handle(), 0, ZMQ_POLLIN, 0};
+    zmq::poll(&item, 1, std::chrono::milliseconds(ms));
+    if ((item.revents & ZMQ_POLLIN) == 0) return std::nullopt;
+    zmq::message_t id;
+    zmq::message_t body;
+    (void)router_.recv(id);
+    (void)router_.recv(body);
+    while (body.more()) {
+      zmq::message_t rest;
+      (void)router_.recv(rest);
+      if (!rest.more()) break;
+    }
+    WireHeader h;
+    h.ParseFromArray(body.data(), static_cast<int>(body.size()));
+    return h;
+  }
+
   void send(const std::vector<std::string>& frames) {
     zmq::message_t id;
     id.copy(peer_);
@@ -108,12 +127,13 @@ std::string end_envelope(std::uint64_t samples) {
 // A receiving graph: the stream "raw" from the fake sender into a sink.
 // The fake sender never confirms the end (BYE): the receiver waits 500 ms.
 Child start_receiver(const std::filesystem::path& dir, const std::string& endpoint,
-                     const std::string& sink) {
+                     const std::string& sink, int drain_timeout_ms = 500) {
   const std::string param = sink == "csv_sink" ? " param { key: \"file\" value: \"r.csv\" }" : "";
-  write_text(dir / "rx.pbtxt", "name: \"rx\"\nnode { name: \"sink\" plugin: \"" + sink +
-                                   "\" input_stream: \"raw\"" + param +
-                                   " }\nnetwork { stream: \"raw\" endpoint: \"" + endpoint +
-                                   "\" insecure: true drain_timeout_ms: 500 }\n");
+  write_text(dir / "rx.pbtxt",
+             "name: \"rx\"\nnode { name: \"sink\" plugin: \"" + sink + "\" input_stream: \"raw\"" +
+                 param + " }\nnetwork { stream: \"raw\" endpoint: \"" + endpoint +
+                 "\" insecure: true drain_timeout_ms: " + std::to_string(drain_timeout_ms) +
+                 " }\n");
   return run_graph(dir / "rx.pbtxt", dir / "out", dir / "rx.log");
 }
 
@@ -132,12 +152,44 @@ TEST(HostilePeer, GarbageHeaderFramesAreDroppedAndTheStreamStillCompletes) {
   for (std::uint64_t s = 0; s < 3; ++s) sender.data(s, s * 100, 100, batch_envelope(s * 100, 100));
   sender.data(3, 300, 0, end_envelope(300), true);
   ASSERT_EQ(wait_exit(rx), 0) << read_text(rx.log);
+  // This sender never says BYE (as one of protocol 1.0): the receiver waits
+  // its drain timeout, says so, and still exits 0 with every sample.
+  EXPECT_NE(read_text(rx.log).find("1 sender(s) did not confirm the acknowledgement of their end "
+                                   "of stream within 500 ms"),
+            std::string::npos)
+      << read_text(rx.log);
   const auto rows = read_sink_csv(dir / "out" / "r.csv");
   ASSERT_EQ(rows.size(), 300u) << read_text(rx.log);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].index, i);
     ASSERT_EQ(rows[i].value, static_cast<double>(i));
   }
+}
+
+// A sender that does not confirm the end at once: the receiver repeats
+// its final acknowledgement, and leaves as soon as BYE comes, long before
+// its drain timeout (10 s here).
+TEST(HostilePeer, ReceiverRepeatsItsFinalAcknowledgementUntilTheSenderSaysBye) {
+  const auto dir = scratch("hostile_late_bye");
+  FakeSender sender;
+  Child rx = start_receiver(dir, sender.endpoint(), "csv_sink", 10000);
+  ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
+  for (std::uint64_t s = 0; s < 3; ++s) sender.data(s, s * 100, 100, batch_envelope(s * 100, 100));
+  sender.data(3, 300, 0, end_envelope(300), true);
+  int final_acks = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (final_acks < 3 && std::chrono::steady_clock::now() < until) {
+    const auto h = sender.next(1000);
+    if (h && h->kind() == WireHeader::ACK && h->next_sequence() == 4) ++final_acks;
+  }
+  EXPECT_EQ(final_acks, 3) << read_text(rx.log);
+  EXPECT_TRUE(running(rx)) << "no BYE yet: the receiver waits\n" << read_text(rx.log);
+  const auto bye_sent = std::chrono::steady_clock::now();
+  sender.send({sender.header(WireHeader::BYE).SerializeAsString()});
+  ASSERT_EQ(wait_exit(rx), 0) << read_text(rx.log);
+  EXPECT_LT(std::chrono::steady_clock::now() - bye_sent, std::chrono::seconds(5));
+  EXPECT_EQ(read_text(rx.log).find("did not confirm"), std::string::npos) << read_text(rx.log);
+  EXPECT_EQ(read_sink_csv(dir / "out" / "r.csv").size(), 300u);
 }
 
 TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
