@@ -19,9 +19,17 @@ set(DRIFTFLOW_ONLY "" CACHE STRING "Build only the plugins/tests/benches whose f
 
 include(GNUInstallDirs)
 include(cmake/DriftflowWarnings.cmake)
+option(DRIFTFLOW_TSAN "Build with ThreadSanitizer (make test-tsan: engine and network tests)" OFF)
+if(DRIFTFLOW_SANITIZE AND DRIFTFLOW_TSAN)
+  message(FATAL_ERROR "DRIFTFLOW_SANITIZE (ASan+UBSan) and DRIFTFLOW_TSAN cannot be combined")
+endif()
 if(DRIFTFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DRIFTFLOW_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Protobuf REQUIRED)

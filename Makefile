@@ -3,13 +3,18 @@
 #   make demo           the study's static-drift chain on the bundled record
 #   make test           every test (GoogleTest via ctest)
 #   make test-sanitize  every test under AddressSanitizer + UBSan
+#   make test-tsan      the engine, network and reliability tests under ThreadSanitizer
 #   make bench          benchmarks + embedded-budget report
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+TSAN_BUILD ?= build-tsan
+# What test-tsan builds: the framework and network tests and the plugins
+# their graphs use (folder names under plugins/ and tests/).
+TSAN_ONLY ?= ^(framework|network|reliability|null_sink|file_source|csv_sink|mems_sim_source)$$
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test test-sanitize bench install clean format
+.PHONY: setup build demo test test-sanitize test-tsan bench install clean format
 
 setup:
 	@./scripts/setup.sh
@@ -34,6 +39,17 @@ test-sanitize: setup
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest -j $(JOBS) --output-on-failure --timeout 900
 
+# Debian's libzmq is not instrumented: tests/tsan_suppressions.txt says
+# what that hides and why; the hand-over of message buffers is annotated
+# (framework/src/core/tsan_handoff.hpp).
+test-tsan: setup
+	@cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFTFLOW_TSAN=ON \
+	  -DDRIFTFLOW_BUILD_BENCH=OFF -DDRIFTFLOW_ONLY='$(TSAN_ONLY)' $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(TSAN_BUILD) -j $(JOBS)
+	@cd $(TSAN_BUILD) && \
+	  TSAN_OPTIONS="halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/tsan_suppressions.txt" \
+	  ctest -j $(JOBS) --output-on-failure --timeout 900
+
 bench: build
 	@./scripts/bench.sh $(BUILD)
 
@@ -44,4 +60,4 @@ format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	@rm -rf $(BUILD) $(ASAN_BUILD) out
+	@rm -rf $(BUILD) $(ASAN_BUILD) $(TSAN_BUILD) out

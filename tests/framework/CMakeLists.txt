@@ -34,7 +34,7 @@ add_dependencies(test_cli driftflow_cli counter_source fault_filter model_source
 # The plugin API as an installed package: install, build the example plugin
 # out of tree, run it. Skipped under sanitizers (the example is built
 # without them and could not load into a sanitized host).
-if(NOT DRIFTFLOW_SANITIZE)
+if(NOT DRIFTFLOW_SANITIZE AND NOT DRIFTFLOW_TSAN)
   add_test(NAME OutOfTreePlugin.BuildsAgainstInstalledPackage
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/out_of_tree)

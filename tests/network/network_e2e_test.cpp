@@ -39,7 +39,7 @@ void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_
 // the whole stream fits the replay buffer, so a receiver restarted without
 // a state file gets it all again from sample 0.
 TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
-  constexpr std::size_t kSamples = 1000000;
+  constexpr std::size_t kSamples = stream_samples(1000000);
   const auto dir = scratch("restart");
   write_ramp_csv(dir / "in.csv", kSamples);
   write_text(dir / "capture.pbtxt",

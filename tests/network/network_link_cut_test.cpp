@@ -43,7 +43,7 @@ bool wait_cuts(const TcpProxy& proxy, int n, const Child& receiver) {
 }
 
 TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
-  constexpr std::uint64_t kSamples = 1000000;
+  constexpr std::uint64_t kSamples = stream_samples(1000000);
   const auto dir = scratch("link_cut");
   write_ramp_csv(dir / "in.csv", kSamples);
   // Unpaced: the sender's replay buffer (64 MiB) holds the whole stream,
@@ -95,6 +95,10 @@ TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
 // starts before the receiver is there, so the stream's head is usually a
 // gap too, reported from the header's stream_first_sample.)
 TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) {
+#if defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "needs a receiver that keeps up with a 200 kHz paced stream until the cut; "
+                  "under ThreadSanitizer the whole stream is evicted first";
+#endif
   constexpr std::uint64_t kSamples = 300000;
   const auto dir = scratch("link_cut_drop");
   write_ramp_csv(dir / "in.csv", kSamples);

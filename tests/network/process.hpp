@@ -3,11 +3,22 @@
 // its stderr in a file, waiting for a line to appear, reading a CSV back.
 #include <sys/types.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace nettest {
+
+// Length of the long streams: ThreadSanitizer runs these graphs some 50
+// times slower, and the races it looks for do not need the volume.
+constexpr std::uint64_t stream_samples(std::uint64_t normal) {
+#if defined(__SANITIZE_THREAD__)
+  return normal / 10;
+#else
+  return normal;
+#endif
+}
 
 struct Child {
   pid_t pid = -1;

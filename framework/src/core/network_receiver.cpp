@@ -6,6 +6,7 @@
 
 #include "driftflow/messages.pb.h"
 #include "driftflow/result_file.hpp"
+#include "tsan_handoff.hpp"
 
 namespace driftflow::net {
 namespace {
@@ -25,7 +26,7 @@ constexpr auto kFinalAckRetry = std::chrono::milliseconds(200);
 NetworkReceiver::NetworkReceiver(zmq::context_t& context, StreamConfig config, RunShared& shared,
                                  ZapHandler* zap)
     : context_(context), config_(std::move(config)), shared_(shared) {
-  peer_ = std::make_unique<PeerSocket>(context, config_, zap,
+  peer_ = std::make_unique<PeerSocket>(context, config_, PeerSocket::Role::kReceiver, zap,
                                        [this](const std::string& line) { log(line); });
   if (!config_.secure()) {
     log("warning: insecure: anyone who reaches " + peer_->endpoint() + " can feed this stream");
@@ -250,6 +251,7 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
 }
 
 void NetworkReceiver::forward(zmq::message_t& envelope) {
+  handoff_release(envelope);
   for (std::size_t i = 0; i < consumers_.size(); ++i) {
     zmq::message_t copy;
     const bool last = i + 1 == consumers_.size();

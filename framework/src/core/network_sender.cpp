@@ -5,6 +5,7 @@
 #include <random>
 
 #include "driftflow/batch_util.hpp"
+#include "tsan_handoff.hpp"
 
 namespace driftflow::net {
 namespace {
@@ -36,7 +37,7 @@ NetworkSender::NetworkSender(zmq::context_t& context, StreamConfig config, RunSh
   pull_.set(zmq::sockopt::rcvhwm, high_water_mark);
   pull_.set(zmq::sockopt::linger, 0);
   pull_.bind(inproc_);
-  peer_ = std::make_unique<PeerSocket>(context, config_, zap,
+  peer_ = std::make_unique<PeerSocket>(context, config_, PeerSocket::Role::kSender, zap,
                                        [this](const std::string& line) { log(line); });
   header_.set_protocol_major(kProtocolMajor);
   header_.set_protocol_minor(kProtocolMinor);
@@ -177,6 +178,7 @@ void NetworkSender::take_from_producer() {
     }
     zmq::message_t envelope;
     if (!pull_.recv(envelope, zmq::recv_flags::dontwait)) return;
+    handoff_acquire(envelope);
     append(std::move(envelope));
   }
 }

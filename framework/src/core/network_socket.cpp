@@ -13,8 +13,8 @@ std::string monitor_endpoint() {
 
 }  // namespace
 
-PeerSocket::PeerSocket(zmq::context_t& context, const StreamConfig& config, ZapHandler* zap,
-                       std::function<void(const std::string&)> log)
+PeerSocket::PeerSocket(zmq::context_t& context, const StreamConfig& config, Role role,
+                       ZapHandler* zap, std::function<void(const std::string&)> log)
     : config_(config),
       log_(std::move(log)),
       socket_(context, config.bind ? zmq::socket_type::router : zmq::socket_type::dealer),
@@ -24,11 +24,27 @@ PeerSocket::PeerSocket(zmq::context_t& context, const StreamConfig& config, ZapH
     // Refuse to drop silently at the high-water mark: send says EAGAIN
     // (try later) or EHOSTUNREACH (peer gone) instead.
     socket_.set(zmq::sockopt::router_mandatory, true);
-  } else {
+  } else if (role == Role::kSender) {
     // Queue nothing for a peer that is not there: a message is written
     // only into a live, handshaken connection.
     socket_.set(zmq::sockopt::immediate, true);
   }
+  // Not on a connecting receiver: with ZMQ_IMMEDIATE, libzmq 4.3 discards
+  // a pipe's unread frames when its connection drops, even the rest of a
+  // multipart DATA whose header was already read (a torn message, or the
+  // `!_more` assertion in fq.cpp). Without it the pipe outlives the
+  // connection; what it queues meanwhile is control (ACK, RESUME) that a
+  // sender ignores outside a session.
+  if (role == Role::kReceiver) {
+    // A receiving pipe that never fills: libzmq 4.3 stops reading TCP at
+    // the receive high-water mark, then misses heartbeats (a healthy but
+    // busy link is dropped) and, when that connection is replaced, asserts
+    // on a stale activation (`_input_stopped`, libzmq issue 3937). The
+    // bound is the sender's: it sends only what its replay buffer holds,
+    // and that waits for our acknowledgements, which follow our reads.
+    socket_.set(zmq::sockopt::rcvhwm, 0);
+  }
+
   configure_security(socket_, config, zap);
   const std::string monitor = monitor_endpoint();
   const int events = ZMQ_EVENT_HANDSHAKE_SUCCEEDED | ZMQ_EVENT_DISCONNECTED |
@@ -61,15 +77,22 @@ bool PeerSocket::receive(Incoming& in) {
   // Undecodable messages are counted and skipped until a good one or none.
   while (true) {
     frames.clear();
+    bool whole = false;
     while (true) {
       zmq::message_t frame;
-      // Nothing waiting (multipart is atomic: never mid-message).
       if (!socket_.recv(frame, zmq::recv_flags::dontwait)) break;
       const bool more = frame.more();
       frames.push_back(std::move(frame));
-      if (!more) break;
+      if (!more) {
+        whole = true;
+        break;
+      }
     }
     if (frames.empty()) return false;
+    if (!whole) {  // cut short by a dropped connection: never a message
+      ++malformed;
+      continue;
+    }
     std::size_t at = 0;
     in.route.clear();
     if (config_.bind) in.route = frames[at++].to_string();

@@ -17,7 +17,8 @@ namespace driftflow::net {
 
 class PeerSocket {
  public:
-  PeerSocket(zmq::context_t& context, const StreamConfig& config, ZapHandler* zap,
+  enum class Role { kSender, kReceiver };  // of the stream's data
+  PeerSocket(zmq::context_t& context, const StreamConfig& config, Role role, ZapHandler* zap,
              std::function<void(const std::string&)> log);
   ~PeerSocket();
 

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "driftflow/batch_util.hpp"
+#include "tsan_handoff.hpp"
 
 namespace driftflow {
 namespace {
@@ -132,6 +133,7 @@ static zmq::message_t encode(std::uint64_t sequence, int field_number, const Bod
 
 void NodeRunner::send_envelope(Output& output, zmq::message_t& message) {
   ++output.sequence;
+  handoff_release(message);
   for (std::size_t i = 0; i < output.links.size(); ++i) {
     zmq::message_t copy;
     const bool last = i + 1 == output.links.size();
@@ -218,6 +220,7 @@ void NodeRunner::run_consumer() {
       Input& input = *polled[i];
       zmq::message_t message;
       if (!input.socket.recv(message, zmq::recv_flags::dontwait)) continue;
+      handoff_acquire(message);
       handle(input, message);
       if (input.ended) {
         --open;
