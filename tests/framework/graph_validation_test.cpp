@@ -171,6 +171,45 @@ TEST(GraphValidation, SetOverridesReplaceAndAreChecked) {
   EXPECT_THROW(apply_override(parsed, "malformed"), GraphError);
 }
 
+// One graph file, many hosts: a binding's fields from the command line.
+TEST(GraphValidation, SetOverridesNetworkBindingFields) {
+  auto parsed = parse_graph_text(
+      "node { name: \"src\" plugin: \"test_counter\" output_stream: \"a\" }\n"
+      "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:5555\" }\n",
+      "g.pbtxt");
+  apply_override(parsed, "network.a.endpoint=tcp://10.0.0.7:6000");
+  apply_override(parsed, "network.a.mode=CONNECT");
+  apply_override(parsed, "network.a.insecure=true");
+  apply_override(parsed, "network.a.replay_seconds=2.5");
+  apply_override(parsed, "network.a.trusted_key_file=k1.pub");
+  apply_override(parsed, "network.a.trusted_key_file=k2.pub");
+  const auto& b = parsed.config.network(0);
+  EXPECT_EQ(b.endpoint(), "tcp://10.0.0.7:6000");
+  EXPECT_EQ(b.mode(), graph::StreamBinding::CONNECT);
+  EXPECT_TRUE(b.insecure());
+  EXPECT_EQ(b.replay_seconds(), 2.5);
+  ASSERT_EQ(b.trusted_key_file_size(), 2);  // repeated: each --set adds one
+  EXPECT_EQ(b.trusted_key_file(1), "k2.pub");
+  auto message = [&](const std::string& assignment) {
+    try {
+      apply_override(parsed, assignment);
+    } catch (const GraphError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("network.b.endpoint=tcp://x:1"),
+            "--set network.b.endpoint=tcp://x:1: no network binding of stream 'b' in the graph "
+            "(bound: a)");
+  EXPECT_EQ(message("network.a.endpiont=tcp://x:1"),
+            "--set network.a.endpiont=tcp://x:1: a network binding has no field 'endpiont' (see "
+            "docs/network.md)");
+  EXPECT_EQ(message("network.a.mode=SIDEWAYS"),
+            "--set network.a.mode=SIDEWAYS: 'SIDEWAYS' is not a valid mode (enum)");
+  EXPECT_EQ(message("network.a.receivers=-1"),
+            "--set network.a.receivers=-1: '-1' is not a valid receivers (uint32)");
+}
+
 }  // namespace
 }  // namespace driftflow
 
@@ -180,9 +219,9 @@ namespace {
 TEST(GraphValidation, UnknownPluginWhoseLibraryWasRefusedSaysWhy) {
   const Registry registry({BAD_PLUGIN_DIR, TEST_PLUGIN_DIR});
   try {
-    resolve_graph(parse_graph_text(R"(node { name: "n" plugin: "wrong_abi" output_stream: "a" })",
-                                   "g.pbtxt"),
-                  registry);
+    resolve_graph(
+        parse_graph_text(R"(node { name: "n" plugin: "wrong_abi" output_stream: "a" })", "g.pbtxt"),
+        registry);
     FAIL();
   } catch (const GraphError& e) {
     EXPECT_NE(std::string(e.what()).find("unknown plugin 'wrong_abi'; its library was refused: "),

@@ -25,8 +25,10 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
   description.add_options()("graph", po::value(&graph_file)->required(), "graph file (.pbtxt)");
   add_graph_options(description, options);
   if ((flags & kWithSet) != 0) {
-    description.add_options()("set", po::value(&options.sets)->composing(),
-                              "override a parameter: NODE.PARAM=VALUE (repeatable)");
+    description.add_options()(
+        "set", po::value(&options.sets)->composing(),
+        "override a parameter, NODE.PARAM=VALUE, or a network binding field, "
+        "network.STREAM.FIELD=VALUE (e.g. network.raw.endpoint=tcp://host:5555); repeatable");
   }
   if ((flags & kWithOut) != 0) {
     description.add_options()("out", po::value(&options.out_dir),

@@ -46,8 +46,9 @@ struct ParsedGraph {
 ParsedGraph parse_graph_file(const std::string& path);
 ParsedGraph parse_graph_text(const std::string& text, const std::string& display_name);
 
-// Applies "NODE.PARAM=VALUE" overrides (from --set); an unknown node is a
-// GraphError. Parameters are checked later, with the others.
+// Applies "NODE.PARAM=VALUE" and "network.STREAM.FIELD=VALUE" overrides
+// (from --set); an unknown node, stream or field is a GraphError.
+// Values are checked later, with the rest of the graph.
 void apply_override(ParsedGraph& graph, const std::string& assignment);
 
 struct PortRef {

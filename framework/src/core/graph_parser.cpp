@@ -96,7 +96,62 @@ ParsedGraph parse_graph_file(const std::string& path) {
   return parse_graph_text(text.str(), path);
 }
 
+namespace {
+
+// "network.STREAM.FIELD=VALUE": one field of a stream's binding, parsed as
+// the graph file would (text format), so one graph file serves many hosts.
+void apply_network_override(ParsedGraph& graph, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  const auto eq = assignment.find('=');
+  const auto field_dot = assignment.rfind('.', eq);
+  const std::string prefix = "network.";
+  if (eq == std::string::npos || field_dot == std::string::npos || field_dot < prefix.size()) {
+    throw GraphError(where + ": expected network.STREAM.FIELD=VALUE");
+  }
+  const std::string stream = assignment.substr(prefix.size(), field_dot - prefix.size());
+  const std::string field_name = assignment.substr(field_dot + 1, eq - field_dot - 1);
+  const std::string value = assignment.substr(eq + 1);
+  graph::StreamBinding* binding = nullptr;
+  std::string streams;
+  for (auto& b : *graph.config.mutable_network()) {
+    if (b.stream() == stream) binding = &b;
+    streams += (streams.empty() ? "" : ", ") + b.stream();
+  }
+  if (binding == nullptr) {
+    throw GraphError(where + ": no network binding of stream '" + stream + "' in the graph" +
+                     (streams.empty() ? "" : " (bound: " + streams + ")"));
+  }
+  const auto* field = graph::StreamBinding::descriptor()->FindFieldByName(field_name);
+  if (field == nullptr || field_name == "stream") {
+    throw GraphError(where + ": a network binding has no field '" + field_name +
+                     "' (see docs/network.md)");
+  }
+  if (field->type() == pb::FieldDescriptor::TYPE_STRING) {  // taken as it is, not quoted
+    const auto* reflection = binding->GetReflection();
+    if (field->is_repeated()) {
+      reflection->AddString(binding, field, value);
+    } else {
+      reflection->SetString(binding, field, value);
+    }
+    return;
+  }
+  pb::TextFormat::Parser parser;
+  CollectFirstError errors(where);  // keeps protobuf from logging; our message says it
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFieldValueFromString(value, field, binding)) {
+    throw GraphError(where + ": '" + value + "' is not a valid " + field_name + " (" +
+                     field->type_name() + ")");
+  }
+}
+
+}  // namespace
+
 void apply_override(ParsedGraph& graph, const std::string& assignment) {
+  if (assignment.rfind("network.", 0) == 0) {
+    bool node_named_network = false;
+    for (const auto& node : graph.config.node()) node_named_network |= node.name() == "network";
+    if (!node_named_network) return apply_network_override(graph, assignment);
+  }
   const auto dot = assignment.find('.');
   const auto eq = assignment.find('=');
   if (dot == std::string::npos || eq == std::string::npos || dot > eq || dot == 0 ||

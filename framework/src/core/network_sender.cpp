@@ -288,10 +288,10 @@ void NetworkSender::confirm_if_complete(Session& s) {
 }
 
 // BYE is repeated until the receiver has gone (it leaves on the first it
-// reads): ZeroMQ discards what a connecting socket has not read yet when
-// its peer disconnects, so a sender that closed right after one BYE could
-// take it away with it. The bound side learns "gone" from the send, the
-// connecting side from its socket monitor (on_events).
+// reads), so one lost with its connection is said again: a connecting
+// socket with ZMQ_IMMEDIATE (as receivers of protocol 1.0 were) discards
+// what it has not read when the peer closes. The bound side learns "gone"
+// from the send, the connecting side from its socket monitor (on_events).
 void NetworkSender::send_byes() {
   const auto now = std::chrono::steady_clock::now();
   for (auto& [id, s] : sessions_) {
