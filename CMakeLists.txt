@@ -47,17 +47,11 @@ set(DRIFTFLOW_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/plugins")
 set(DRIFTFLOW_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/driftflow/plugins")
 
 include(cmake/DriftflowPlugin.cmake)
+include(cmake/DriftflowSubdirs.cmake)
 add_subdirectory(framework)
 
 # Plugins are discovered: adding plugins/<name>/CMakeLists.txt is all it takes.
-file(GLOB plugin_dirs LIST_DIRECTORIES true "${CMAKE_SOURCE_DIR}/plugins/*")
-list(SORT plugin_dirs)
-foreach(dir IN LISTS plugin_dirs)
-  get_filename_component(dir_name "${dir}" NAME)
-  if(EXISTS "${dir}/CMakeLists.txt" AND (DRIFTFLOW_ONLY STREQUAL "" OR dir_name MATCHES "${DRIFTFLOW_ONLY}"))
-    add_subdirectory("${dir}")
-  endif()
-endforeach()
+driftflow_add_subdirs("${CMAKE_SOURCE_DIR}/plugins")
 
 if(DRIFTFLOW_BUILD_TESTS)
   enable_testing()

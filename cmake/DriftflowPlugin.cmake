@@ -1,6 +1,7 @@
-# driftflow_add_plugin(NAME SOURCES src... [CORE core_target])
+# driftflow_add_plugin(NAME SOURCES src... [LIBS libs...])
 #   Builds plugins/<NAME> as a MODULE library named <NAME>.so in the plugin
 #   folder of the build tree and installs it beside the other plugins.
+#   LIBS are linked privately (the plugin's core, Eigen, ...).
 function(driftflow_add_plugin name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_library(${name} MODULE ${ARG_SOURCES})

@@ -1,5 +1,4 @@
-# libdriftflow: the only place the protobuf messages are generated and
-# linked, so the host and every plugin share one copy of each descriptor.
+# The protobuf messages (proto/) are generated once, into libdriftflow.
 set(proto_files
   ${CMAKE_CURRENT_SOURCE_DIR}/proto/driftflow/messages.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/proto/driftflow/graph.proto
@@ -19,30 +18,46 @@ foreach(proto IN LISTS proto_files)
     COMMENT "protoc ${stem}.proto")
 endforeach()
 
-file(GLOB core_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
-add_library(driftflow SHARED ${core_srcs} ${proto_srcs})
+# libdriftflow: what the public headers promise (src/api) and the
+# generated messages. The only shared library the plugins link, so the host
+# and every plugin share one copy of each protobuf descriptor.
+file(GLOB api_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/*.cpp)
+add_library(driftflow SHARED ${api_srcs} ${proto_srcs})
 add_library(driftflow::driftflow ALIAS driftflow)
 set_target_properties(driftflow PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
-target_include_directories(driftflow PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${proto_out}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(driftflow
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${proto_out}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(driftflow
-  PUBLIC protobuf::libprotobuf Boost::headers Eigen3::Eigen
-  PRIVATE Boost::filesystem PkgConfig::ZMQ Threads::Threads nlohmann_json::nlohmann_json
-    ${CMAKE_DL_LIBS})
-target_compile_definitions(driftflow PRIVATE
-  DRIFTFLOW_BUILD_PLUGIN_DIR="${DRIFTFLOW_BUILD_PLUGIN_DIR}"
-  DRIFTFLOW_VERSION="${PROJECT_VERSION}")
-# The host side (registry, graph model, engine) for the CLI and the tests;
-# plugins never see it.
+  PUBLIC protobuf::libprotobuf Boost::headers
+  PRIVATE Boost::filesystem ${CMAKE_DL_LIBS})
+# Warnings as errors on our sources only; generated code is protoc's.
+set_source_files_properties(${api_srcs} PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_WARNING_FLAGS}")
+
+# The host side, one static library per folder of src/, each linking only
+# the layers below it (src/<folder>/README.md says what each owns):
+#   runtime  <-  net  <-  graph (binding resolution only)  <-  engine  <-  cli
+#   host (registry)  <-  graph
+# Plugins never see any of it.
+function(driftflow_host_layer name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.cpp)
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+  target_link_libraries(${name} PUBLIC ${ARGN})
+  driftflow_warnings(${name})
+endfunction()
+driftflow_host_layer(driftflow_runtime runtime driftflow PkgConfig::ZMQ Threads::Threads)
+driftflow_host_layer(driftflow_net net driftflow_runtime nlohmann_json::nlohmann_json)
+driftflow_host_layer(driftflow_registry host driftflow Boost::filesystem ${CMAKE_DL_LIBS})
+driftflow_host_layer(driftflow_graph graph driftflow_registry driftflow_net)
+driftflow_host_layer(driftflow_engine engine driftflow_graph driftflow_net driftflow_runtime)
+# Everything the CLI, the tests and the benchmarks use of the host side.
 add_library(driftflow_host INTERFACE)
 add_library(driftflow::host ALIAS driftflow_host)
-target_include_directories(driftflow_host INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
-target_link_libraries(driftflow_host INTERFACE driftflow PkgConfig::ZMQ)
-
-# Warnings as errors on our sources only; generated code is protoc's.
-set_source_files_properties(${core_srcs} PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Werror")
+target_link_libraries(driftflow_host INTERFACE driftflow_engine)
 
 # The command-line tool: one file per verb under src/cli.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

@@ -13,7 +13,7 @@
 
 #include "driftflow/batch_util.hpp"
 #include "driftflow/messages.pb.h"
-#include "network_protocol.hpp"
+#include "runtime/envelope_codec.hpp"
 
 namespace {
 
@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   zmq::message_t local;
   try {
-    local = driftflow::net::renumber_envelope(payload, 12345);
+    local = driftflow::renumber_envelope(payload, 12345);
   } catch (const std::runtime_error&) {
     if (decodable) std::abort();  // a decodable envelope must renumber
     return 0;

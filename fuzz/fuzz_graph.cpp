@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <zmq.hpp>
 
 #include "driftflow/wire.pb.h"
-#include "network_protocol.hpp"
+#include "net/protocol.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static driftflow::wire::WireHeader header;  // reused, as the socket reuses its Incoming

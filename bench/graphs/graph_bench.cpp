@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "bench_signal.hpp"
-#include "engine.hpp"
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "engine/engine.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 
 namespace {
 

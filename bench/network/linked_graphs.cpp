@@ -4,8 +4,8 @@
 #include <mutex>
 #include <thread>
 
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 
 namespace benchnet {
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "engine.hpp"
+#include "engine/engine.hpp"
 
 namespace benchnet {
 

@@ -13,10 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "engine.hpp"
-#include "graph_model.hpp"
+#include "engine/engine.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 #include "linked_graphs.hpp"
-#include "registry.hpp"
 
 namespace {
 

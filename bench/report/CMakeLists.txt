@@ -40,7 +40,7 @@ add_executable(bench_budget budget.cpp ${_gen}/targets.pb.cc)
 target_include_directories(bench_budget PRIVATE ${_gen})
 target_link_libraries(bench_budget PRIVATE protobuf::libprotobuf nlohmann_json::nlohmann_json)
 # Warnings as errors on our source, not on protoc's output.
-set_source_files_properties(budget.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Werror")
+set_source_files_properties(budget.cpp PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_WARNING_FLAGS}")
 
 # After every bench folder has registered (bench/report is not the last one
 # alphabetically): the list of suites for scripts/bench.sh, and one target

@@ -34,12 +34,19 @@ class Filter final : public KalmanFilter {
       throw std::invalid_argument("KalmanFilter::run: spans shorter than n samples");
     }
     const bool steady = options_.gain == Gain::kSteady;
+    if constexpr (N == 1) {
+      if (steady || converged_) {
+        run_scalar_steady(z, out, innovation, n, stride, offset);
+        return;
+      }
+    }
     const bool paper = options_.covariance == Covariance::kPaper;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t at = offset + i * stride;
       x_prior_.noalias() = phi_ * x_;
       const double e = z[at] - x_prior_(0);
       if (!steady) {
+        const double p_before = p_(0, 0);
         if (paper) {
           p_prior_ = p_;
         } else {
@@ -51,6 +58,20 @@ class Filter final : public KalmanFilter {
         k_ = p_prior_.col(0) / s;
         // P = P- - K S K' = P- - K P-(0,:), kept exactly symmetric.
         p_.noalias() = p_prior_ - s * (k_ * k_.transpose());
+        if constexpr (N == 1) {
+          // The covariance recursion does not depend on the data: once P
+          // maps to itself exactly, every later gain is this one, and the
+          // rest is the steady filter (same gain, the recursion of
+          // run_scalar_steady: results equal to within rounding, 1e-15).
+          if (p_(0, 0) == p_before) {
+            converged_ = true;
+            x_.noalias() = x_prior_ + k_ * e;
+            out[at] = x_(0);
+            if (!innovation.empty()) innovation[at] = e;
+            if (i + 1 < n) run_scalar_steady(z, out, innovation, n - i - 1, stride, at + stride);
+            return;
+          }
+        }
       }
       x_.noalias() = x_prior_ + k_ * e;
       out[at] = x_(0);
@@ -74,6 +95,7 @@ class Filter final : public KalmanFilter {
   void install(const ArModel& model, bool reset_covariance) {
     const Eigen::Index p = static_cast<Eigen::Index>(model.phi.size());
     model_ = model;
+    converged_ = false;
     phi_ = Mat::Zero(p, p);
     for (Eigen::Index j = 0; j < p; ++j) phi_(0, j) = model.phi[static_cast<std::size_t>(j)];
     for (Eigen::Index i = 1; i < p; ++i) phi_(i, i - 1) = 1.0;
@@ -112,6 +134,49 @@ class Filter final : public KalmanFilter {
     return p0 * (1e6 * std::max(model.q, model.r));
   }
 
+  // AR(1) with a constant gain K: x_k = phi x_{k-1} + K (z_k - phi x_{k-1})
+  // = a x_{k-1} + K z_k with a = (1 - K) phi. Four samples at a time,
+  //   x_{k+j} = a^(j+1) x_{k-1} + c_j,  c_j = a c_{j-1} + K z_{k+j},
+  // so the chain that carries the state from one block to the next is one
+  // multiply-add per four samples; the c_j do not depend on the state and
+  // overlap with it. Same numbers as the one-step form within rounding.
+  void run_scalar_steady(std::span<const double> z, std::span<double> out,
+                         std::span<double> innovation, std::size_t n, std::size_t stride,
+                         std::size_t offset) {
+    const double phi = phi_(0, 0);
+    const double k = k_(0);
+    const double a = (1.0 - k) * phi;
+    const double a2 = a * a;
+    const double a3 = a2 * a;
+    const double a4 = a2 * a2;
+    double x = x_(0);
+    const double* zp = z.data() + offset;
+    double* op = out.data() + offset;
+    std::size_t i = 0;
+    if (innovation.empty()) {
+      for (; i + 4 <= n; i += 4) {
+        const double c0 = k * zp[i * stride];
+        const double c1 = a * c0 + k * zp[(i + 1) * stride];
+        const double c2 = a * c1 + k * zp[(i + 2) * stride];
+        const double c3 = a * c2 + k * zp[(i + 3) * stride];
+        op[i * stride] = a * x + c0;
+        op[(i + 1) * stride] = a2 * x + c1;
+        op[(i + 2) * stride] = a3 * x + c2;
+        x = a4 * x + c3;
+        op[(i + 3) * stride] = x;
+      }
+    }
+    double* ep = innovation.empty() ? nullptr : innovation.data() + offset;
+    for (; i < n; ++i) {
+      const double zi = zp[i * stride];
+      if (ep != nullptr) ep[i * stride] = zi - phi * x;
+      x = a * x + k * zi;
+      op[i * stride] = x;
+    }
+    x_(0) = x;
+  }
+
+  bool converged_ = false;
   FilterOptions options_;
   ArModel model_;
   Mat phi_, p_, p_prior_, tmp_;

@@ -129,8 +129,15 @@ void Centering::apply(std::span<double> values) {
     case Mode::kAll:
     case Mode::kFirst:
     case Mode::kFixed:
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t c = 0; c < nch; ++c) values[i * nch + c] -= mean_[c];
+      if (nch == 1) {
+        // One channel: a local copy of the mean lets the compiler vectorize
+        // (values and mean_ are both doubles it would otherwise assume alias).
+        const double mean = mean_[0];
+        for (double& v : values) v -= mean;
+      } else {
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t c = 0; c < nch; ++c) values[i * nch + c] -= mean_[c];
+        }
       }
       for (std::size_t c = 0; c < nch; ++c) removed_sum_[c] += static_cast<double>(n) * mean_[c];
       break;

@@ -2,7 +2,7 @@
 // that says where and what.
 #include <gtest/gtest.h>
 
-#include "graph_model.hpp"
+#include "graph/graph_model.hpp"
 #include "test_support.hpp"
 
 namespace driftflow {

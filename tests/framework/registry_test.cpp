@@ -1,5 +1,5 @@
 // Registry: loading, ABI checks, and that a node keeps its library alive.
-#include "registry.hpp"
+#include "host/registry.hpp"
 
 #include <gtest/gtest.h>
 

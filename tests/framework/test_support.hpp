@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "engine.hpp"
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "engine/engine.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 
 namespace driftflow::testing {
 

@@ -9,8 +9,8 @@
 
 #include "driftflow/wire.pb.h"
 #include "link_helpers.hpp"
-#include "network_protocol.hpp"
-#include "network_security.hpp"
+#include "net/protocol.hpp"
+#include "net/security.hpp"
 #include "process.hpp"
 
 namespace {

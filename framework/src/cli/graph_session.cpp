@@ -1,12 +1,12 @@
-#include "graph_session.hpp"
+#include "cli/graph_session.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 
-#include "engine.hpp"
-#include "verb.hpp"
+#include "cli/verb.hpp"
+#include "engine/engine.hpp"
 
 namespace driftflow::cli {
 namespace po = boost::program_options;
@@ -112,7 +112,7 @@ int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) 
   if (const auto problem = unusable_output_folder(run.output_dir)) {
     std::cerr << "driftflow: output folder " << run.output_dir.string() << ": " << *problem
               << " (give another with --out)\n";
-    return 2;
+    return kExitUsage;
   }
   const RunResult result = run_graph(graph, run);
   if (result.exit_code == 1) {

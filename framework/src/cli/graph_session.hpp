@@ -9,18 +9,19 @@
 #include <variant>
 #include <vector>
 
-#include "graph_model.hpp"
-#include "registry.hpp"
+#include "graph/graph_model.hpp"
+#include "host/registry.hpp"
 
 namespace driftflow::cli {
 
 struct GraphOptions {
   std::vector<std::string> plugin_paths;
-  std::vector<std::string> sets;  // NODE.PARAM=VALUE
+  std::vector<std::string> sets;  // NODE.PARAM=VALUE or network.STREAM.FIELD=VALUE (--set)
   std::string out_dir;            // empty: out/<graph name>
 };
 
-// Adds --plugin-path (every verb that loads plugins takes it).
+// Adds --plugin-path (every verb that loads plugins takes it); --set and
+// --out are added by load_graph_verb where a verb asks for them.
 void add_graph_options(boost::program_options::options_description& options, GraphOptions& values);
 
 // Parses verb arguments; prints help and returns kExitOk, or prints the

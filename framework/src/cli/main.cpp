@@ -3,7 +3,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "verb.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

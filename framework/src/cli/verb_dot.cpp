@@ -1,8 +1,8 @@
 // driftflow dot GRAPH: the wired graph as Graphviz text (pipe into `dot -Tsvg`).
 #include <iostream>
 
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

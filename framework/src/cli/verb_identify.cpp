@@ -8,8 +8,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

@@ -3,8 +3,8 @@
 // peers). The keys themselves are never printed.
 #include <iostream>
 
-#include "network_security.hpp"
-#include "verb.hpp"
+#include "cli/verb.hpp"
+#include "net/security.hpp"
 
 namespace driftflow::cli {
 namespace {

@@ -2,9 +2,9 @@
 #include <iomanip>
 #include <iostream>
 
-#include "close_matches.hpp"
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "host/close_matches.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

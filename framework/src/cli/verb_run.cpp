@@ -1,8 +1,8 @@
 // driftflow run GRAPH: validate the whole graph, then run it.
 #include <iostream>
 
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

@@ -1,8 +1,8 @@
 // driftflow validate GRAPH: every check `run` does before starting, nothing more.
 #include <iostream>
 
-#include "graph_session.hpp"
-#include "verb.hpp"
+#include "cli/graph_session.hpp"
+#include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {

@@ -10,8 +10,8 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "network_protocol.hpp"
-#include "network_security.hpp"
+#include "net/protocol.hpp"
+#include "net/security.hpp"
 
 namespace driftflow::net {
 

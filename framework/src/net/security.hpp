@@ -12,7 +12,7 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "network_protocol.hpp"
+#include "net/protocol.hpp"
 
 namespace driftflow::net {
 

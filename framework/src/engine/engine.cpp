@@ -1,12 +1,12 @@
-#include "engine.hpp"
+#include "engine/engine.hpp"
 
 #include <iostream>
 #include <mutex>
 #include <thread>
 #include <zmq.hpp>
 
-#include "network_links.hpp"
-#include "node_runner.hpp"
+#include "engine/network_links.hpp"
+#include "engine/node_runner.hpp"
 
 namespace driftflow {
 namespace {
@@ -66,11 +66,11 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
           push.connect(endpoint);
           runners[stream.producer->node]->add_output_link(stream.producer->port, name,
                                                           std::move(push));
-        } else if (stream.network != nullptr) {
+        } else if (stream.network_binding.has_value()) {
           network->add_consumer(name, endpoint);
         }
       }
-      if (stream.producer && stream.network != nullptr) {
+      if (stream.producer && stream.network_binding.has_value()) {
         runners[stream.producer->node]->add_output_link(stream.producer->port, name,
                                                         network->producer_link(name));
       }

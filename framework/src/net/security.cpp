@@ -1,4 +1,4 @@
-#include "network_security.hpp"
+#include "net/security.hpp"
 
 #include <sys/stat.h>
 

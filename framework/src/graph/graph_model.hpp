@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "driftflow/graph.pb.h"
-#include "registry.hpp"
+#include "host/registry.hpp"
 
 namespace driftflow {
 
@@ -70,7 +70,9 @@ struct ResolvedStream {
   MessageKind kind = MessageKind::kBatch;
   std::optional<PortRef> producer;
   std::vector<PortRef> consumers;
-  const graph::StreamBinding* network = nullptr;  // bound to an endpoint
+  // Index into ResolvedGraph::config.network() when bound to an endpoint (an
+  // index, not a pointer: the graph is copied and moved).
+  std::optional<int> network_binding;
 };
 
 struct ResolvedGraph {

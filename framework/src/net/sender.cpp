@@ -1,17 +1,15 @@
-#include "network_sender.hpp"
+#include "net/sender.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <random>
 
-#include "driftflow/batch_util.hpp"
-#include "tsan_handoff.hpp"
+#include "runtime/envelope_codec.hpp"
+#include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {
 namespace {
 
-using Kind = wire::WireHeader::Kind;
-using Role = wire::WireHeader::Role;
 constexpr int kTakePerRound = 64;  // messages taken from the producer per loop round
 constexpr auto kIdlePoll = std::chrono::milliseconds(20);
 constexpr auto kByeInterval = std::chrono::milliseconds(5);
@@ -114,34 +112,34 @@ void NetworkSender::make_room() {
 }
 
 void NetworkSender::append(zmq::message_t envelope) {
-  if (!scratch_.ParseFromArray(envelope.data(), static_cast<int>(envelope.size()))) {
-    throw std::runtime_error("undecodable envelope from the producing node");
-  }
+  // The node has just encoded this envelope: read its header fields, not
+  // its values.
+  const auto summary = summarize_envelope(envelope);
+  if (!summary) throw std::runtime_error("undecodable envelope from the producing node");
   Entry entry;
-  entry.sequence = scratch_.sequence();
+  entry.sequence = summary->sequence;
   if (entry.sequence != next_sequence_) {
     throw std::logic_error("producer sequence " + std::to_string(entry.sequence) + ", expected " +
                            std::to_string(next_sequence_));
   }
   ++next_sequence_;
   entry.first_sample = next_sample_;
-  if (scratch_.has_batch()) {
-    const auto& batch = scratch_.batch();
-    entry.first_sample = batch.first_index();
-    entry.samples = sample_count(batch);
+  if (summary->body == msg::Envelope::kBatch) {
+    entry.first_sample = summary->first_index;
+    entry.samples = summary->samples;
     next_sample_ = entry.first_sample + entry.samples;
-    if (max_samples_ == 0 && batch.sample_rate_hz() > 0) {
-      max_samples_ = static_cast<std::uint64_t>(config_.replay_seconds * batch.sample_rate_hz());
+    if (max_samples_ == 0 && summary->sample_rate_hz > 0) {
+      max_samples_ = static_cast<std::uint64_t>(config_.replay_seconds * summary->sample_rate_hz);
       if (max_samples_ == 0) max_samples_ = 1;
     }
-  } else if (scratch_.has_model()) {
-    entry.first_sample = scratch_.model().window_first_index();
+  } else if (summary->body == msg::Envelope::kModel) {
+    entry.first_sample = summary->first_index;
   }
   if (!have_first_sample_) {
     stream_first_sample_ = entry.first_sample;
     have_first_sample_ = true;
   }
-  entry.end = scratch_.has_end();
+  entry.end = summary->body == msg::Envelope::kEnd;
   if (entry.end) {
     producer_ended_ = true;
     end_sequence_ = entry.sequence;

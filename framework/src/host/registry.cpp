@@ -1,12 +1,12 @@
-#include "registry.hpp"
+#include "host/registry.hpp"
 
 #include <algorithm>
-#include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
 #include <sstream>
 
-#include "close_matches.hpp"
+#include "api/plugin_dirs.hpp"
+#include "host/close_matches.hpp"
 
 namespace driftflow {
 namespace fs = std::filesystem;
@@ -65,14 +65,7 @@ Registry::Registry(std::vector<fs::path> extra_dirs) : search_path_(std::move(ex
       if (!dir.empty()) search_path_.emplace_back(dir);
     }
   }
-  search_path_.emplace_back(DRIFTFLOW_BUILD_PLUGIN_DIR);
-  // Installed plugins sit beside the installed libdriftflow, wherever the
-  // prefix was moved to: <libdir>/driftflow/plugins.
-  const auto self = std::filesystem::path(boost::dll::this_line_location().string());
-  const auto installed = self.parent_path() / "driftflow" / "plugins";
-  if (installed != std::filesystem::path(DRIFTFLOW_BUILD_PLUGIN_DIR)) {
-    search_path_.push_back(installed);
-  }
+  search_path_.push_back(bundled_plugin_dir());
   for (const auto& dir : search_path_) scan(dir);
 }
 

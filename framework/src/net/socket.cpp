@@ -1,4 +1,4 @@
-#include "network_socket.hpp"
+#include "net/socket.hpp"
 
 #include <atomic>
 #include <cstring>
@@ -29,19 +29,10 @@ PeerSocket::PeerSocket(zmq::context_t& context, const StreamConfig& config, Role
     // only into a live, handshaken connection.
     socket_.set(zmq::sockopt::immediate, true);
   }
-  // Not on a connecting receiver: with ZMQ_IMMEDIATE, libzmq 4.3 discards
-  // a pipe's unread frames when its connection drops, even the rest of a
-  // multipart DATA whose header was already read (a torn message, or the
-  // `!_more` assertion in fq.cpp). Without it the pipe outlives the
-  // connection; what it queues meanwhile is control (ACK, RESUME) that a
-  // sender ignores outside a session.
+  // Neither IMMEDIATE nor a receive high-water mark on a receiver: both
+  // trip libzmq 4.3 failures (docs/network.md, "Protocol"). The
+  // receiver's queue is bounded by the sender's replay buffer instead.
   if (role == Role::kReceiver) {
-    // A receiving pipe that never fills: libzmq 4.3 stops reading TCP at
-    // the receive high-water mark, then misses heartbeats (a healthy but
-    // busy link is dropped) and, when that connection is replaced, asserts
-    // on a stale activation (`_input_stopped`, libzmq issue 3937). The
-    // bound is the sender's: it sends only what its replay buffer holds,
-    // and that waits for our acknowledgements, which follow our reads.
     socket_.set(zmq::sockopt::rcvhwm, 0);
   }
 

@@ -1,4 +1,4 @@
-#include "close_matches.hpp"
+#include "host/close_matches.hpp"
 
 #include <algorithm>
 #include <utility>

@@ -4,9 +4,9 @@
 #include <functional>
 #include <set>
 
-#include "close_matches.hpp"
-#include "graph_model.hpp"
-#include "network_protocol.hpp"
+#include "graph/graph_model.hpp"
+#include "host/close_matches.hpp"
+#include "net/stream_binding.hpp"
 
 namespace driftflow {
 namespace {
@@ -132,11 +132,11 @@ void wire_streams(ResolvedGraph& graph, Problems& problems) {
       s.kind = find_port(node.plugin->info(), port, PortDirection::kOutput)->kind;
     }
   }
-  // Point into graph.config, which lives as long as the resolved graph.
-  for (const auto& binding : graph.config.network()) {
+  for (int b = 0; b < graph.config.network_size(); ++b) {
+    const auto& binding = graph.config.network(b);
     auto& s = graph.streams[binding.stream()];
     s.name = binding.stream();
-    s.network = &binding;
+    s.network_binding = b;
   }
   for (std::size_t n = 0; n < graph.nodes.size(); ++n) {
     const auto& node = graph.nodes[n];
@@ -147,7 +147,7 @@ void wire_streams(ResolvedGraph& graph, Problems& problems) {
       s.consumers.push_back(PortRef{n, port});
       const auto kind = find_port(info, port, PortDirection::kInput)->kind;
       if (!s.producer) {
-        if (s.network == nullptr) {
+        if (!s.network_binding) {
           problems.add(node.where, "node " + in_quotes(node.name) + ": input " + in_quotes(port) +
                                        " reads stream " + in_quotes(stream) +
                                        ", which no node produces");

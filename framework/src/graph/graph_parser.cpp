@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "graph_model.hpp"
+#include "graph/graph_model.hpp"
 
 namespace driftflow {
 namespace {

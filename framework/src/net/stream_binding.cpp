@@ -1,12 +1,9 @@
-#include "network_protocol.hpp"
+#include "net/stream_binding.hpp"
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <unistd.h>
 
 #include <cstdlib>
-#include <cstring>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 namespace driftflow::net {
@@ -132,106 +129,6 @@ StreamConfig resolve_binding(const graph::StreamBinding& binding, bool is_output
                              "trusted_key_file (see `driftflow keygen`), or insecure: true");
   }
   return c;
-}
-
-std::string to_json(const std::string& stream, const std::string& direction, const LinkStats& s) {
-  nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
-  for (const auto& g : s.gap_ranges) {
-    ranges.push_back({{"producer", g.producer}, {"first", g.first}, {"end", g.end}});
-  }
-  const nlohmann::ordered_json out = {{"stream", stream},
-                                      {"direction", direction},
-                                      {"messages", s.messages},
-                                      {"samples", s.samples},
-                                      {"wire_messages", s.wire_messages},
-                                      {"wire_bytes", s.wire_bytes},
-                                      {"retransmissions", s.retransmissions},
-                                      {"duplicates_dropped", s.duplicates},
-                                      {"gaps", s.gaps},
-                                      {"lost_samples", s.lost_samples},
-                                      {"gap_ranges", ranges},
-                                      {"dropped_oldest_messages", s.dropped_messages},
-                                      {"dropped_oldest_samples", s.dropped_samples},
-                                      {"dropped_oldest_unsent_samples", s.dropped_unsent_samples},
-                                      {"reconnects", s.reconnects}};
-  return out.dump();
-}
-
-std::string summary(const LinkStats& s) {
-  return std::to_string(s.messages) + " messages, " + std::to_string(s.samples) + " samples, " +
-         std::to_string(s.wire_bytes) + " bytes on the wire, " + std::to_string(s.retransmissions) +
-         " retransmitted, " + std::to_string(s.duplicates) + " duplicates dropped, " +
-         std::to_string(s.gaps) + " gaps (" + std::to_string(s.lost_samples) + " samples lost), " +
-         std::to_string(s.dropped_samples) + " samples dropped (drop_oldest), " +
-         std::to_string(s.reconnects) + " reconnects";
-}
-
-zmq::message_t header_frame(const wire::WireHeader& header) {
-  zmq::message_t frame(header.ByteSizeLong());
-  header.SerializeToArray(frame.data(), static_cast<int>(frame.size()));
-  return frame;
-}
-
-bool parse_header(const zmq::message_t& frame, wire::WireHeader& header) {
-  return header.ParseFromArray(frame.data(), static_cast<int>(frame.size()));
-}
-
-wire::WireHeader control(wire::WireHeader::Kind kind, const StreamConfig& config,
-                         wire::WireHeader::Role role) {
-  wire::WireHeader h;
-  h.set_protocol_major(kProtocolMajor);
-  h.set_protocol_minor(kProtocolMinor);
-  h.set_kind(kind);
-  h.set_role(role);
-  h.set_stream(config.stream);
-  h.set_producer_id(config.peer_id);
-  return h;
-}
-
-zmq::message_t renumber_envelope(const zmq::message_t& envelope, std::uint64_t sequence) {
-  namespace io = google::protobuf::io;
-  const auto* data = static_cast<const std::uint8_t*>(envelope.data());
-  const int size = static_cast<int>(envelope.size());
-  io::CodedInputStream in(data, size);
-  std::size_t skip = 0;
-  // node_runner writes the sequence first (tag 0x08); proto3 would omit a
-  // zero one when written by someone else, so accept its absence too.
-  if (size > 0 && data[0] == 0x08) {
-    in.Skip(1);
-    std::uint64_t old = 0;
-    if (!in.ReadVarint64(&old)) throw std::runtime_error("undecodable envelope sequence");
-    skip = static_cast<std::size_t>(in.CurrentPosition());
-  }
-  const std::size_t head = 1 + io::CodedOutputStream::VarintSize64(sequence);
-  zmq::message_t out(head + envelope.size() - skip);
-  auto* target = static_cast<std::uint8_t*>(out.data());
-  target[0] = 0x08;
-  io::CodedOutputStream::WriteVarint64ToArray(sequence, target + 1);
-  std::memcpy(target + head, data + skip, envelope.size() - skip);
-  return out;
-}
-
-void set_common_options(zmq::socket_t& socket, const StreamConfig& config) {
-  socket.set(zmq::sockopt::linger, 200);
-  socket.set(zmq::sockopt::heartbeat_ivl, config.heartbeat_ms);
-  socket.set(zmq::sockopt::heartbeat_timeout, 3 * config.heartbeat_ms);
-  socket.set(zmq::sockopt::heartbeat_ttl, 3 * config.heartbeat_ms);
-  socket.set(zmq::sockopt::reconnect_ivl, 100);
-  socket.set(zmq::sockopt::reconnect_ivl_max, 1000);
-  socket.set(zmq::sockopt::sndhwm, 1000);
-  socket.set(zmq::sockopt::rcvhwm, 1000);
-  // A peer cannot make us allocate without bound: ZeroMQ drops the
-  // connection of a peer that announces a bigger frame than this. 64 MiB is
-  // thousands of times a normal batch.
-  socket.set(zmq::sockopt::maxmsgsize, std::int64_t{64} << 20);
-}
-
-std::string version_problem(const wire::WireHeader& peer) {
-  if (peer.protocol_major() == kProtocolMajor) return {};
-  return "peer '" + peer.producer_id() + "' speaks driftflow network protocol " +
-         std::to_string(peer.protocol_major()) + "." + std::to_string(peer.protocol_minor()) +
-         ", this build speaks " + std::to_string(kProtocolMajor) + "." +
-         std::to_string(kProtocolMinor) + " (major versions differ; upgrade one side)";
 }
 
 }  // namespace driftflow::net

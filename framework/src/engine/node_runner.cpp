@@ -1,12 +1,11 @@
-#include "node_runner.hpp"
+#include "engine/node_runner.hpp"
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
-
+#include <charconv>
 #include <chrono>
 
 #include "driftflow/batch_util.hpp"
-#include "tsan_handoff.hpp"
+#include "runtime/envelope_codec.hpp"
+#include "runtime/tsan_handoff.hpp"
 
 namespace driftflow {
 namespace {
@@ -26,31 +25,14 @@ std::string shape_problem(const msg::Batch& batch) {
          " channels";
 }
 
+// Shortest text that reads back as the same double.
+std::string format_double(double value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
 }  // namespace
-
-void RunShared::fail(const std::string& node, const std::string& what) {
-  {
-    std::lock_guard lock(mutex_);
-    if (failed_node_.empty()) {
-      failed_node_ = node;
-      error_ = "node '" + node + "': " + what;
-    }
-  }
-  abort = true;
-}
-
-RunResult RunShared::result() const {
-  std::lock_guard lock(mutex_);
-  RunResult result;
-  if (!failed_node_.empty()) {
-    result.exit_code = 1;
-    result.failed_node = failed_node_;
-    result.error = error_;
-  } else if (stopping()) {
-    result.exit_code = 128 + stop_signal->load();
-  }
-  return result;
-}
 
 NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShared& shared)
     : name_(node.name),
@@ -63,7 +45,11 @@ NodeRunner::~NodeRunner() = default;
 
 void NodeRunner::add_input(const std::string& port, const std::string& stream, MessageKind kind,
                            zmq::socket_t socket) {
-  inputs_.push_back(Input{port, stream, kind, std::move(socket)});
+  Input& input = inputs_.emplace_back();
+  input.port = port;
+  input.stream = stream;
+  input.kind = kind;
+  input.socket = std::move(socket);
 }
 
 void NodeRunner::declare_output(const std::string& port, const std::string& stream) {
@@ -112,25 +98,6 @@ NodeRunner::Output* NodeRunner::output_for(const std::string& port, MessageKind 
   throw std::logic_error("emit on undeclared output port '" + port + "'");
 }
 
-// An Envelope is written field by field straight into the ZeroMQ buffer, so
-// a batch is serialized exactly once, whatever the number of consumers.
-template <class Body>
-static zmq::message_t encode(std::uint64_t sequence, int field_number, const Body& body) {
-  namespace io = google::protobuf::io;
-  const std::size_t body_size = body.ByteSizeLong();
-  const std::size_t size = 1 + io::CodedOutputStream::VarintSize64(sequence) + 1 +
-                           io::CodedOutputStream::VarintSize64(body_size) + body_size;
-  zmq::message_t message(size);
-  io::ArrayOutputStream array(message.data(), static_cast<int>(size));
-  io::CodedOutputStream coded(&array);
-  coded.WriteTag(1u << 3);  // sequence, varint
-  coded.WriteVarint64(sequence);
-  coded.WriteTag((static_cast<std::uint32_t>(field_number) << 3) | 2u);  // length-delimited
-  coded.WriteVarint64(body_size);
-  body.SerializeWithCachedSizes(&coded);
-  return message;
-}
-
 void NodeRunner::send_envelope(Output& output, zmq::message_t& message) {
   ++output.sequence;
   handoff_release(message);
@@ -152,7 +119,7 @@ void NodeRunner::emit(const std::string& port, const msg::Batch& batch) {
   if (auto problem = shape_problem(batch); !problem.empty()) {
     throw std::logic_error("emit on '" + port + "': batch of " + problem);
   }
-  zmq::message_t message = encode(output->sequence, 2, batch);
+  zmq::message_t message = encode_envelope(output->sequence, batch);
   output->samples += sample_count(batch);
   send_envelope(*output, message);
 }
@@ -160,7 +127,7 @@ void NodeRunner::emit(const std::string& port, const msg::Batch& batch) {
 void NodeRunner::emit(const std::string& port, const msg::ModelUpdate& model) {
   Output* output = output_for(port, MessageKind::kModel);
   if (output == nullptr || output->links.empty()) return;
-  zmq::message_t message = encode(output->sequence, 3, model);
+  zmq::message_t message = encode_envelope(output->sequence, model);
   send_envelope(*output, message);
 }
 
@@ -169,7 +136,7 @@ void NodeRunner::send_end_of_stream() {
     if (output.links.empty()) continue;
     msg::EndOfStream end;
     end.set_samples(output.samples);
-    zmq::message_t message = encode(output.sequence, 4, end);
+    zmq::message_t message = encode_envelope(output.sequence, end);
     send_envelope(output, message);
   }
 }
@@ -231,9 +198,35 @@ void NodeRunner::run_consumer() {
   node.finish(*this);
 }
 
+void NodeRunner::check_stream_constants(Input& input, const msg::Batch& batch,
+                                        const std::string& where) {
+  if (!input.shaped) {
+    input.shaped = true;
+    input.channels = batch.channels();
+    input.sample_rate_hz = batch.sample_rate_hz();
+    input.unit = batch.unit();
+    return;
+  }
+  std::string changed;
+  if (batch.channels() != input.channels) {
+    changed = "channels from " + std::to_string(input.channels) + " to " +
+              std::to_string(batch.channels());
+  } else if (batch.sample_rate_hz() != input.sample_rate_hz) {
+    changed = "sample rate from " + format_double(input.sample_rate_hz) + " Hz to " +
+              format_double(batch.sample_rate_hz()) + " Hz";
+  } else if (batch.unit() != input.unit) {
+    changed = "unit from '" + input.unit + "' to '" + batch.unit() + "'";
+  }
+  if (!changed.empty()) {
+    throw std::runtime_error(where + ": the stream changed its " + changed + " at sample " +
+                             std::to_string(batch.first_index()) +
+                             " (channels, rate and unit are fixed for the whole stream)");
+  }
+}
+
 void NodeRunner::handle(Input& input, const zmq::message_t& message) {
   const std::string where = "input '" + input.port + "' (stream '" + input.stream + "')";
-  if (!scratch_.ParseFromArray(message.data(), static_cast<int>(message.size()))) {
+  if (!decode_envelope(message, scratch_)) {
     throw std::runtime_error(where + ": undecodable message of " + std::to_string(message.size()) +
                              " bytes");
   }
@@ -253,6 +246,7 @@ void NodeRunner::handle(Input& input, const zmq::message_t& message) {
       if (auto problem = shape_problem(batch); !problem.empty()) {
         throw std::runtime_error(where + ": malformed batch of " + problem);
       }
+      check_stream_constants(input, batch, where);
       node.on_batch(input.port, batch, *this);
       break;
     }

@@ -1,4 +1,4 @@
-#include "network_receiver.hpp"
+#include "net/receiver.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -6,7 +6,8 @@
 
 #include "driftflow/messages.pb.h"
 #include "driftflow/result_file.hpp"
-#include "tsan_handoff.hpp"
+#include "runtime/envelope_codec.hpp"
+#include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {
 namespace {

@@ -10,26 +10,10 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "engine.hpp"
+#include "engine/engine.hpp"
+#include "runtime/run_state.hpp"
 
 namespace driftflow {
-
-// State shared by all node threads of one run.
-struct RunShared {
-  std::function<void(const std::string&)> log;
-  const std::atomic<int>* stop_signal = nullptr;
-  std::filesystem::path output_dir;
-  std::atomic<bool> abort{false};
-
-  void fail(const std::string& node, const std::string& what);
-  bool stopping() const { return stop_signal != nullptr && stop_signal->load() != 0; }
-  RunResult result() const;
-
- private:
-  mutable std::mutex mutex_;
-  std::string failed_node_;
-  std::string error_;
-};
 
 class NodeRunner final : public Context {
  public:
@@ -61,6 +45,12 @@ class NodeRunner final : public Context {
     zmq::socket_t socket;
     std::uint64_t expected_sequence = 0;
     bool ended = false;
+    // What every batch of a stream keeps: set by its first batch, checked
+    // here once so no plugin has to.
+    bool shaped = false;
+    std::uint32_t channels = 0;
+    double sample_rate_hz = 0;
+    std::string unit;
   };
   struct Output {
     std::string stream;
@@ -72,6 +62,8 @@ class NodeRunner final : public Context {
   void run_source();
   void run_consumer();
   void handle(Input& input, const zmq::message_t& message);
+  static void check_stream_constants(Input& input, const msg::Batch& batch,
+                                     const std::string& where);
   void send_envelope(Output& output, zmq::message_t& message);
   void send_end_of_stream();
   Output* output_for(const std::string& port, MessageKind kind);

@@ -14,9 +14,9 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "network_protocol.hpp"
-#include "network_socket.hpp"
-#include "node_runner.hpp"
+#include "net/protocol.hpp"
+#include "net/socket.hpp"
+#include "runtime/run_state.hpp"
 
 namespace driftflow::net {
 

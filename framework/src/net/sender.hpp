@@ -13,9 +13,9 @@
 #include <zmq.hpp>
 
 #include "driftflow/messages.pb.h"
-#include "network_protocol.hpp"
-#include "network_socket.hpp"
-#include "node_runner.hpp"
+#include "net/protocol.hpp"
+#include "net/socket.hpp"
+#include "runtime/run_state.hpp"
 
 namespace driftflow::net {
 
@@ -97,7 +97,6 @@ class NetworkSender {
   std::chrono::steady_clock::time_point last_drop_log_{};
   std::optional<std::chrono::steady_clock::time_point> drain_deadline_;
   std::optional<std::chrono::steady_clock::time_point> bye_deadline_;
-  msg::Envelope scratch_;
   wire::WireHeader header_;
   LinkStats stats_;
 };

@@ -1,9 +1,9 @@
-#include "network_links.hpp"
+#include "engine/network_links.hpp"
 
 #include "driftflow/result_file.hpp"
-#include "network_receiver.hpp"
-#include "network_security.hpp"
-#include "network_sender.hpp"
+#include "net/receiver.hpp"
+#include "net/security.hpp"
+#include "net/sender.hpp"
 
 namespace driftflow {
 
@@ -13,17 +13,10 @@ NetworkLinks::NetworkLinks(zmq::context_t& context, RunShared& shared, const Res
   std::vector<net::StreamConfig> configs;
   std::vector<bool> outputs;
   for (const auto& [name, stream] : graph.streams) {
-    if (stream.network == nullptr) continue;
-    // ResolvedStream::network may point into the ParsedGraph, which the
-    // CLI has already destroyed; the graph's own copy of the config is
-    // the one to read.
-    const graph::StreamBinding* binding = nullptr;
-    for (const auto& b : graph.config.network()) {
-      if (b.stream() == name) binding = &b;
-    }
-    if (binding == nullptr) throw std::logic_error("no binding for stream '" + name + "'");
+    if (!stream.network_binding) continue;
     const bool output = stream.producer.has_value();
-    configs.push_back(net::resolve_binding(*binding, output, graph.name));
+    configs.push_back(
+        net::resolve_binding(graph.config.network(*stream.network_binding), output, graph.name));
     outputs.push_back(output);
   }
   bool secure_bind = false;

@@ -7,7 +7,8 @@
 #include <functional>
 #include <string>
 
-#include "graph_model.hpp"
+#include "graph/graph_model.hpp"
+#include "runtime/run_state.hpp"
 
 namespace driftflow {
 
@@ -16,12 +17,6 @@ struct RunOptions {
   const std::atomic<int>* stop_signal = nullptr;  // non-zero: sources stop, graph drains
   std::function<void(const std::string&)> log;    // one line per call; default stderr
   int high_water_mark = 1000;                     // messages queued per link before send blocks
-};
-
-struct RunResult {
-  int exit_code = 0;        // 0 ok, 1 a node failed, 128 + signal when stopped by a signal
-  std::string failed_node;  // empty unless a node failed
-  std::string error;        // "node 'x': what happened"
 };
 
 RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options);

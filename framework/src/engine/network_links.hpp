@@ -9,8 +9,8 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "graph_model.hpp"
-#include "node_runner.hpp"
+#include "graph/graph_model.hpp"
+#include "runtime/run_state.hpp"
 
 namespace driftflow::net {
 class NetworkSender;

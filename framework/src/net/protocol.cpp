@@ -1,0 +1,50 @@
+#include "net/protocol.hpp"
+
+namespace driftflow::net {
+
+zmq::message_t header_frame(const wire::WireHeader& header) {
+  zmq::message_t frame(header.ByteSizeLong());
+  header.SerializeToArray(frame.data(), static_cast<int>(frame.size()));
+  return frame;
+}
+
+bool parse_header(const zmq::message_t& frame, wire::WireHeader& header) {
+  return header.ParseFromArray(frame.data(), static_cast<int>(frame.size()));
+}
+
+wire::WireHeader control(wire::WireHeader::Kind kind, const StreamConfig& config,
+                         wire::WireHeader::Role role) {
+  wire::WireHeader h;
+  h.set_protocol_major(kProtocolMajor);
+  h.set_protocol_minor(kProtocolMinor);
+  h.set_kind(kind);
+  h.set_role(role);
+  h.set_stream(config.stream);
+  h.set_producer_id(config.peer_id);
+  return h;
+}
+
+void set_common_options(zmq::socket_t& socket, const StreamConfig& config) {
+  socket.set(zmq::sockopt::linger, 200);
+  socket.set(zmq::sockopt::heartbeat_ivl, config.heartbeat_ms);
+  socket.set(zmq::sockopt::heartbeat_timeout, 3 * config.heartbeat_ms);
+  socket.set(zmq::sockopt::heartbeat_ttl, 3 * config.heartbeat_ms);
+  socket.set(zmq::sockopt::reconnect_ivl, 100);
+  socket.set(zmq::sockopt::reconnect_ivl_max, 1000);
+  socket.set(zmq::sockopt::sndhwm, 1000);
+  socket.set(zmq::sockopt::rcvhwm, 1000);
+  // A peer cannot make us allocate without bound: ZeroMQ drops the
+  // connection of a peer that announces a bigger frame than this. 64 MiB is
+  // thousands of times a normal batch.
+  socket.set(zmq::sockopt::maxmsgsize, std::int64_t{64} << 20);
+}
+
+std::string version_problem(const wire::WireHeader& peer) {
+  if (peer.protocol_major() == kProtocolMajor) return {};
+  return "peer '" + peer.producer_id() + "' speaks driftflow network protocol " +
+         std::to_string(peer.protocol_major()) + "." + std::to_string(peer.protocol_minor()) +
+         ", this build speaks " + std::to_string(kProtocolMajor) + "." +
+         std::to_string(kProtocolMinor) + " (major versions differ; upgrade one side)";
+}
+
+}  // namespace driftflow::net

@@ -1,0 +1,33 @@
+#pragma once
+// The driftflow network protocol over ZeroMQ (docs/network.md): versions,
+// the resolved configuration of one network stream, and the small helpers
+// both ends share (header frames, socket options, statistics).
+#include <cstdint>
+#include <string>
+#include <zmq.hpp>
+
+#include "driftflow/wire.pb.h"
+#include "net/link_stats.hpp"
+#include "net/stream_binding.hpp"
+
+namespace driftflow::net {
+
+// A peer with another major version is refused at connect time; minor
+// versions only add fields, which protobuf lets older readers skip.
+inline constexpr std::uint32_t kProtocolMajor = 1;
+inline constexpr std::uint32_t kProtocolMinor = 1;  // 1.1: BYE
+
+// Frames. A header is one frame; DATA is followed by the Envelope frame.
+zmq::message_t header_frame(const wire::WireHeader& header);
+bool parse_header(const zmq::message_t& frame, wire::WireHeader& header);
+wire::WireHeader control(wire::WireHeader::Kind kind, const StreamConfig& config,
+                         wire::WireHeader::Role role);
+
+// Socket options both ends use: heartbeats so a dead peer is noticed within
+// a few intervals, fast reconnects, no linger beyond a short flush.
+void set_common_options(zmq::socket_t& socket, const StreamConfig& config);
+
+// "this build speaks 1.0, peer 'x' speaks 2.3" or empty when compatible.
+std::string version_problem(const wire::WireHeader& peer);
+
+}  // namespace driftflow::net

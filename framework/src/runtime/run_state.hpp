@@ -1,0 +1,37 @@
+#pragma once
+// What every thread of one graph run shares: the log, the stop signal, the
+// output folder and the first error. The engine's node runners and the
+// network senders and receivers all report into it; it knows nothing of
+// either.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <string>
+
+namespace driftflow {
+
+struct RunResult {
+  int exit_code = 0;        // 0 ok, 1 a node failed, 128 + signal when stopped by a signal
+  std::string failed_node;  // empty unless a node failed
+  std::string error;        // "node 'x': what happened"
+};
+
+struct RunShared {
+  std::function<void(const std::string&)> log;
+  const std::atomic<int>* stop_signal = nullptr;
+  std::filesystem::path output_dir;
+  std::atomic<bool> abort{false};
+
+  // The first failure wins; later ones are consequences of the abort.
+  void fail(const std::string& node, const std::string& what);
+  bool stopping() const { return stop_signal != nullptr && stop_signal->load() != 0; }
+  RunResult result() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::string failed_node_;
+  std::string error_;
+};
+
+}  // namespace driftflow
