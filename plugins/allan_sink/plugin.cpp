@@ -6,6 +6,7 @@
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -32,7 +33,10 @@ struct Stream {
 class AllanSink : public driftflow::Node {
  public:
   explicit AllanSink(const driftflow::Params& p)
-      : g_(p.get_double("g")), title_(p.get_string("title")), stem_(p.get_string("file_stem")) {
+      : g_(p.get_double("g")),
+        title_(p.get_string("title")),
+        json_file_(p.get_string("report_file")) {
+    if (json_file_.empty()) throw std::runtime_error("parameter report_file: give a file name");
     options_.grid.kind = allan::parse_grid_kind(p.get_string("tau"));
     if (options_.grid.kind == allan::GridKind::kExplicitSeconds) {
       if (!p.has("taus")) {
@@ -91,11 +95,16 @@ class AllanSink : public driftflow::Node {
       if (seen[results[i].label] > 1) results[i].label += " (" + ports_[i] + ")";
     }
 
-    const auto dir = ctx.output_dir();
-    driftflow::write_file_atomically(dir / (stem_ + ".json"),
+    // The table and the plot sit beside the JSON under the same stem, so one
+    // parameter names all three files.
+    const auto json_path = ctx.output_dir() / json_file_;
+    auto sibling = [&](const char* extension) {
+      return std::filesystem::path(json_path).replace_extension(extension);
+    };
+    driftflow::write_file_atomically(json_path,
                                      allan::report_json(results, g_, title_).dump(2) + "\n");
-    driftflow::write_file_atomically(dir / (stem_ + ".csv"), allan::report_csv(results));
-    driftflow::write_file_atomically(dir / (stem_ + ".svg"),
+    driftflow::write_file_atomically(sibling(".csv"), allan::report_csv(results));
+    driftflow::write_file_atomically(sibling(".svg"),
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
     for (const auto& r : results) {
       const auto& b = r.summary.bias;
@@ -106,7 +115,8 @@ class AllanSink : public driftflow::Node {
                     mg ? (" (" + std::to_string(*mg).substr(0, 8) + " mg)").c_str() : "", b.tau);
       ctx.log(line);
     }
-    ctx.log("wrote " + (dir / (stem_ + ".{json,csv,svg}")).string());
+    ctx.log("wrote " + json_path.string() + ", " + sibling(".csv").string() + ", " +
+            sibling(".svg").string());
   }
 
  private:
@@ -136,7 +146,7 @@ class AllanSink : public driftflow::Node {
 
   double g_;
   std::string title_;
-  std::string stem_;
+  std::string json_file_;
   allan::CurveOptions options_;
   double rate_override_ = 0.0;
   std::map<std::string, Stream> streams_;
@@ -178,7 +188,9 @@ driftflow::PluginInfo describe() {
       param("g", ParamType::kDouble, "9.80665", "standard gravity for the mg values, m/s^2")
           .range(1e-9, std::nullopt),
       param("title", ParamType::kString, "Allan deviation", "plot title"),
-      param("file_stem", ParamType::kString, "allan", "result file names: STEM.json/.csv/.svg"),
+      param("report_file", ParamType::kString, "allan.json",
+            "JSON result file in the output folder; the table and the plot are written beside "
+            "it with the same stem and .csv / .svg (allan.csv, allan.svg)"),
       param("sample_rate_hz", ParamType::kDouble, "",
             "override the streams' sample rate (for sources that do not know it)")
           .range(1e-12, std::nullopt),
@@ -189,7 +201,8 @@ driftflow::PluginInfo describe() {
       "label, else the port name. Summary per stream: bias instability (curve minimum, its tau, "
       "in the stream unit and mg, and the IEEE 952 value min/0.664), velocity random walk (-1/2 "
       "slope line at tau = 1 s) and rate random walk (+1/2 slope line at tau = 3 s). Files: "
-      "allan.json, allan.csv, allan.svg (log-log, error bars, minima marked). See docs/allan.md.";
+      "report_file (default allan.json) and, beside it with the same stem, .csv (the curves) "
+      "and .svg (log-log, error bars, minima marked). See docs/allan.md.";
   return info;
 }
 

@@ -21,7 +21,7 @@ void append_number(std::string& out, double value) {
 
 class CsvSink : public Node {
  public:
-  explicit CsvSink(const Params& p) : file_name_(p.get_string("file")) {
+  explicit CsvSink(const Params& p) : file_name_(p.get_string("report_file")) {
     if (file_name_.empty()) file_name_ = p.node_name() + ".csv";
     header_ = p.get_bool("header");
     index_and_time_ = p.get_bool("index_and_time");
@@ -119,15 +119,15 @@ PluginInfo describe() {
   info.role = NodeRole::kSink;
   info.ports = {input("in", MessageKind::kBatch, "stream to write")};
   info.params = {
-      param("file", ParamType::kString, "",
+      param("report_file", ParamType::kString, "",
             "output file, relative to the output folder (default <node name>.csv)"),
       param("header", ParamType::kBool, "true", "write a header row"),
       param("index_and_time", ParamType::kBool, "true",
             "write the index and time_s columns before the values"),
   };
   info.description =
-      "  The file is written as <file>.tmp and renamed at end of stream; if the graph\n"
-      "  fails first, what was written is kept as <file>.partial.";
+      "  The file is written as <report_file>.tmp and renamed at end of stream; if the graph\n"
+      "  fails first, what was written is kept as <report_file>.partial.";
   return info;
 }
 

@@ -51,7 +51,7 @@ class ModelIdentifier : public driftflow::Node {
         sliding_(p.get_string("window_mode") == "sliding"),
         hop_(static_cast<std::size_t>(p.get_int("hop"))),
         channel_(static_cast<std::uint32_t>(p.get_int("channel"))),
-        file_(p.get_string("file")) {
+        file_(p.get_string("report_file")) {
     if (window_ != 0 && window_ < minimum_samples(options_.max_p, options_.max_q)) {
       throw std::runtime_error("parameter window: " + std::to_string(window_) +
                                " samples is fewer than ARMA(" + std::to_string(options_.max_p) +
@@ -211,7 +211,7 @@ driftflow::PluginInfo describe() {
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
       param("channel", ParamType::kInt, "0", "0-based channel of a multi-channel stream")
           .range(0, {}),
-      param("file", ParamType::kString, "identify.json", "result file in the output folder"),
+      param("report_file", ParamType::kString, "identify.json", "result file in the output folder"),
   };
   info.description =
       "Writes identify.json: n, mean, adf[] (statistic, pvalue (MacKinnon 1994), usedlag, nobs,\n"

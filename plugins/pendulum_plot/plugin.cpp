@@ -24,7 +24,7 @@ struct Trace {
 class PendulumPlot : public Node {
  public:
   explicit PendulumPlot(const Params& p)
-      : file_(p.get_string("file")),
+      : file_(p.get_string("report_file")),
         errors_file_(p.get_string("errors_file")),
         title_(p.get_string("title")) {}
 
@@ -129,7 +129,7 @@ PluginInfo describe() {
             "the true noise-free motion (simulation): enables the error report", true),
   };
   info.params = {
-      param("file", ParamType::kString, "pendulum.svg", "SVG file in the output folder"),
+      param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder"),
       param("errors_file", ParamType::kString, "pendulum_errors.json",
             "with 'truth': RMS errors of raw, model and filtered against it"),
       param("title", ParamType::kString, "Damped pendulum: measurement, model, filtered",

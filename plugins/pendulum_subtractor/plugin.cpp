@@ -33,7 +33,7 @@ class PendulumSubtractor : public Node {
       : window_s_(p.get_double("window_s")),
         start_s_(p.get_double("start_s")),
         offset_before_window_(p.get_string("before_window") == "offset"),
-        report_name_(p.get_string("report")) {
+        report_name_(p.get_string("report_file")) {
     options_.clipping_is_error = p.get_string("on_clipping") == "error";
     options_.min_r_squared = p.get_double("min_r_squared");
     bool all_fixed = true;
@@ -235,7 +235,7 @@ PluginInfo describe() {
       param("min_r_squared", ParamType::kDouble, "0.3",
             "refuse a fit whose model explains less of the variance than this")
           .range(0, 1),
-      param("report", ParamType::kString, "pendulum.json",
+      param("report_file", ParamType::kString, "pendulum.json",
             "result file in the output folder; empty = none"),
   };
   info.description =

@@ -87,8 +87,8 @@ class SerialSource final : public driftflow::Node {
     stats_written_ = true;
     const auto stats = capture_->stats();
     ctx.log(serial::stats_summary(stats));
-    if (!config_.stats_file.empty()) {
-      driftflow::write_file_atomically(ctx.output_dir() / config_.stats_file,
+    if (!config_.report_file.empty()) {
+      driftflow::write_file_atomically(ctx.output_dir() / config_.report_file,
                                        serial::stats_to_json(stats, config_.capture.device.path));
     }
   }

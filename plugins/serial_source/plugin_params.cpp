@@ -82,7 +82,7 @@ driftflow::PluginInfo describe_serial_source() {
           .range(0, 1),
       param("bad_window_bytes", ParamType::kInt, "1024", "window for max_bad_fraction")
           .range(64, 1 << 24),
-      param("stats_file", ParamType::kString, "serial_stats.json",
+      param("report_file", ParamType::kString, "serial_stats.json",
             "statistics file in the output folder (empty: none)"),
       param("poll_ms", ParamType::kInt, "50", "longest wait per produce() call (stop latency)")
           .range(1, 1000),
@@ -167,7 +167,7 @@ SourceConfig source_config_from(const driftflow::Params& p) {
       p.get_string("timestamps") == "counter" ? TimestampMode::kCounter : TimestampMode::kHost;
   c.unit = p.get_string("unit");
   c.label = p.get_string("label");
-  c.stats_file = p.get_string("stats_file");
+  c.report_file = p.get_string("report_file");
   c.poll_ms = static_cast<int>(p.get_int("poll_ms"));
   return c;
 }

@@ -29,7 +29,7 @@ struct SourceConfig {
   AssemblerConfig assembler;
   std::string unit;
   std::string label;
-  std::string stats_file = "serial_stats.json";
+  std::string report_file = "serial_stats.json";
   int poll_ms = 50;
 };
 

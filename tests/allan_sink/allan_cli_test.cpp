@@ -123,7 +123,7 @@ TEST_F(AllanCli, GraphWithRawAndFilteredPortsWritesJsonCsvAndSvg) {
                        << "  param { key: \"unit\" value: \"m/s^2\" } }\n"
                        << "node { name: \"allan\" plugin: \"allan_sink\"\n"
                        << "  input_stream: \"filtered:fi\" input_stream: \"raw:ra\"\n"
-                       << "  param { key: \"file_stem\" value: \"study\" }\n"
+                       << "  param { key: \"report_file\" value: \"study.json\" }\n"
                        << "  param { key: \"ci\" value: \"simple\" } }\n";
   const CliResult r = run("run " + graph.string() + " --out " + (dir_ / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -130,7 +130,7 @@ TEST(Cli, SigtermMidRunStillLetsTheSinkWrite) {
 name: "g"
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "1000000000" } param { key: "sleep_ms" value: "2" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "file" value: "a.csv" } })");
+node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "a.csv" } })");
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {

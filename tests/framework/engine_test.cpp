@@ -28,7 +28,7 @@ node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "10007" } param { key: "batch_size" value: "100" } }
 node { name: "f1" plugin: "test_fault" input_stream: "a" output_stream: "b" }
 node { name: "f2" plugin: "test_fault" input_stream: "b" output_stream: "c" }
-node { name: "sink" plugin: "csv_sink" input_stream: "c" param { key: "file" value: "c.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "c" param { key: "report_file" value: "c.csv" } }
 )",
                                         dir);
   ASSERT_EQ(result.exit_code, 0) << result.error;
@@ -40,9 +40,9 @@ TEST(Engine, FanOutGivesEveryConsumerEveryMessage) {
   const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "5000" } param { key: "batch_size" value: "7" } }
-node { name: "left" plugin: "csv_sink" input_stream: "a" param { key: "file" value: "l.csv" } }
+node { name: "left" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "l.csv" } }
 node { name: "mid" plugin: "test_fault" input_stream: "a" output_stream: "b" }
-node { name: "right" plugin: "csv_sink" input_stream: "b" param { key: "file" value: "r.csv" } }
+node { name: "right" plugin: "csv_sink" input_stream: "b" param { key: "report_file" value: "r.csv" } }
 )",
                                         dir);
   ASSERT_EQ(result.exit_code, 0) << result.error;
@@ -90,7 +90,7 @@ TEST(Engine, StopRequestDrainsAndLetsTheSinkWrite) {
   const auto graph = resolve_graph(parse_graph_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "1000000000" } param { key: "sleep_ms" value: "1" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "file" value: "a.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "a.csv" } }
 )",
                                                     "stop.pbtxt"),
                                    registry);

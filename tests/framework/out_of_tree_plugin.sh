@@ -16,7 +16,7 @@ cat > "$work/g.pbtxt" <<GRAPH
 name: "gain"
 node { name: "src" plugin: "file_source" output_stream: "a" param { key: "path" value: "$work/in.csv" } }
 node { name: "x2" plugin: "gain" input_stream: "a" output_stream: "b" param { key: "factor" value: "2" } }
-node { name: "out" plugin: "csv_sink" input_stream: "b" param { key: "file" value: "b.csv" } }
+node { name: "out" plugin: "csv_sink" input_stream: "b" param { key: "report_file" value: "b.csv" } }
 GRAPH
 "$cli" run "$work/g.pbtxt" --plugin-path "$work/gain/plugins" --out "$work/out" 2>/dev/null
 test "$(cut -d, -f3 "$work/out/b.csv" | tr '\n' ' ')" = "value 2 4 -7 "

@@ -25,7 +25,7 @@ std::string capture_graph_text(const std::filesystem::path& input, const std::st
 std::string process_graph_text(const std::string& endpoint, const std::string& binding) {
   return "name: \"process\"\n"
          "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"
-         "  param { key: \"file\" value: \"out.csv\" } }\n"
+         "  param { key: \"report_file\" value: \"out.csv\" } }\n"
          "network { stream: \"raw\" endpoint: \"" +
          endpoint + "\" " + binding + " }\n";
 }

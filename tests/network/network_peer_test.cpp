@@ -228,7 +228,7 @@ TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
   write_text(dir / "process.pbtxt",
              "name: \"process\"\n"
              "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"
-             "  param { key: \"file\" value: \"out.csv\" } }\n"
+             "  param { key: \"report_file\" value: \"out.csv\" } }\n"
              "network { stream: \"raw\" endpoint: \"" +
                  endpoint + "\" secret_key_file: \"" + keys.client.string() +
                  ".key\" trusted_key_file: \"" + keys.server.string() + ".pub\" }\n");
@@ -256,7 +256,7 @@ TEST(NetworkCurve, InsecureReceiverGetsNothingFromASecureSender) {
   write_text(dir / "process.pbtxt",
              "name: \"process\"\n"
              "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"
-             "  param { key: \"file\" value: \"out.csv\" } }\n"
+             "  param { key: \"report_file\" value: \"out.csv\" } }\n"
              "network { stream: \"raw\" endpoint: \"" +
                  endpoint + "\" insecure: true }\n");
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");

@@ -17,7 +17,7 @@ node { name: "source" plugin: "file_source" output_stream: "raw"
   param { key: "path" value: ")" +
          input.string() + R"(" } param { key: "format" value: ")" + format + R"(" }
   param { key: "sample_rate_hz" value: "100" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "file" value: "r.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "r.csv" } }
 )";
 }
 
@@ -108,7 +108,7 @@ node { name: "source" plugin: "file_source" output_stream: "raw"
                             R"(" } param { key: "sample_rate_hz" value: "100" } }
 node { name: "center" plugin: "centering" input_stream: "in:raw" output_stream: "out:centered" }
 node { name: "kalman" plugin: "ar_kalman" input_stream: "in:centered" output_stream: "out:filtered" }
-node { name: "sink" plugin: "csv_sink" input_stream: "filtered" param { key: "file" value: "f.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "filtered" param { key: "report_file" value: "f.csv" } }
 )";
   const auto r = run_graph_text(dir, graph);
   EXPECT_EQ(r.exit_code, 1) << r.out;

@@ -128,7 +128,8 @@ std::string end_envelope(std::uint64_t samples) {
 // The fake sender never confirms the end (BYE): the receiver waits 500 ms.
 Child start_receiver(const std::filesystem::path& dir, const std::string& endpoint,
                      const std::string& sink, int drain_timeout_ms = 500) {
-  const std::string param = sink == "csv_sink" ? " param { key: \"file\" value: \"r.csv\" }" : "";
+  const std::string param =
+      sink == "csv_sink" ? " param { key: \"report_file\" value: \"r.csv\" }" : "";
   write_text(dir / "rx.pbtxt",
              "name: \"rx\"\nnode { name: \"sink\" plugin: \"" + sink + "\" input_stream: \"raw\"" +
                  param + " }\nnetwork { stream: \"raw\" endpoint: \"" + endpoint +

@@ -20,7 +20,7 @@ std::string ramp_to_csv(const std::filesystem::path& dir) {
 node { name: "source" plugin: "file_source" output_stream: "raw"
   param { key: "path" value: ")" +
          (dir / "ramp.csv").string() + R"(" } param { key: "sample_rate_hz" value: "100" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "file" value: "r.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "r.csv" } }
 )";
 }
 

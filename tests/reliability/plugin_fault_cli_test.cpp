@@ -13,7 +13,7 @@ const std::string kChain = R"(name: "faulty"
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "1000" } param { key: "batch_size" value: "10" } }
 node { name: "mid" plugin: "test_fault" input_stream: "a" output_stream: "b" }
-node { name: "sink" plugin: "csv_sink" input_stream: "b" param { key: "file" value: "r.csv" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "b" param { key: "report_file" value: "r.csv" } }
 )";
 
 // Row i of a csv_sink file of test_counter samples holds "i,time,i".
