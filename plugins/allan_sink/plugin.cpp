@@ -58,7 +58,7 @@ class AllanSink : public driftflow::Node {
   void on_batch(const std::string& port, const driftflow::msg::Batch& batch,
                 driftflow::Context&) override {
     Stream& s = streams_[port];
-    const unsigned channels = batch.channels() == 0 ? 1u : batch.channels();
+    const unsigned channels = batch.channels();
     const double rate = rate_override_ > 0.0 ? rate_override_ : batch.sample_rate_hz();
     if (s.channels == 0) {
       s.label = batch.label().empty() ? port : batch.label();

@@ -64,7 +64,7 @@ class ArKalmanNode : public driftflow::Node {
 
   void on_batch(const std::string&, const Batch& batch, Context& ctx) override {
     if (samples_in_ == 0 && pending_.empty()) start_stream(batch, ctx);
-    const unsigned nch = batch.channels() == 0 ? 1u : batch.channels();
+    const unsigned nch = batch.channels();
     if (nch != channels_) {
       throw std::runtime_error("input changed from " + std::to_string(channels_) + " to " +
                                std::to_string(nch) + " channels at sample " +
@@ -135,7 +135,7 @@ class ArKalmanNode : public driftflow::Node {
 
  private:
   void start_stream(const Batch& batch, Context& ctx) {
-    channels_ = batch.channels() == 0 ? 1u : batch.channels();
+    channels_ = batch.channels();
     rate_ = batch.sample_rate_hz();
     unit_ = batch.unit();
     // Context::connected answers for wired ports; when the `model` input is

@@ -46,7 +46,7 @@ class CenteringNode : public driftflow::Node {
 
   void on_batch(const std::string&, const Batch& batch, Context& ctx) override {
     if (!center_) start(batch, ctx);
-    if (batch.channels() != 0 && batch.channels() != channels_) {
+    if (batch.channels() != channels_) {
       throw std::runtime_error("input changed from " + std::to_string(channels_) + " to " +
                                std::to_string(batch.channels()) + " channels at sample " +
                                std::to_string(batch.first_index()));
@@ -114,7 +114,7 @@ class CenteringNode : public driftflow::Node {
 
  private:
   void start(const Batch& batch, Context& ctx) {
-    channels_ = batch.channels() == 0 ? 1u : batch.channels();
+    channels_ = batch.channels();
     rate_ = batch.sample_rate_hz();
     unit_ = batch.unit();
     centering::Config c;

@@ -64,7 +64,12 @@ class CsvSink : public Node {
   }
 
   void finish(Context& ctx) override {
-    if (!out_.is_open()) open(msg::Batch(), ctx);  // an empty stream still gives a header
+    if (!out_.is_open()) {
+      // No batch arrived: an empty stream still gives a header, of one column.
+      msg::Batch none;
+      none.set_channels(1);
+      open(none, ctx);
+    }
     flush();
     out_.close();
     if (!out_) throw std::runtime_error("cannot write " + temp_.string() + " (disk full?)");
@@ -82,7 +87,7 @@ class CsvSink : public Node {
     temp_ = final_.string() + ".tmp";
     out_.open(temp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot open " + temp_.string() + " for writing");
-    channels_ = first.channels() == 0 ? 1 : first.channels();
+    channels_ = first.channels();
     if (header_) {
       if (index_and_time_) pending_ += "index,time_s";
       const std::string base = first.label().empty() ? "value" : first.label();

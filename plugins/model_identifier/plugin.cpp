@@ -64,7 +64,7 @@ class ModelIdentifier : public driftflow::Node {
 
   void on_batch(const std::string&, const driftflow::msg::Batch& batch,
                 driftflow::Context& ctx) override {
-    const std::uint32_t channels = batch.channels() == 0 ? 1 : batch.channels();
+    const std::uint32_t channels = batch.channels();
     if (channel_ >= channels) {
       throw std::runtime_error("parameter channel: " + std::to_string(channel_) +
                                " but the stream has " + std::to_string(channels) + " channel(s)");
