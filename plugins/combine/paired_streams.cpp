@@ -23,7 +23,6 @@ void PairedStreams::push(int side, std::uint64_t first_index, double sample_rate
   const int other = 1 - side;
   const std::string& me = names_[side];
   const std::string& them = names_[other];
-  if (channels == 0) channels = 1;
   if (values.size() % channels != 0) {
     throw AlignmentError("input '" + me + "': " + std::to_string(values.size()) +
                          " values are not a whole number of " + std::to_string(channels) +

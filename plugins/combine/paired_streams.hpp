@@ -27,6 +27,7 @@ class PairedStreams {
   // Appends a run of samples of side 0 (a) or 1 (b); values are interleaved
   // by channel. Throws AlignmentError when the run does not continue its
   // side, or differs from the other side in rate, channels or first index.
+  // channels >= 1, as in every batch the engine delivers.
   void push(int side, std::uint64_t first_index, double sample_rate_hz, unsigned channels,
             std::span<const double> values);
 
