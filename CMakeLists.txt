@@ -48,6 +48,7 @@ set(DRIFTFLOW_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/driftflow/plugins")
 
 include(cmake/DriftflowPlugin.cmake)
 add_subdirectory(framework)
+add_subdirectory(libs/svg_plot)
 
 # Plugins are discovered: adding plugins/<name>/CMakeLists.txt is all it takes.
 file(GLOB plugin_dirs LIST_DIRECTORIES true "${CMAKE_SOURCE_DIR}/plugins/*")

@@ -1,8 +1,8 @@
 #pragma once
 // The pendulum figure: two stacked time plots in one SVG, (1) raw
 // measurement, fitted model and filtered signal, (2) residual before and
-// after the Kalman filter. Drawn with the reusable writer of allan_sink
-// (svg_plot.hpp). Also the error statistics against a known true motion.
+// after the Kalman filter. Drawn with the shared SVG writer
+// (libs/svg_plot). Also the error statistics against a known true motion.
 #include <optional>
 #include <string>
 #include <vector>

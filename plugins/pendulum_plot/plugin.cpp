@@ -137,7 +137,7 @@ PluginInfo describe() {
   };
   info.description =
       "Buffers every input until the end (memory grows with the record). Traces are aligned "
-      "by stream index. Rendered with allan_sink's svg_plot writer.";
+      "by stream index. Rendered with the shared svg_plot writer (libs/svg_plot).";
   return info;
 }
 

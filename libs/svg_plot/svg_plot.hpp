@@ -1,8 +1,8 @@
 #pragma once
 // A small, dependency-free SVG line-plot writer: linear or log10 axes,
 // several series with optional error bars and point markers, annotated
-// points, title, axis labels, legend. Used for allan.svg; written to be
-// reused for time plots (e.g. the pendulum), hence nothing Allan-specific.
+// points, title, axis labels, legend. Draws allan.svg (allan_sink) and the
+// pendulum time plots (pendulum_plot), hence nothing specific to either.
 #include <limits>
 #include <string>
 #include <vector>
