@@ -59,6 +59,8 @@ foreach(dir IN LISTS plugin_dirs)
     add_subdirectory("${dir}")
   endif()
 endforeach()
+# After the plugins: the emulator links serial_source's core.
+add_subdirectory(tools/serial_emulator)
 
 if(DRIFTFLOW_BUILD_TESTS)
   enable_testing()
