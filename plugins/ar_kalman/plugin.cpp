@@ -187,8 +187,6 @@ class ArKalmanNode : public driftflow::Node {
                          " %): with phi this small, AR part and white noise look alike; give "
                          "q and r if they are known");
       }
-      if (c >= q_se_.size()) q_se_.resize(c + 1, 0.0);
-      q_se_[c] = e.q_relative_se;
       return e.model;
     }
     return {phi, q, r};
@@ -341,7 +339,6 @@ class ArKalmanNode : public driftflow::Node {
   std::vector<std::unique_ptr<ak::KalmanFilter>> filters_;
   std::vector<std::string> source_ = {"parameter", "parameter", "parameter"};
   std::vector<std::string> notes_;
-  std::vector<double> q_se_;
 };
 
 driftflow::PluginInfo describe() {
