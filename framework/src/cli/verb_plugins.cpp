@@ -1,6 +1,10 @@
 // driftflow plugins [NAME]: the registry, like gst-inspect.
+#include <charconv>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 #include "close_matches.hpp"
 #include "graph_session.hpp"
@@ -26,6 +30,18 @@ void print_table(const Registry& registry) {
   std::cout << '\n';
 }
 
+// One end of a parameter's range as the user would write it: an int
+// parameter's bound as an integer, a double's in the shortest text that
+// reads back to the same value (0.01, 1e-12; never 0.000000).
+std::string bound_text(const ParamSpec& spec, double value) {
+  if (spec.type == ParamType::kInt && std::trunc(value) == value && std::fabs(value) < 0x1p63) {
+    return std::to_string(static_cast<long long>(value));
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string bounds(const ParamSpec& spec) {
   if (!spec.choices.empty()) {
     std::string text;
@@ -34,8 +50,8 @@ std::string bounds(const ParamSpec& spec) {
   }
   if (!spec.min && !spec.max) return "";
   std::ostringstream out;
-  out << '[' << (spec.min ? std::to_string(*spec.min) : "-inf") << ", "
-      << (spec.max ? std::to_string(*spec.max) : "inf") << ']';
+  out << '[' << (spec.min ? bound_text(spec, *spec.min) : "-inf") << ", "
+      << (spec.max ? bound_text(spec, *spec.max) : "inf") << ']';
   std::string text = out.str();
   return text;
 }
