@@ -1,13 +1,17 @@
 // csv_sink: writes a stream as CSV (index, time, one column per channel).
-// Values are written in the shortest form that reads back to the same
-// double, so a file -> csv_sink round trip is exact.
+// The index is written as an integer (100000, never 1e+05), so readers such
+// as pandas type the column int64; time and values in the shortest form that
+// reads back to the same double (-0 and 1e-300 included), so a
+// file -> csv_sink round trip is exact.
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace {
 
@@ -16,6 +20,12 @@ using namespace driftflow;
 void append_number(std::string& out, double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+void append_index(std::string& out, std::uint64_t index) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, index);
   out.append(buffer, result.ptr);
 }
 
@@ -49,7 +59,7 @@ class CsvSink : public Node {
     const std::size_t samples = sample_count(batch);
     for (std::size_t i = 0; i < samples; ++i) {
       if (index_and_time_) {
-        append_number(pending_, static_cast<double>(batch.first_index() + i));
+        append_index(pending_, batch.first_index() + i);
         pending_ += ',';
         append_number(pending_, rate > 0 ? t0 + static_cast<double>(i) / rate : t0);
       }

@@ -137,7 +137,7 @@ std::vector<Row> read_sink_csv(const std::filesystem::path& path) {
   while (std::getline(in, line)) {
     const auto first = line.find(',');
     const auto second = line.find(',', first + 1);
-    // csv_sink writes the shortest exact form: 100000 is "1e+05".
+    // csv_sink writes the index as an integer and values in shortest exact form.
     rows.push_back({static_cast<std::uint64_t>(std::stod(line.substr(0, first))),
                     std::stod(line.substr(second + 1))});
   }
