@@ -8,6 +8,7 @@
 #include <driftflow/result_file.hpp>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,6 +54,8 @@ class AllanSink : public driftflow::Node {
     options_.edf_noise = allan::parse_noise_type(p.get_string("edf_noise"));
     options_.confidence = p.get_double("confidence");
     if (p.has("sample_rate_hz")) rate_override_ = p.get_double("sample_rate_hz");
+    if (p.has("reference_bias_mg")) reference_mg_ = p.get_double_list("reference_bias_mg");
+    reference_source_ = p.get_string("reference_source");
   }
 
   void on_batch(const std::string& port, const driftflow::msg::Batch& batch,
@@ -101,8 +104,9 @@ class AllanSink : public driftflow::Node {
     auto sibling = [&](const char* extension) {
       return std::filesystem::path(json_path).replace_extension(extension);
     };
-    driftflow::write_file_atomically(json_path,
-                                     allan::report_json(results, g_, title_).dump(2) + "\n");
+    auto report = allan::report_json(results, g_, title_);
+    add_references(report);
+    driftflow::write_file_atomically(json_path, report.dump(2) + "\n");
     driftflow::write_file_atomically(sibling(".csv"), allan::report_csv(results));
     driftflow::write_file_atomically(sibling(".svg"),
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
@@ -144,11 +148,33 @@ class AllanSink : public driftflow::Node {
     }
   }
 
+  // Published values travel in the result file, so that whoever reads it
+  // (driftflow report) compares against what the graph declared, and the
+  // numbers of one study stay out of the code.
+  void add_references(nlohmann::ordered_json& report) const {
+    if (reference_mg_.empty()) return;
+    auto& streams = report["streams"];
+    if (reference_mg_.size() != streams.size()) {
+      throw std::runtime_error("parameter reference_bias_mg has " +
+                               std::to_string(reference_mg_.size()) + " values for " +
+                               std::to_string(streams.size()) + " streams (one per stream, " +
+                               "in the order raw, filtered, in)");
+    }
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+      streams[i]["study_reference"] = {{"quantity", "bias_instability"},
+                                       {"value", reference_mg_[i]},
+                                       {"unit", "mg"},
+                                       {"source", reference_source_}};
+    }
+  }
+
   double g_;
   std::string title_;
   std::string json_file_;
   allan::CurveOptions options_;
   double rate_override_ = 0.0;
+  std::vector<double> reference_mg_;
+  std::string reference_source_;
   std::map<std::string, Stream> streams_;
   std::vector<std::string> ports_;  // port of each result, in order
 };
@@ -194,6 +220,12 @@ driftflow::PluginInfo describe() {
       param("sample_rate_hz", ParamType::kDouble, "",
             "override the streams' sample rate (for sources that do not know it)")
           .range(1e-12, std::nullopt),
+      param("reference_bias_mg", ParamType::kDoubleList, "",
+            "published bias instability to compare with, mg, one per stream in the order "
+            "raw, filtered, in; written to the JSON as each stream's study_reference")
+          .range(0.0, std::nullopt),
+      param("reference_source", ParamType::kString, "",
+            "where reference_bias_mg comes from (publication, sensor, record)"),
   };
   info.description =
       "Buffers every connected input to its end of stream, then computes the overlapping Allan "

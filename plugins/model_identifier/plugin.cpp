@@ -12,6 +12,7 @@
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,7 +52,9 @@ class ModelIdentifier : public driftflow::Node {
         sliding_(p.get_string("window_mode") == "sliding"),
         hop_(static_cast<std::size_t>(p.get_int("hop"))),
         channel_(static_cast<std::uint32_t>(p.get_int("channel"))),
-        file_(p.get_string("report_file")) {
+        file_(p.get_string("report_file")),
+        reference_source_(p.get_string("reference_source")) {
+    if (p.has("reference_ar1")) reference_ar1_ = p.get_double("reference_ar1");
     if (window_ != 0 && window_ < minimum_samples(options_.max_p, options_.max_q)) {
       throw std::runtime_error("parameter window: " + std::to_string(window_) +
                                " samples is fewer than ARMA(" + std::to_string(options_.max_p) +
@@ -98,6 +101,14 @@ class ModelIdentifier : public driftflow::Node {
     if (!results_.empty()) {
       nlohmann::json out = results_.back();
       if (window_ != 0) out["windows"] = results_;
+      // A published value to compare with travels in the result file, so the
+      // reader (driftflow report) prints what the graph declared.
+      if (reference_ar1_) {
+        out["study_reference"] = {{"quantity", "ar1_ls"},
+                                  {"value", *reference_ar1_},
+                                  {"unit", ""},
+                                  {"source", reference_source_}};
+      }
       driftflow::write_file_atomically(ctx.output_dir() / file_, out.dump(1) + "\n");
     }
   }
@@ -170,6 +181,8 @@ class ModelIdentifier : public driftflow::Node {
   std::size_t hop_;
   std::uint32_t channel_;
   std::string file_;
+  std::optional<double> reference_ar1_;
+  std::string reference_source_;
   std::vector<double> series_;  // channel values from sample `dropped_` on
   std::size_t dropped_ = 0;
   std::deque<driftflow::msg::Batch> held_;
@@ -212,6 +225,12 @@ driftflow::PluginInfo describe() {
       param("channel", ParamType::kInt, "0", "0-based channel of a multi-channel stream")
           .range(0, {}),
       param("report_file", ParamType::kString, "identify.json", "result file in the output folder"),
+      param("reference_ar1", ParamType::kDouble, "",
+            "published least-squares AR(1) coefficient to compare ar1_ls with; written to "
+            "identify.json as study_reference")
+          .range(-1, 1),
+      param("reference_source", ParamType::kString, "",
+            "where reference_ar1 comes from (publication, sensor, record)"),
   };
   info.description =
       "Writes identify.json: n, mean, adf[] (statistic, pvalue (MacKinnon 1994), usedlag, nobs,\n"

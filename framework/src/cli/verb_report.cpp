@@ -1,10 +1,16 @@
 // driftflow report DIR: the tables of a finished run, read back from the
 // result files its sinks wrote (centering.json, identify.json, kalman.json,
 // allan.json). Prints what it finds; computes nothing of its own beyond ratios.
+// Published values to compare with are whatever the files carry as
+// "study_reference" (set by the graph): the framework knows no study.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "graph_session.hpp"
 #include "verb.hpp"
@@ -42,6 +48,15 @@ void print_centering(const json& c) {
               c.value("unit", std::string()).c_str(), c.value("mode", std::string()).c_str());
 }
 
+// "; study: VALUE" from a result's study_reference, "" when it has none.
+std::string study_note(const json& result) {
+  const double value = number(result.value("study_reference", json::object()), "value");
+  if (std::isnan(value)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "; study: %g", value);
+  return text;
+}
+
 void print_identify(const json& id) {
   std::printf("\nADF test (augmented Dickey-Fuller, MacKinnon p-values)\n");
   std::printf("  %-5s %11s %9s %5s %6s %9s %9s %9s\n", "form", "statistic", "p-value", "lag",
@@ -69,8 +84,8 @@ void print_identify(const json& id) {
   const json best = id.value("best", json::object());
   std::printf("chosen           ARMA(%d,%d) trend %s (AIC %.2f)\n", best.value("p", 0),
               best.value("q", 0), best.value("trend", std::string()).c_str(), number(best, "aic"));
-  std::printf("AR(1) LS coef.   %.4f  (sum a_i a_i+1 / sum a_i^2; study: 0.0316)\n",
-              number(id, "ar1_ls"));
+  std::printf("AR(1) LS coef.   %.4f  (sum a_i a_i+1 / sum a_i^2%s)\n", number(id, "ar1_ls"),
+              study_note(id).c_str());
 }
 
 void print_kalman(const json& k) {
@@ -82,19 +97,26 @@ void print_kalman(const json& k) {
 void print_allan(const json& a) {
   std::printf("\nAllan deviation (overlapping)  bias instability = minimum of the curve\n");
   std::printf("  %-10s %12s %10s %9s %14s\n", "stream", "min adev", "mg", "tau [s]", "VRW");
-  std::map<std::string, double> mg;
+  std::map<std::string, double> mg, study_mg;
   for (const auto& s : a.value("streams", json::array())) {
     const json bias = s.value("bias_instability", json::object());
     const json vrw = s.value("velocity_random_walk", json::object());
     const std::string label = s.value("label", std::string());
     mg[label] = number(bias, "mg");
+    const json reference = s.value("study_reference", json::object());
+    if (reference.value("unit", std::string()) == "mg")
+      study_mg[label] = number(reference, "value");
     std::printf("  %-10s %12.4g %10.4f %9.3g %14.4g %s\n", label.c_str(), number(bias, "adev"),
                 number(bias, "mg"), number(bias, "tau"), number(vrw, "value"),
                 vrw.value("unit", std::string()).c_str());
   }
   if (mg.count("raw") && mg.count("filtered") && mg["filtered"] > 0) {
-    std::printf("  ratio raw/filtered %.1f   (study: 0.3032 mg -> 0.0247 mg, ratio 12.3)\n",
-                mg["raw"] / mg["filtered"]);
+    std::printf("  ratio raw/filtered %.1f", mg["raw"] / mg["filtered"]);
+    if (study_mg.count("raw") && study_mg.count("filtered") && study_mg["filtered"] > 0) {
+      std::printf("   (study: %g mg -> %g mg, ratio %.1f)", study_mg["raw"], study_mg["filtered"],
+                  study_mg["raw"] / study_mg["filtered"]);
+    }
+    std::printf("\n");
   }
 }
 
