@@ -49,9 +49,12 @@ set(DRIFTFLOW_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/driftflow/plugins")
 include(cmake/DriftflowPlugin.cmake)
 include(cmake/DriftflowSubdirs.cmake)
 add_subdirectory(framework)
+add_subdirectory(libs/svg_plot)
 
 # Plugins are discovered: adding plugins/<name>/CMakeLists.txt is all it takes.
 driftflow_add_subdirs("${CMAKE_SOURCE_DIR}/plugins")
+# After the plugins: the emulator links serial_source's core.
+add_subdirectory(tools/serial_emulator)
 
 if(DRIFTFLOW_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,9 @@
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,7 +34,10 @@ struct Stream {
 class AllanSink : public driftflow::Node {
  public:
   explicit AllanSink(const driftflow::Params& p)
-      : g_(p.get_double("g")), title_(p.get_string("title")), stem_(p.get_string("file_stem")) {
+      : g_(p.get_double("g")),
+        title_(p.get_string("title")),
+        json_file_(p.get_string("report_file")) {
+    if (json_file_.empty()) throw std::runtime_error("parameter report_file: give a file name");
     options_.grid.kind = allan::parse_grid_kind(p.get_string("tau"));
     if (options_.grid.kind == allan::GridKind::kExplicitSeconds) {
       if (!p.has("taus")) {
@@ -49,12 +54,14 @@ class AllanSink : public driftflow::Node {
     options_.edf_noise = allan::parse_noise_type(p.get_string("edf_noise"));
     options_.confidence = p.get_double("confidence");
     if (p.has("sample_rate_hz")) rate_override_ = p.get_double("sample_rate_hz");
+    if (p.has("reference_bias_mg")) reference_mg_ = p.get_double_list("reference_bias_mg");
+    reference_source_ = p.get_string("reference_source");
   }
 
   void on_batch(const std::string& port, const driftflow::msg::Batch& batch,
                 driftflow::Context&) override {
     Stream& s = streams_[port];
-    const unsigned channels = batch.channels() == 0 ? 1u : batch.channels();
+    const unsigned channels = batch.channels();
     const double rate = rate_override_ > 0.0 ? rate_override_ : batch.sample_rate_hz();
     if (s.channels == 0) {
       s.label = batch.label().empty() ? port : batch.label();
@@ -91,11 +98,17 @@ class AllanSink : public driftflow::Node {
       if (seen[results[i].label] > 1) results[i].label += " (" + ports_[i] + ")";
     }
 
-    const auto dir = ctx.output_dir();
-    driftflow::write_file_atomically(dir / (stem_ + ".json"),
-                                     allan::report_json(results, g_, title_).dump(2) + "\n");
-    driftflow::write_file_atomically(dir / (stem_ + ".csv"), allan::report_csv(results));
-    driftflow::write_file_atomically(dir / (stem_ + ".svg"),
+    // The table and the plot sit beside the JSON under the same stem, so one
+    // parameter names all three files.
+    const auto json_path = ctx.output_dir() / json_file_;
+    auto sibling = [&](const char* extension) {
+      return std::filesystem::path(json_path).replace_extension(extension);
+    };
+    auto report = allan::report_json(results, g_, title_);
+    add_references(report);
+    driftflow::write_file_atomically(json_path, report.dump(2) + "\n");
+    driftflow::write_file_atomically(sibling(".csv"), allan::report_csv(results));
+    driftflow::write_file_atomically(sibling(".svg"),
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
     for (const auto& r : results) {
       const auto& b = r.summary.bias;
@@ -106,7 +119,8 @@ class AllanSink : public driftflow::Node {
                     mg ? (" (" + std::to_string(*mg).substr(0, 8) + " mg)").c_str() : "", b.tau);
       ctx.log(line);
     }
-    ctx.log("wrote " + (dir / (stem_ + ".{json,csv,svg}")).string());
+    ctx.log("wrote " + json_path.string() + ", " + sibling(".csv").string() + ", " +
+            sibling(".svg").string());
   }
 
  private:
@@ -134,11 +148,33 @@ class AllanSink : public driftflow::Node {
     }
   }
 
+  // Published values travel in the result file, so that whoever reads it
+  // (driftflow report) compares against what the graph declared, and the
+  // numbers of one study stay out of the code.
+  void add_references(nlohmann::ordered_json& report) const {
+    if (reference_mg_.empty()) return;
+    auto& streams = report["streams"];
+    if (reference_mg_.size() != streams.size()) {
+      throw std::runtime_error("parameter reference_bias_mg has " +
+                               std::to_string(reference_mg_.size()) + " values for " +
+                               std::to_string(streams.size()) + " streams (one per stream, " +
+                               "in the order raw, filtered, in)");
+    }
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+      streams[i]["study_reference"] = {{"quantity", "bias_instability"},
+                                       {"value", reference_mg_[i]},
+                                       {"unit", "mg"},
+                                       {"source", reference_source_}};
+    }
+  }
+
   double g_;
   std::string title_;
-  std::string stem_;
+  std::string json_file_;
   allan::CurveOptions options_;
   double rate_override_ = 0.0;
+  std::vector<double> reference_mg_;
+  std::string reference_source_;
   std::map<std::string, Stream> streams_;
   std::vector<std::string> ports_;  // port of each result, in order
 };
@@ -178,10 +214,18 @@ driftflow::PluginInfo describe() {
       param("g", ParamType::kDouble, "9.80665", "standard gravity for the mg values, m/s^2")
           .range(1e-9, std::nullopt),
       param("title", ParamType::kString, "Allan deviation", "plot title"),
-      param("file_stem", ParamType::kString, "allan", "result file names: STEM.json/.csv/.svg"),
+      param("report_file", ParamType::kString, "allan.json",
+            "JSON result file in the output folder; the table and the plot are written beside "
+            "it with the same stem and .csv / .svg (allan.csv, allan.svg)"),
       param("sample_rate_hz", ParamType::kDouble, "",
             "override the streams' sample rate (for sources that do not know it)")
           .range(1e-12, std::nullopt),
+      param("reference_bias_mg", ParamType::kDoubleList, "",
+            "published bias instability to compare with, mg, one per stream in the order "
+            "raw, filtered, in; written to the JSON as each stream's study_reference")
+          .range(0.0, std::nullopt),
+      param("reference_source", ParamType::kString, "",
+            "where reference_bias_mg comes from (publication, sensor, record)"),
   };
   info.description =
       "Buffers every connected input to its end of stream, then computes the overlapping Allan "
@@ -189,7 +233,8 @@ driftflow::PluginInfo describe() {
       "label, else the port name. Summary per stream: bias instability (curve minimum, its tau, "
       "in the stream unit and mg, and the IEEE 952 value min/0.664), velocity random walk (-1/2 "
       "slope line at tau = 1 s) and rate random walk (+1/2 slope line at tau = 3 s). Files: "
-      "allan.json, allan.csv, allan.svg (log-log, error bars, minima marked). See docs/allan.md.";
+      "report_file (default allan.json) and, beside it with the same stem, .csv (the curves) "
+      "and .svg (log-log, error bars, minima marked). See docs/allan.md.";
   return info;
 }
 

@@ -1,13 +1,17 @@
 // csv_sink: writes a stream as CSV (index, time, one column per channel).
-// Values are written in the shortest form that reads back to the same
-// double, so a file -> csv_sink round trip is exact.
+// The index is written as an integer (100000, never 1e+05), so readers such
+// as pandas type the column int64; time and values in the shortest form that
+// reads back to the same double (-0 and 1e-300 included), so a
+// file -> csv_sink round trip is exact.
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace {
 
@@ -19,9 +23,15 @@ void append_number(std::string& out, double value) {
   out.append(buffer, result.ptr);
 }
 
+void append_index(std::string& out, std::uint64_t index) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, index);
+  out.append(buffer, result.ptr);
+}
+
 class CsvSink : public Node {
  public:
-  explicit CsvSink(const Params& p) : file_name_(p.get_string("file")) {
+  explicit CsvSink(const Params& p) : file_name_(p.get_string("report_file")) {
     if (file_name_.empty()) file_name_ = p.node_name() + ".csv";
     header_ = p.get_bool("header");
     index_and_time_ = p.get_bool("index_and_time");
@@ -49,7 +59,7 @@ class CsvSink : public Node {
     const std::size_t samples = sample_count(batch);
     for (std::size_t i = 0; i < samples; ++i) {
       if (index_and_time_) {
-        append_number(pending_, static_cast<double>(batch.first_index() + i));
+        append_index(pending_, batch.first_index() + i);
         pending_ += ',';
         append_number(pending_, rate > 0 ? t0 + static_cast<double>(i) / rate : t0);
       }
@@ -64,7 +74,12 @@ class CsvSink : public Node {
   }
 
   void finish(Context& ctx) override {
-    if (!out_.is_open()) open(msg::Batch(), ctx);  // an empty stream still gives a header
+    if (!out_.is_open()) {
+      // No batch arrived: an empty stream still gives a header, of one column.
+      msg::Batch none;
+      none.set_channels(1);
+      open(none, ctx);
+    }
     flush();
     out_.close();
     if (!out_) throw std::runtime_error("cannot write " + temp_.string() + " (disk full?)");
@@ -82,7 +97,7 @@ class CsvSink : public Node {
     temp_ = final_.string() + ".tmp";
     out_.open(temp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot open " + temp_.string() + " for writing");
-    channels_ = first.channels() == 0 ? 1 : first.channels();
+    channels_ = first.channels();
     if (header_) {
       if (index_and_time_) pending_ += "index,time_s";
       const std::string base = first.label().empty() ? "value" : first.label();
@@ -119,15 +134,15 @@ PluginInfo describe() {
   info.role = NodeRole::kSink;
   info.ports = {input("in", MessageKind::kBatch, "stream to write")};
   info.params = {
-      param("file", ParamType::kString, "",
+      param("report_file", ParamType::kString, "",
             "output file, relative to the output folder (default <node name>.csv)"),
       param("header", ParamType::kBool, "true", "write a header row"),
       param("index_and_time", ParamType::kBool, "true",
             "write the index and time_s columns before the values"),
   };
   info.description =
-      "  The file is written as <file>.tmp and renamed at end of stream; if the graph\n"
-      "  fails first, what was written is kept as <file>.partial.";
+      "  The file is written as <report_file>.tmp and renamed at end of stream; if the graph\n"
+      "  fails first, what was written is kept as <report_file>.partial.";
   return info;
 }
 
