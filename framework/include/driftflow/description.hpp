@@ -1,16 +1,19 @@
 #pragma once
-// What a plugin declares about itself: name, version, summary, role, ports
-// and typed parameters. The engine validates graphs against this before any
-// node runs, and `driftflow plugins NAME` prints it.
+// What a plugin declares about itself: name, version, summary, ports and
+// typed parameters. The role (source, filter, sink) follows from the
+// ports. The engine validates graphs against this before any node runs,
+// and `driftflow plugins NAME` prints it.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "driftflow/ports.hpp"
 
 namespace driftflow {
 
 enum class NodeRole { kSource, kFilter, kSink };
 enum class PortDirection { kInput, kOutput };
-enum class MessageKind { kBatch, kModel };
 enum class ParamType { kInt, kDouble, kString, kBool, kDoubleList };
 
 struct PortSpec {
@@ -19,19 +22,22 @@ struct PortSpec {
   MessageKind kind = MessageKind::kBatch;
   bool optional = false;
   std::string help;
+  PortIndex index = 0;  // among the inputs, or among the outputs
 };
 
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::kDouble;
   // Default as text, converted like a value in a graph file. Empty together
-  // with required = false means "not given" (the node checks Params::has).
+  // with required = false means "not given" (Params::optional is empty).
   std::string default_value;
   std::string help;
   bool required = false;
   std::optional<double> min;  // inclusive bounds for int, double and list items
   std::optional<double> max;
-  std::vector<std::string> choices;  // allowed values of a string parameter
+  // Allowed values of a string parameter; Params::get_enum returns the
+  // position of the given one, so list them in the order of the enum.
+  std::vector<std::string> choices;
 
   // Fluent refinements: param("phi", ParamType::kDouble, "0.9", "...").range(-1, 1)
   ParamSpec& range(std::optional<double> lo, std::optional<double> hi) {
@@ -63,21 +69,29 @@ struct PluginInfo {
   std::string name;
   std::string version;
   std::string summary;
-  NodeRole role = NodeRole::kFilter;
   std::vector<PortSpec> ports;
   std::vector<ParamSpec> params;
   // Extra text for `driftflow plugins NAME` (what is reported, modes, files).
   std::string description;
+
+  NodeRole role() const;
 };
 
-// Builders that keep plugin declarations short and readable.
-inline PortSpec input(std::string name, MessageKind kind, std::string help, bool optional = false) {
-  return {std::move(name), PortDirection::kInput, kind, optional, std::move(help)};
+// A port's entry in the description, from its handle.
+template <class M>
+PortSpec port(const Input<M>& handle, std::string help) {
+  return {std::string(handle.name), PortDirection::kInput, kind_of<M>(),
+          handle.optional,          std::move(help),       handle.index};
 }
-inline PortSpec output(std::string name, MessageKind kind, std::string help,
-                       bool optional = false) {
-  return {std::move(name), PortDirection::kOutput, kind, optional, std::move(help)};
+template <class M>
+PortSpec port(const Output<M>& handle, std::string help) {
+  return {std::string(handle.name), PortDirection::kOutput, kind_of<M>(),
+          handle.optional,          std::move(help),        handle.index};
 }
+
+// "" when the ports are declared consistently (each direction indexed 0, 1,
+// ... in the order listed, names unique), else what is wrong.
+std::string port_problem(const PluginInfo& info);
 
 const char* to_string(NodeRole role);
 const char* to_string(MessageKind kind);

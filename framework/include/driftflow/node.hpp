@@ -1,34 +1,60 @@
 #pragma once
-// A node is one instance of a plugin in a graph. It sees messages and its
-// parameters, never sockets: the engine calls it from the node's own thread
-// and delivers what it emits to every consumer of the output stream.
+// A node is one instance of a plugin in a graph. It sees batches, models
+// and its parameters, never sockets or threads: the engine calls it from
+// whichever worker runs it (never from two at once) and hands what it
+// emits to every consumer of the output stream.
 //
 // Call order, per node:
-//   source: produce() until it returns false (or stop is requested), finish()
-//   filter/sink: on_batch()/on_model() per message, on_input_end() per input
-//   as it ends, finish() when every input has ended. Then the engine sends
-//   end of stream on every output.
-// An exception thrown from any of these stops the whole graph; the error is
-// reported with the node's name.
+//   source (no inputs): produce() until it returns false or stop is
+//     requested, then finish().
+//   filter / sink: on_batch() / on_model() per message, on_input_end() per
+//     input as it ends, finish() when every input has ended.
+// Then the engine ends every output. An exception thrown from any of these
+// stops the whole graph; the error is reported with the node's name.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
-#include <memory>
+#include <span>
 #include <string>
 
+#include "driftflow/batch.hpp"
 #include "driftflow/messages.pb.h"
+#include "driftflow/ports.hpp"
 
 namespace driftflow {
 
 class Context {
  public:
   virtual ~Context() = default;
-  // Sends a message on an output port declared by the plugin. The message
-  // is serialized once and shared by all consumers of the stream.
-  virtual void emit(const std::string& port, const msg::Batch& batch) = 0;
-  virtual void emit(const std::string& port, const msg::ModelUpdate& model) = 0;
+
+  // A batch to fill and emit on `port`: `samples` x `channels` values, not
+  // initialized; rate, unit and label as set on it (the first batch of a
+  // stream fixes them).
+  virtual OutputBatch allocate(const Output<Samples>& port, std::size_t samples,
+                               std::uint32_t channels) = 0;
+  // A writable batch equal to `in` (metadata and values), for a kernel
+  // that rewrites samples where they are: `in`'s own storage when this
+  // node holds the only reference to it (then `in` and the result share
+  // memory: read in[i] before writing out[i], never later samples), a
+  // pooled copy otherwise.
+  virtual OutputBatch modify(const Output<Samples>& port, const Batch& in) = 0;
+  // A batch with `in`'s metadata and sample count, values not initialized
+  // (never shares `in`'s memory).
+  virtual OutputBatch allocate_like(const Output<Samples>& port, const Batch& in) = 0;
+
+  virtual void emit(const Output<Samples>& port, OutputBatch batch) = 0;
+  // Sends a batch this node received (or holds) unchanged, without a copy.
+  virtual void forward(const Output<Samples>& port, const Batch& batch) = 0;
+  virtual void emit(const Output<Model>& port, const msg::ModelUpdate& model) = 0;
+
   // True when a port is wired: an input fed by a stream, or an output with
-  // at least one consumer (lets a node skip work for an output nobody reads,
-  // or wait for an optional input that will deliver).
-  virtual bool connected(const std::string& port) const = 0;
+  // at least one consumer (lets a node skip work for an output nobody
+  // reads, or wait for an optional input that will deliver).
+  virtual bool connected(const Input<Samples>& port) const = 0;
+  virtual bool connected(const Input<Model>& port) const = 0;
+  virtual bool connected(const Output<Samples>& port) const = 0;
+  virtual bool connected(const Output<Model>& port) const = 0;
+
   // Folder for result files of this graph run (created on first call).
   virtual const std::filesystem::path& output_dir() = 0;
   // Set by Ctrl-C / SIGTERM: a source should return false from produce().
@@ -38,18 +64,39 @@ class Context {
   virtual const std::string& node_name() const = 0;
 };
 
+// A node's saved state, for checkpoints: opaque bytes the node writes and
+// reads back itself (a protobuf of its own, or plain values).
+class StateWriter {
+ public:
+  virtual ~StateWriter() = default;
+  virtual void write(std::span<const std::byte> bytes) = 0;
+};
+class StateReader {
+ public:
+  virtual ~StateReader() = default;
+  // Exactly `bytes.size()` bytes, or throws.
+  virtual void read(std::span<std::byte> bytes) = 0;
+};
+
 class Node {
  public:
   virtual ~Node() = default;
   // Sources: emit zero or more batches; return false at end of stream.
   virtual bool produce(Context& /*ctx*/) { return false; }
-  virtual void on_batch(const std::string& /*port*/, const msg::Batch& /*batch*/,
-                        Context& /*ctx*/) {}
-  virtual void on_model(const std::string& /*port*/, const msg::ModelUpdate& /*model*/,
-                        Context& /*ctx*/) {}
-  virtual void on_input_end(const std::string& /*port*/, Context& /*ctx*/) {}
+  // `port` is the input's index (compare with `port == kIn`). A node that
+  // keeps a batch past the call holds a BatchPtr to it (BatchPtr(&batch)),
+  // which shares it without a copy.
+  virtual void on_batch(PortIndex /*port*/, const Batch& /*batch*/, Context& /*ctx*/) {}
+  virtual void on_model(PortIndex /*port*/, const msg::ModelUpdate& /*model*/, Context& /*ctx*/) {}
+  virtual void on_input_end(PortIndex /*port*/, Context& /*ctx*/) {}
   // Everything has arrived: flush buffers, write result files.
   virtual void finish(Context& /*ctx*/) {}
+
+  // Checkpoints: a node that can save and restore its state says so; the
+  // engine refuses to checkpoint a graph with a node that cannot.
+  virtual bool can_checkpoint() const { return false; }
+  virtual void save(StateWriter& /*out*/) const {}
+  virtual void restore(StateReader& /*in*/) {}
 };
 
 }  // namespace driftflow

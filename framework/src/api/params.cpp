@@ -142,20 +142,38 @@ const std::string& Params::raw(const std::string& name, ParamType expected) cons
   return spec->default_value;
 }
 
-std::int64_t Params::get_int(const std::string& name) const {
+template <>
+std::int64_t Params::get<std::int64_t>(const std::string& name) const {
   return parse_int(raw(name, ParamType::kInt));
 }
-double Params::get_double(const std::string& name) const {
+template <>
+double Params::get<double>(const std::string& name) const {
   return parse_double(raw(name, ParamType::kDouble));
 }
-const std::string& Params::get_string(const std::string& name) const {
+template <>
+std::string Params::get<std::string>(const std::string& name) const {
   return raw(name, ParamType::kString);
 }
-bool Params::get_bool(const std::string& name) const {
+template <>
+bool Params::get<bool>(const std::string& name) const {
   return parse_bool(raw(name, ParamType::kBool));
 }
-std::vector<double> Params::get_double_list(const std::string& name) const {
+template <>
+std::vector<double> Params::get<std::vector<double>>(const std::string& name) const {
   return parse_double_list(raw(name, ParamType::kDoubleList));
+}
+
+std::size_t Params::choice_index(const std::string& name) const {
+  const std::string& value = raw(name, ParamType::kString);
+  for (const auto& spec : specs_) {
+    if (spec.name != name) continue;
+    for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+      if (spec.choices[i] == value) return i;
+    }
+    throw std::logic_error("node '" + node_name_ + "': parameter '" + name + "' has no choice '" +
+                           value + "'");
+  }
+  throw std::logic_error("node '" + node_name_ + "': parameter '" + name + "' is not declared");
 }
 
 }  // namespace driftflow

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <string>
 
-#include "host/close_matches.hpp"
 #include "cli/graph_session.hpp"
 #include "cli/verb.hpp"
+#include "host/close_matches.hpp"
 
 namespace driftflow::cli {
 namespace {
@@ -23,7 +23,7 @@ void print_table(const Registry& registry) {
   for (const auto& plugin : plugins) {
     const auto& info = plugin->info();
     std::cout << std::setw(static_cast<int>(width) + 2) << info.name << std::setw(9) << info.version
-              << std::setw(8) << to_string(info.role) << info.summary << '\n';
+              << std::setw(8) << to_string(info.role()) << info.summary << '\n';
   }
   std::cout << '\n' << plugins.size() << " plugins; search path:";
   for (const auto& dir : registry.search_path()) std::cout << ' ' << dir.string();
@@ -58,7 +58,7 @@ std::string bounds(const ParamSpec& spec) {
 
 void print_plugin(const LoadedPlugin& plugin) {
   const auto& info = plugin.info();
-  std::cout << info.name << ' ' << info.version << " (" << to_string(info.role) << ")\n  "
+  std::cout << info.name << ' ' << info.version << " (" << to_string(info.role()) << ")\n  "
             << info.summary << "\n  file: " << plugin.file().string() << "\n";
   if (!info.description.empty()) std::cout << '\n' << info.description << '\n';
   std::cout << "\nports:\n";

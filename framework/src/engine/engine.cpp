@@ -5,16 +5,28 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "engine/network_input.hpp"
+#include "engine/network_link.hpp"
 #include "engine/network_links.hpp"
 #include "engine/node_runner.hpp"
 
 namespace driftflow {
 namespace {
 
-std::string endpoint_of(const std::string& stream, const std::string& node,
-                        const std::string& port) {
-  return "inproc://driftflow/" + stream + "/" + node + "/" + port;
+PortIndex port_index(const ResolvedNode& node, const std::string& port, PortDirection direction) {
+  for (const auto& spec : node.plugin->info().ports) {
+    if (spec.name == port && spec.direction == direction) return spec.index;
+  }
+  throw std::logic_error("node '" + node.name + "' has no port '" + port + "'");
 }
+
+// The worker plan. A node that reads exactly one stream runs on the thread
+// of that stream's producer, called as the batch is emitted, so a chain of
+// filters passes each batch through every kernel while it is in cache and
+// a sole consumer may rewrite it in place. Threads of their own go to
+// sources (they may block on a device), to streams that come from the
+// network, and to nodes that read several streams (they wait for any).
+bool runs_on_producer_thread(const NodeRunner& runner) { return runner.connected_inputs() == 1; }
 
 }  // namespace
 
@@ -42,40 +54,65 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
       return shared.result();
     }
   }
-  // Consumers bind, producers connect; all on this thread before the node
-  // threads start (thread start is the memory barrier ZeroMQ asks for when
-  // a socket changes threads). Streams bound to an endpoint get a network
-  // sender or receiver (network_links.hpp) as one more link.
   std::unique_ptr<NetworkLinks> network;
+  std::vector<std::unique_ptr<NetworkInput>> network_inputs;
   try {
-    network = std::make_unique<NetworkLinks>(context, shared, graph, options.high_water_mark);
     for (const auto& [name, stream] : graph.streams) {
       for (const auto& consumer : stream.consumers) {
         const auto& node = graph.nodes[consumer.node];
+        runners[consumer.node]->add_input(port_index(node, consumer.port, PortDirection::kInput),
+                                          name, stream.kind);
+      }
+    }
+    for (auto& runner : runners) {
+      if (!runner->is_source() && !runs_on_producer_thread(*runner)) {
+        runner->make_queues(options.queue_bytes);
+      }
+    }
+    // Sockets are created on this thread before the workers start (thread
+    // start is the memory barrier ZeroMQ asks for when a socket changes
+    // threads).
+    network = std::make_unique<NetworkLinks>(context, shared, graph, options.high_water_mark);
+    for (const auto& [name, stream] : graph.streams) {
+      NetworkInput* from_network = nullptr;
+      if (!stream.producer && stream.network_binding) {
         zmq::socket_t pull(context, zmq::socket_type::pull);
         pull.set(zmq::sockopt::rcvhwm, options.high_water_mark);
         pull.set(zmq::sockopt::linger, 0);
-        const std::string endpoint = endpoint_of(name, node.name, consumer.port);
+        const std::string endpoint = "inproc://driftflow/net-in/" + name;
         pull.bind(endpoint);
-        runners[consumer.node]->add_input(consumer.port, name, stream.kind, std::move(pull));
-        if (stream.producer) {
-          zmq::socket_t push(context, zmq::socket_type::push);
-          push.set(zmq::sockopt::sndhwm, options.high_water_mark);
-          push.set(zmq::sockopt::sndtimeo, 100);
-          push.set(zmq::sockopt::linger, 0);
-          push.connect(endpoint);
-          runners[stream.producer->node]->add_output_link(stream.producer->port, name,
-                                                          std::move(push));
-        } else if (stream.network_binding.has_value()) {
-          network->add_consumer(name, endpoint);
+        network->add_consumer(name, endpoint);
+        network_inputs.push_back(std::make_unique<NetworkInput>(name, std::move(pull), shared));
+        from_network = network_inputs.back().get();
+      }
+      for (const auto& consumer : stream.consumers) {
+        const auto& node = graph.nodes[consumer.node];
+        NodeRunner& to = *runners[consumer.node];
+        const PortIndex port = port_index(node, consumer.port, PortDirection::kInput);
+        std::unique_ptr<Link> link;
+        if (to.queues() != nullptr) {
+          link = std::make_unique<QueueLink>(*to.queues(), port);
+        } else {
+          link = std::make_unique<DirectLink>(to, port);
+        }
+        if (from_network != nullptr) {
+          from_network->add_link(std::move(link), node.name, consumer.port);
+        } else if (stream.producer) {
+          const auto& producer = graph.nodes[stream.producer->node];
+          runners[stream.producer->node]->add_link(
+              port_index(producer, stream.producer->port, PortDirection::kOutput), name,
+              std::move(link));
         }
       }
-      if (stream.producer && stream.network_binding.has_value()) {
-        runners[stream.producer->node]->add_output_link(stream.producer->port, name,
-                                                        network->producer_link(name));
+      if (stream.producer) {
+        const auto& producer = graph.nodes[stream.producer->node];
+        const PortIndex port = port_index(producer, stream.producer->port, PortDirection::kOutput);
+        if (stream.network_binding) {
+          runners[stream.producer->node]->add_link(
+              port, name, std::make_unique<NetworkLink>(network->producer_link(name), shared));
+        }
+        runners[stream.producer->node]->declare_output(port, name);
       }
-      if (stream.producer)
-        runners[stream.producer->node]->declare_output(stream.producer->port, name);
     }
   } catch (const zmq::error_t& e) {
     shared.fail("(engine)", std::string("cannot create links: ") + e.what());
@@ -86,12 +123,22 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
   }
 
   network->start();
-  std::vector<std::thread> threads;
-  threads.reserve(runners.size());
-  for (auto& runner : runners) threads.emplace_back([&runner] { runner->run(); });
-  for (auto& thread : threads) thread.join();
+  std::vector<std::thread> workers;
+  for (auto& runner : runners) {
+    if (runner->is_source()) {
+      workers.emplace_back([&runner] { runner->run_source(); });
+    } else if (runner->queues() != nullptr) {
+      workers.emplace_back([&runner] { runner->run_queued(); });
+    }
+  }
+  for (auto& input : network_inputs) workers.emplace_back([&input] { input->run(); });
+  for (auto& worker : workers) worker.join();
   network->finish();
-  runners.clear();  // nodes and sockets go before the context
+  // Nodes first (they may hold batches of any pool), then the runners and
+  // network inputs with their pools, then the sockets, then the context.
+  for (auto& runner : runners) runner->destroy_node();
+  runners.clear();
+  network_inputs.clear();
   network.reset();
   return shared.result();
 }

@@ -1,8 +1,10 @@
 #pragma once
-// Runs a validated graph: one thread per node, one ZeroMQ link per edge,
-// end of stream propagated from sources to sinks, the first error stops
-// everything and names its node.
+// Runs a validated graph: chains of single-input nodes on the thread of
+// their source, a thread per source and per node that reads several
+// streams, batches handed over by reference, end of stream propagated from
+// sources to sinks; the first error stops everything and names its node.
 #include <atomic>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -16,7 +18,12 @@ struct RunOptions {
   std::filesystem::path output_dir;               // sinks write their results here
   const std::atomic<int>* stop_signal = nullptr;  // non-zero: sources stop, graph drains
   std::function<void(const std::string&)> log;    // one line per call; default stderr
-  int high_water_mark = 1000;                     // messages queued per link before send blocks
+  // Messages queued on a ZeroMQ link to or from the network threads.
+  int high_water_mark = 1000;
+  // Bytes of samples queued per input of a node that has a thread of its
+  // own, before its producer waits: a few batches, so they are still in
+  // cache when read.
+  std::size_t queue_bytes = 256 * 1024;
 };
 
 RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options);

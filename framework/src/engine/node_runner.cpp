@@ -1,29 +1,9 @@
 #include "engine/node_runner.hpp"
 
 #include <charconv>
-#include <chrono>
-
-#include "driftflow/batch_util.hpp"
-#include "runtime/envelope_codec.hpp"
-#include "runtime/tsan_handoff.hpp"
 
 namespace driftflow {
 namespace {
-
-// Thrown inside a node thread to unwind when another node has failed.
-struct Aborted {};
-
-constexpr auto kPollInterval = std::chrono::milliseconds(100);
-
-// A batch holds whole samples of at least one channel; "" when it does,
-// else "N values and C channels" for the error message.
-std::string shape_problem(const msg::Batch& batch) {
-  if (batch.channels() != 0 && batch.values_size() % static_cast<int>(batch.channels()) == 0) {
-    return {};
-  }
-  return std::to_string(batch.values_size()) + " values and " + std::to_string(batch.channels()) +
-         " channels";
-}
 
 // Shortest text that reads back as the same double.
 std::string format_double(double value) {
@@ -35,40 +15,274 @@ std::string format_double(double value) {
 }  // namespace
 
 NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShared& shared)
-    : name_(node.name),
-      role_(node.plugin->info().role),
-      info_(&node.plugin->info()),
-      instance_(std::move(instance)),
-      shared_(shared) {}
+    : name_(node.name), instance_(std::move(instance)), shared_(shared) {
+  for (const auto& spec : node.plugin->info().ports) {
+    if (spec.direction == PortDirection::kInput) {
+      if (inputs_.size() <= spec.index) inputs_.resize(spec.index + 1);
+      inputs_[spec.index].name = spec.name;
+      inputs_[spec.index].kind = spec.kind;
+    } else {
+      if (outputs_.size() <= spec.index) outputs_.resize(spec.index + 1);
+      outputs_[spec.index].name = spec.name;
+      outputs_[spec.index].kind = spec.kind;
+    }
+  }
+}
 
 NodeRunner::~NodeRunner() = default;
 
-void NodeRunner::add_input(const std::string& port, const std::string& stream, MessageKind kind,
-                           zmq::socket_t socket) {
-  Input& input = inputs_.emplace_back();
-  input.port = port;
-  input.stream = stream;
-  input.kind = kind;
-  input.socket = std::move(socket);
+std::size_t NodeRunner::connected_inputs() const {
+  std::size_t n = 0;
+  for (const auto& input : inputs_) n += input.connected ? 1 : 0;
+  return n;
 }
 
-void NodeRunner::declare_output(const std::string& port, const std::string& stream) {
-  outputs_[port].stream = stream;
+void NodeRunner::add_input(PortIndex port, const std::string& stream, MessageKind kind) {
+  auto& in = inputs_.at(port);
+  in.stream = stream;
+  in.kind = kind;
+  in.connected = true;
+  ++open_inputs_;
 }
 
-void NodeRunner::add_output_link(const std::string& port, const std::string& stream,
-                                 zmq::socket_t socket) {
-  auto& output = outputs_[port];
-  output.stream = stream;
-  output.links.push_back(std::move(socket));
+void NodeRunner::declare_output(PortIndex port, const std::string& stream) {
+  outputs_.at(port).stream = stream;
 }
 
-bool NodeRunner::connected(const std::string& port) const {
-  for (const auto& input : inputs_) {
-    if (input.port == port) return true;
+void NodeRunner::add_link(PortIndex port, const std::string& stream, std::unique_ptr<Link> link) {
+  auto& out = outputs_.at(port);
+  out.stream = stream;
+  out.links.push_back(std::move(link));
+}
+
+InputQueues& NodeRunner::make_queues(std::size_t capacity_bytes) {
+  queues_ = std::make_unique<InputQueues>(inputs_.size(), capacity_bytes, shared_);
+  return *queues_;
+}
+
+template <class Call>
+void NodeRunner::guarded(Call&& call) {
+  try {
+    call();
+  } catch (const NodeFailure&) {
+    throw;  // a consumer's, passing through
+  } catch (const Aborted&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw NodeFailure{name_, e.what()};
+  } catch (...) {
+    throw NodeFailure{name_, "unknown exception"};
   }
-  auto it = outputs_.find(port);
-  return it != outputs_.end() && !it->second.links.empty();
+}
+
+void NodeRunner::run_source() {
+  try {
+    Node& node = *instance_.node;
+    bool more = true;
+    while (more && !shared_.stopping()) {
+      if (shared_.abort) throw Aborted{};
+      guarded([&] { more = node.produce(*this); });
+    }
+    guarded([&] { node.finish(*this); });
+    finished_ = true;
+    end_outputs();
+  } catch (const Aborted&) {
+    // Another node failed; its error is the one reported.
+  } catch (const NodeFailure& failure) {
+    shared_.fail(failure.node, failure.what);
+  }
+}
+
+void NodeRunner::run_queued() {
+  try {
+    while (open_inputs_ > 0) {
+      QueuedMessage message = queues_->pop();
+      switch (message.kind) {
+        case QueuedMessage::Kind::kBatch:
+          deliver_batch(message.port, std::move(message.batch), message.sequence);
+          break;
+        case QueuedMessage::Kind::kModel:
+          deliver_model(message.port, message.model, message.sequence);
+          break;
+        case QueuedMessage::Kind::kEnd:
+          deliver_end(message.port, message.sequence);
+          break;
+      }
+    }
+  } catch (const Aborted&) {
+  } catch (const NodeFailure& failure) {
+    shared_.fail(failure.node, failure.what);
+  }
+}
+
+NodeRunner::InputState& NodeRunner::input(PortIndex port, const char* what) {
+  if (port >= inputs_.size() || !inputs_[port].connected) {
+    throw NodeFailure{name_, std::string(what) + " on unconnected input " + std::to_string(port)};
+  }
+  return inputs_[port];
+}
+
+std::string NodeRunner::where(const InputState& in) const {
+  return "input '" + in.name + "' (stream '" + in.stream + "')";
+}
+
+void NodeRunner::check_sequence(InputState& in, std::uint64_t sequence) {
+  if (sequence != in.expected_sequence) {
+    throw NodeFailure{name_, where(in) + ": message gap: expected sequence " +
+                                 std::to_string(in.expected_sequence) + ", got " +
+                                 std::to_string(sequence)};
+  }
+  ++in.expected_sequence;
+}
+
+void NodeRunner::check_stream_constants(InputState& in, const Batch& batch) {
+  if (!in.shaped) {
+    in.shaped = true;
+    in.channels = batch.channels();
+    in.sample_rate_hz = batch.sample_rate_hz();
+    in.unit = batch.unit();
+    return;
+  }
+  std::string changed;
+  if (batch.channels() != in.channels) {
+    changed =
+        "channels from " + std::to_string(in.channels) + " to " + std::to_string(batch.channels());
+  } else if (batch.sample_rate_hz() != in.sample_rate_hz) {
+    changed = "sample rate from " + format_double(in.sample_rate_hz) + " Hz to " +
+              format_double(batch.sample_rate_hz()) + " Hz";
+  } else if (batch.unit() != in.unit) {
+    changed = "unit from '" + in.unit + "' to '" + batch.unit() + "'";
+  }
+  if (!changed.empty()) {
+    throw NodeFailure{name_, where(in) + ": the stream changed its " + changed + " at sample " +
+                                 std::to_string(batch.first_index()) +
+                                 " (channels, rate and unit are fixed for the whole stream)"};
+  }
+}
+
+void NodeRunner::deliver_batch(PortIndex port, BatchPtr&& batch, std::uint64_t sequence) {
+  InputState& in = input(port, "batch");
+  check_sequence(in, sequence);
+  if (in.kind != MessageKind::kBatch) throw NodeFailure{name_, where(in) + ": unexpected Batch"};
+  check_stream_constants(in, *batch);
+  current_ = std::move(batch);
+  const Batch& view = *current_;
+  guarded([&] { instance_.node->on_batch(port, view, *this); });
+  current_.reset();
+}
+
+void NodeRunner::deliver_model(PortIndex port, const ModelPtr& model, std::uint64_t sequence) {
+  InputState& in = input(port, "model");
+  check_sequence(in, sequence);
+  if (in.kind != MessageKind::kModel) {
+    throw NodeFailure{name_, where(in) + ": unexpected ModelUpdate"};
+  }
+  guarded([&] { instance_.node->on_model(port, *model, *this); });
+}
+
+void NodeRunner::deliver_end(PortIndex port, std::uint64_t sequence) {
+  InputState& in = input(port, "end of stream");
+  check_sequence(in, sequence);
+  input_ended(in, port);
+}
+
+void NodeRunner::input_ended(InputState& in, PortIndex port) {
+  if (in.ended) return;
+  in.ended = true;
+  --open_inputs_;
+  Node& node = *instance_.node;
+  guarded([&] { node.on_input_end(port, *this); });
+  if (open_inputs_ == 0) {
+    guarded([&] { node.finish(*this); });
+    finished_ = true;
+    end_outputs();
+  }
+}
+
+NodeRunner::OutputState& NodeRunner::output(PortIndex port, MessageKind kind) {
+  if (port >= outputs_.size()) {
+    throw std::logic_error("emit on undeclared output port " + std::to_string(port));
+  }
+  auto& out = outputs_[port];
+  if (out.kind != kind) {
+    throw std::logic_error("emit on output '" + out.name + "' with a " + to_string(kind) +
+                           ", port carries " + to_string(out.kind));
+  }
+  return out;
+}
+
+OutputBatch NodeRunner::allocate(const Output<Samples>& port, std::size_t samples,
+                                 std::uint32_t channels) {
+  return output(port.index, MessageKind::kBatch).pool->allocate(samples, channels);
+}
+
+OutputBatch NodeRunner::modify(const Output<Samples>& port, const Batch& in) {
+  auto& out = output(port.index, MessageKind::kBatch);
+  // In place when the batch being delivered is `in` and nobody else holds
+  // it: the common case of a fused chain of filters.
+  if (current_.get() == &in && in.use_count() == 1) return OutputBatch::reuse(std::move(current_));
+  return out.pool->copy_of(in);
+}
+
+OutputBatch NodeRunner::allocate_like(const Output<Samples>& port, const Batch& in) {
+  return output(port.index, MessageKind::kBatch).pool->shaped_like(in);
+}
+
+void NodeRunner::send(OutputState& out, BatchPtr&& batch) {
+  const std::uint64_t sequence = out.sequence++;
+  out.samples += batch->samples();
+  // Every link but the last shares the batch; the last takes this
+  // reference, so a sole consumer may write in place.
+  for (std::size_t i = 0; i + 1 < out.links.size(); ++i) {
+    BatchPtr shared = batch;
+    out.links[i]->push_batch(std::move(shared), sequence);
+  }
+  out.links.back()->push_batch(std::move(batch), sequence);
+}
+
+void NodeRunner::emit(const Output<Samples>& port, OutputBatch batch) {
+  auto& out = output(port.index, MessageKind::kBatch);
+  if (!batch) throw std::logic_error("emit on '" + out.name + "' of an empty OutputBatch");
+  if (out.links.empty()) return;
+  send(out, batch.release());
+}
+
+void NodeRunner::forward(const Output<Samples>& port, const Batch& batch) {
+  auto& out = output(port.index, MessageKind::kBatch);
+  if (out.links.empty()) return;
+  // The delivered batch itself when that is what is forwarded, so the
+  // reference moves on with it.
+  BatchPtr ref = current_.get() == &batch ? std::move(current_) : BatchPtr(&batch);
+  send(out, std::move(ref));
+}
+
+void NodeRunner::emit(const Output<Model>& port, const msg::ModelUpdate& model) {
+  auto& out = output(port.index, MessageKind::kModel);
+  if (out.links.empty()) return;
+  const auto shared = std::make_shared<const msg::ModelUpdate>(model);
+  const std::uint64_t sequence = out.sequence++;
+  for (auto& link : out.links) link->push_model(shared, sequence);
+}
+
+void NodeRunner::end_outputs() {
+  for (auto& out : outputs_) {
+    if (out.links.empty()) continue;
+    const std::uint64_t sequence = out.sequence++;
+    for (auto& link : out.links) link->push_end(out.samples, sequence);
+  }
+}
+
+bool NodeRunner::connected(const Input<Samples>& port) const {
+  return port.index < inputs_.size() && inputs_[port.index].connected;
+}
+bool NodeRunner::connected(const Input<Model>& port) const {
+  return port.index < inputs_.size() && inputs_[port.index].connected;
+}
+bool NodeRunner::connected(const Output<Samples>& port) const {
+  return port.index < outputs_.size() && !outputs_[port.index].links.empty();
+}
+bool NodeRunner::connected(const Output<Model>& port) const {
+  return port.index < outputs_.size() && !outputs_[port.index].links.empty();
 }
 
 const std::filesystem::path& NodeRunner::output_dir() {
@@ -84,184 +298,31 @@ bool NodeRunner::stop_requested() const { return shared_.stopping(); }
 
 void NodeRunner::log(const std::string& line) { shared_.log("[" + name_ + "] " + line); }
 
-NodeRunner::Output* NodeRunner::output_for(const std::string& port, MessageKind kind) {
-  for (const auto& spec : info_->ports) {
-    if (spec.name == port && spec.direction == PortDirection::kOutput) {
-      if (spec.kind != kind) {
-        throw std::logic_error("emit on output '" + port + "' with a " + to_string(kind) +
-                               ", port carries " + to_string(spec.kind));
-      }
-      auto it = outputs_.find(port);
-      return it == outputs_.end() ? nullptr : &it->second;
-    }
-  }
-  throw std::logic_error("emit on undeclared output port '" + port + "'");
+void QueueLink::push_batch(BatchPtr&& batch, std::uint64_t sequence) {
+  QueuedMessage message;
+  message.kind = QueuedMessage::Kind::kBatch;
+  message.port = port_;
+  message.sequence = sequence;
+  message.batch = std::move(batch);
+  queues_.push(std::move(message));
 }
 
-void NodeRunner::send_envelope(Output& output, zmq::message_t& message) {
-  ++output.sequence;
-  handoff_release(message);
-  for (std::size_t i = 0; i < output.links.size(); ++i) {
-    zmq::message_t copy;
-    const bool last = i + 1 == output.links.size();
-    if (!last) copy.copy(message);  // shares the buffer (reference counted)
-    zmq::message_t& to_send = last ? message : copy;
-    // Blocking send with a timeout so a failed graph can still unwind.
-    while (!output.links[i].send(to_send, zmq::send_flags::none)) {
-      if (shared_.abort) throw Aborted{};
-    }
-  }
+void QueueLink::push_model(const ModelPtr& model, std::uint64_t sequence) {
+  QueuedMessage message;
+  message.kind = QueuedMessage::Kind::kModel;
+  message.port = port_;
+  message.sequence = sequence;
+  message.model = model;
+  queues_.push(std::move(message));
 }
 
-void NodeRunner::emit(const std::string& port, const msg::Batch& batch) {
-  Output* output = output_for(port, MessageKind::kBatch);
-  if (output == nullptr || output->links.empty()) return;
-  if (auto problem = shape_problem(batch); !problem.empty()) {
-    throw std::logic_error("emit on '" + port + "': batch of " + problem);
-  }
-  zmq::message_t message = encode_envelope(output->sequence, batch);
-  output->samples += sample_count(batch);
-  send_envelope(*output, message);
-}
-
-void NodeRunner::emit(const std::string& port, const msg::ModelUpdate& model) {
-  Output* output = output_for(port, MessageKind::kModel);
-  if (output == nullptr || output->links.empty()) return;
-  zmq::message_t message = encode_envelope(output->sequence, model);
-  send_envelope(*output, message);
-}
-
-void NodeRunner::send_end_of_stream() {
-  for (auto& [port, output] : outputs_) {
-    if (output.links.empty()) continue;
-    msg::EndOfStream end;
-    end.set_samples(output.samples);
-    zmq::message_t message = encode_envelope(output.sequence, end);
-    send_envelope(output, message);
-  }
-}
-
-void NodeRunner::run() {
-  try {
-    if (inputs_.empty() && role_ == NodeRole::kSource) {
-      run_source();
-    } else {
-      run_consumer();
-    }
-    send_end_of_stream();
-  } catch (const Aborted&) {
-    // Another node failed; its error is the one reported.
-  } catch (const std::exception& e) {
-    shared_.fail(name_, e.what());
-  } catch (...) {
-    shared_.fail(name_, "unknown exception");
-  }
-}
-
-void NodeRunner::run_source() {
-  Node& node = *instance_.node;
-  while (!shared_.stopping()) {
-    if (shared_.abort) throw Aborted{};
-    if (!node.produce(*this)) break;
-  }
-  node.finish(*this);
-}
-
-void NodeRunner::run_consumer() {
-  Node& node = *instance_.node;
-  std::size_t open = inputs_.size();
-  std::vector<zmq::pollitem_t> items;
-  std::vector<Input*> polled;
-  while (open > 0) {
-    if (shared_.abort) throw Aborted{};
-    items.clear();
-    polled.clear();
-    for (auto& input : inputs_) {
-      if (input.ended) continue;
-      items.push_back({input.socket.handle(), 0, ZMQ_POLLIN, 0});
-      polled.push_back(&input);
-    }
-    zmq::poll(items.data(), items.size(), kPollInterval);
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      if ((items[i].revents & ZMQ_POLLIN) == 0) continue;
-      Input& input = *polled[i];
-      zmq::message_t message;
-      if (!input.socket.recv(message, zmq::recv_flags::dontwait)) continue;
-      handoff_acquire(message);
-      handle(input, message);
-      if (input.ended) {
-        --open;
-        node.on_input_end(input.port, *this);
-      }
-    }
-  }
-  node.finish(*this);
-}
-
-void NodeRunner::check_stream_constants(Input& input, const msg::Batch& batch,
-                                        const std::string& where) {
-  if (!input.shaped) {
-    input.shaped = true;
-    input.channels = batch.channels();
-    input.sample_rate_hz = batch.sample_rate_hz();
-    input.unit = batch.unit();
-    return;
-  }
-  std::string changed;
-  if (batch.channels() != input.channels) {
-    changed = "channels from " + std::to_string(input.channels) + " to " +
-              std::to_string(batch.channels());
-  } else if (batch.sample_rate_hz() != input.sample_rate_hz) {
-    changed = "sample rate from " + format_double(input.sample_rate_hz) + " Hz to " +
-              format_double(batch.sample_rate_hz()) + " Hz";
-  } else if (batch.unit() != input.unit) {
-    changed = "unit from '" + input.unit + "' to '" + batch.unit() + "'";
-  }
-  if (!changed.empty()) {
-    throw std::runtime_error(where + ": the stream changed its " + changed + " at sample " +
-                             std::to_string(batch.first_index()) +
-                             " (channels, rate and unit are fixed for the whole stream)");
-  }
-}
-
-void NodeRunner::handle(Input& input, const zmq::message_t& message) {
-  const std::string where = "input '" + input.port + "' (stream '" + input.stream + "')";
-  if (!decode_envelope(message, scratch_)) {
-    throw std::runtime_error(where + ": undecodable message of " + std::to_string(message.size()) +
-                             " bytes");
-  }
-  if (scratch_.sequence() != input.expected_sequence) {
-    throw std::runtime_error(where + ": message gap: expected sequence " +
-                             std::to_string(input.expected_sequence) + ", got " +
-                             std::to_string(scratch_.sequence()));
-  }
-  ++input.expected_sequence;
-  Node& node = *instance_.node;
-  switch (scratch_.body_case()) {
-    case msg::Envelope::kBatch: {
-      if (input.kind != MessageKind::kBatch) throw std::runtime_error(where + ": unexpected Batch");
-      // The same checks emit() makes: a batch from elsewhere (the network)
-      // must not reach a node with a shape no node could have sent.
-      const auto& batch = scratch_.batch();
-      if (auto problem = shape_problem(batch); !problem.empty()) {
-        throw std::runtime_error(where + ": malformed batch of " + problem);
-      }
-      check_stream_constants(input, batch, where);
-      node.on_batch(input.port, batch, *this);
-      break;
-    }
-    case msg::Envelope::kModel:
-      if (input.kind != MessageKind::kModel) {
-        throw std::runtime_error(where + ": unexpected ModelUpdate");
-      }
-      node.on_model(input.port, scratch_.model(), *this);
-      break;
-    case msg::Envelope::kEnd:
-      input.ended = true;
-      break;
-    case msg::Envelope::BODY_NOT_SET:
-      throw std::runtime_error(where + ": message without body");
-  }
+void QueueLink::push_end(std::uint64_t samples, std::uint64_t sequence) {
+  QueuedMessage message;
+  message.kind = QueuedMessage::Kind::kEnd;
+  message.port = port_;
+  message.sequence = sequence;
+  message.samples = samples;
+  queues_.push(std::move(message));
 }
 
 }  // namespace driftflow

@@ -1,83 +1,160 @@
 #pragma once
-// The per-node half of the engine: the Context a node talks to, its input
-// and output links, and the loop its thread runs.
-#include <atomic>
+// The per-node half of the engine: the Context a node talks to, its inputs
+// (with the checks every stream gets) and outputs (with their batch pools
+// and links), and the calls a worker makes into it. A runner is driven by
+// exactly one thread: its own (a source, or a node with a queue per
+// input) or its producer's (a fused chain, through DirectLink).
+#include <cstdint>
 #include <filesystem>
-#include <functional>
-#include <map>
-#include <mutex>
+#include <memory>
 #include <string>
 #include <vector>
-#include <zmq.hpp>
 
 #include "engine/engine.hpp"
+#include "engine/input_queues.hpp"
+#include "engine/link.hpp"
 #include "runtime/run_state.hpp"
 
 namespace driftflow {
+
+// A node's error, on its way up through the producers' frames of a fused
+// chain to the worker that reports it. Not a std::exception, so a plugin
+// that catches those around emit() cannot swallow a consumer's failure.
+struct NodeFailure {
+  std::string node;
+  std::string what;
+};
 
 class NodeRunner final : public Context {
  public:
   NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShared& shared);
   ~NodeRunner() override;
 
-  void add_input(const std::string& port, const std::string& stream, MessageKind kind,
-                 zmq::socket_t socket);
-  void declare_output(const std::string& port, const std::string& stream);
-  void add_output_link(const std::string& port, const std::string& stream, zmq::socket_t socket);
+  const std::string& name() const { return name_; }
+  // Reads no stream: runs produce() on a thread of its own (a filter
+  // whose inputs are all unconnected just finishes).
+  bool is_source() const { return connected_inputs() == 0; }
+  std::size_t connected_inputs() const;
 
-  // The node thread's body; never throws (errors go to RunShared::fail).
-  void run();
+  void add_input(PortIndex port, const std::string& stream, MessageKind kind);
+  void add_link(PortIndex output, const std::string& stream, std::unique_ptr<Link> link);
+  void declare_output(PortIndex output, const std::string& stream);
+  // For a node with a thread of its own: the queues its producers push to.
+  InputQueues& make_queues(std::size_t capacity_bytes);
+  InputQueues* queues() { return queues_.get(); }
+
+  // Worker bodies; never throw (errors go to RunShared::fail).
+  void run_source();
+  void run_queued();
+
+  // Called by links, on the thread that drives this runner.
+  void deliver_batch(PortIndex port, BatchPtr&& batch, std::uint64_t sequence);
+  void deliver_model(PortIndex port, const ModelPtr& model, std::uint64_t sequence);
+  void deliver_end(PortIndex port, std::uint64_t sequence);
+
+  // Nodes go first at the end of a run: they may hold batches of other
+  // runners' pools.
+  void destroy_node() { instance_ = NodeInstance(); }
 
   // Context
-  void emit(const std::string& port, const msg::Batch& batch) override;
-  void emit(const std::string& port, const msg::ModelUpdate& model) override;
-  bool connected(const std::string& port) const override;
+  OutputBatch allocate(const Output<Samples>& port, std::size_t samples,
+                       std::uint32_t channels) override;
+  OutputBatch modify(const Output<Samples>& port, const Batch& in) override;
+  OutputBatch allocate_like(const Output<Samples>& port, const Batch& in) override;
+  void emit(const Output<Samples>& port, OutputBatch batch) override;
+  void forward(const Output<Samples>& port, const Batch& batch) override;
+  void emit(const Output<Model>& port, const msg::ModelUpdate& model) override;
+  bool connected(const Input<Samples>& port) const override;
+  bool connected(const Input<Model>& port) const override;
+  bool connected(const Output<Samples>& port) const override;
+  bool connected(const Output<Model>& port) const override;
   const std::filesystem::path& output_dir() override;
   bool stop_requested() const override;
   void log(const std::string& line) override;
   const std::string& node_name() const override { return name_; }
 
  private:
-  struct Input {
-    std::string port;
+  struct InputState {
+    std::string name;
     std::string stream;
-    MessageKind kind;
-    zmq::socket_t socket;
-    std::uint64_t expected_sequence = 0;
+    MessageKind kind = MessageKind::kBatch;
+    bool connected = false;
     bool ended = false;
-    // What every batch of a stream keeps: set by its first batch, checked
-    // here once so no plugin has to.
+    std::uint64_t expected_sequence = 0;
+    // What every batch of a stream keeps: fixed by its first batch,
+    // checked here once so no plugin has to.
     bool shaped = false;
     std::uint32_t channels = 0;
     double sample_rate_hz = 0;
     std::string unit;
   };
-  struct Output {
+  struct OutputState {
+    std::string name;
     std::string stream;
-    std::vector<zmq::socket_t> links;
+    MessageKind kind = MessageKind::kBatch;
+    std::vector<std::unique_ptr<Link>> links;
     std::uint64_t sequence = 0;
     std::uint64_t samples = 0;
+    std::unique_ptr<BatchPool> pool = std::make_unique<BatchPool>();
   };
 
-  void run_source();
-  void run_consumer();
-  void handle(Input& input, const zmq::message_t& message);
-  static void check_stream_constants(Input& input, const msg::Batch& batch,
-                                     const std::string& where);
-  void send_envelope(Output& output, zmq::message_t& message);
-  void send_end_of_stream();
-  Output* output_for(const std::string& port, MessageKind kind);
+  InputState& input(PortIndex port, const char* what);
+  OutputState& output(PortIndex port, MessageKind kind);
+  std::string where(const InputState& input) const;
+  void check_sequence(InputState& input, std::uint64_t sequence);
+  void check_stream_constants(InputState& input, const Batch& batch);
+  void send(OutputState& output, BatchPtr&& batch);
+  void end_outputs();
+  void input_ended(InputState& input, PortIndex port);
+  // Runs one call into the node; its exceptions become this node's failure.
+  template <class Call>
+  void guarded(Call&& call);
 
   std::string name_;
-  NodeRole role_;
-  const PluginInfo* info_;
   NodeInstance instance_;
   RunShared& shared_;
-  std::vector<Input> inputs_;
-  std::map<std::string, Output> outputs_;
+  std::vector<InputState> inputs_;
+  std::vector<OutputState> outputs_;
+  std::size_t open_inputs_ = 0;
+  std::unique_ptr<InputQueues> queues_;
+  // The batch being delivered: modify() may take it over when it is the
+  // only reference left.
+  BatchPtr current_;
   std::filesystem::path output_dir_;
   bool output_dir_ready_ = false;
-  msg::Envelope scratch_;  // reused so decoding allocates nothing in steady state
+  bool finished_ = false;
+};
+
+// The consumer runs on the producer's thread.
+class DirectLink final : public Link {
+ public:
+  DirectLink(NodeRunner& consumer, PortIndex port) : consumer_(consumer), port_(port) {}
+  void push_batch(BatchPtr&& batch, std::uint64_t sequence) override {
+    consumer_.deliver_batch(port_, std::move(batch), sequence);
+  }
+  void push_model(const ModelPtr& model, std::uint64_t sequence) override {
+    consumer_.deliver_model(port_, model, sequence);
+  }
+  void push_end(std::uint64_t /*samples*/, std::uint64_t sequence) override {
+    consumer_.deliver_end(port_, sequence);
+  }
+
+ private:
+  NodeRunner& consumer_;
+  PortIndex port_;
+};
+
+// The consumer has a thread of its own, reading its input queues.
+class QueueLink final : public Link {
+ public:
+  QueueLink(InputQueues& queues, PortIndex port) : queues_(queues), port_(port) {}
+  void push_batch(BatchPtr&& batch, std::uint64_t sequence) override;
+  void push_model(const ModelPtr& model, std::uint64_t sequence) override;
+  void push_end(std::uint64_t samples, std::uint64_t sequence) override;
+
+ private:
+  InputQueues& queues_;
+  PortIndex port_;
 };
 
 }  // namespace driftflow

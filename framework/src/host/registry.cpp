@@ -45,6 +45,10 @@ std::shared_ptr<const LoadedPlugin> LoadedPlugin::load(const fs::path& file) {
     throw RegistryError(file.string() + ": describe() failed: " + e.what());
   }
   if (plugin->info_.name.empty()) throw RegistryError(file.string() + ": plugin has no name");
+  // The engine reaches ports by index: the handles must agree with the list.
+  if (const auto problem = port_problem(plugin->info_); !problem.empty()) {
+    throw RegistryError(file.string() + ": plugin " + plugin->info_.name + ": " + problem);
+  }
   plugin->create_ = &lib.get_alias<CreateFn>("driftflow_create");
   return plugin;
 }

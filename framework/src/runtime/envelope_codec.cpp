@@ -111,6 +111,64 @@ zmq::message_t encode_envelope(std::uint64_t sequence, const msg::EndOfStream& e
   return encode(sequence, msg::Envelope::kEndFieldNumber, end);
 }
 
+// Writes a driftflow::Batch as msg::Batch bytes (messages.proto) without
+// building the protobuf object: the same bytes protobuf would write (proto3
+// omits fields at their default), with the values copied once, straight
+// from the batch into the ZeroMQ buffer.
+zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch) {
+  using Out = io::CodedOutputStream;
+  const auto values = batch.values();
+  const std::size_t values_bytes = values.size_bytes();
+  const auto ts = static_cast<std::uint64_t>(batch.first_timestamp_ns());
+  std::size_t body = 0;
+  body += 1 + Out::VarintSize32(batch.channels());
+  if (batch.sample_rate_hz() != 0) body += 1 + sizeof(double);
+  if (batch.first_index() != 0) body += 1 + Out::VarintSize64(batch.first_index());
+  if (ts != 0) body += 1 + Out::VarintSize64(ts);
+  if (!batch.unit().empty())
+    body += 1 + Out::VarintSize64(batch.unit().size()) + batch.unit().size();
+  if (values_bytes != 0) body += 1 + Out::VarintSize64(values_bytes) + values_bytes;
+  if (!batch.label().empty()) {
+    body += 1 + Out::VarintSize64(batch.label().size()) + batch.label().size();
+  }
+  const std::uint32_t body_tag =
+      tag(msg::Envelope::kBatchFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED);
+  const std::size_t size = Out::VarintSize32(kSequenceTag) + Out::VarintSize64(sequence) +
+                           Out::VarintSize32(body_tag) + Out::VarintSize64(body) + body;
+  zmq::message_t message(size);
+  auto* at = static_cast<std::uint8_t*>(message.data());
+  at = Out::WriteVarint32ToArray(kSequenceTag, at);
+  at = Out::WriteVarint64ToArray(sequence, at);
+  at = Out::WriteVarint32ToArray(body_tag, at);
+  at = Out::WriteVarint64ToArray(body, at);
+  at = Wire::WriteUInt32ToArray(msg::Batch::kChannelsFieldNumber, batch.channels(), at);
+  if (batch.sample_rate_hz() != 0) {
+    at = Wire::WriteDoubleToArray(msg::Batch::kSampleRateHzFieldNumber, batch.sample_rate_hz(), at);
+  }
+  if (batch.first_index() != 0) {
+    at = Wire::WriteUInt64ToArray(msg::Batch::kFirstIndexFieldNumber, batch.first_index(), at);
+  }
+  if (ts != 0) {
+    at = Wire::WriteInt64ToArray(msg::Batch::kFirstTimestampNsFieldNumber,
+                                 batch.first_timestamp_ns(), at);
+  }
+  if (!batch.unit().empty()) {
+    at = Wire::WriteStringToArray(msg::Batch::kUnitFieldNumber, batch.unit(), at);
+  }
+  if (values_bytes != 0) {
+    at = Out::WriteVarint32ToArray(
+        tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED), at);
+    at = Out::WriteVarint64ToArray(values_bytes, at);
+    // Little-endian doubles, as protobuf's packed fixed64 on this platform.
+    std::memcpy(at, values.data(), values_bytes);
+    at += values_bytes;
+  }
+  if (!batch.label().empty()) {
+    at = Wire::WriteStringToArray(msg::Batch::kLabelFieldNumber, batch.label(), at);
+  }
+  return message;
+}
+
 zmq::message_t renumber_envelope(const zmq::message_t& envelope, std::uint64_t sequence) {
   const auto* data = static_cast<const std::uint8_t*>(envelope.data());
   const int size = static_cast<int>(envelope.size());

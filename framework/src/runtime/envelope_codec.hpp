@@ -10,11 +10,15 @@
 #include <optional>
 #include <zmq.hpp>
 
+#include "driftflow/batch.hpp"
 #include "driftflow/messages.pb.h"
 
 namespace driftflow {
 
 zmq::message_t encode_envelope(std::uint64_t sequence, const msg::Batch& batch);
+// The same bytes as for the msg::Batch with these fields and values,
+// written straight from the in-process batch (one copy of the values).
+zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch);
 zmq::message_t encode_envelope(std::uint64_t sequence, const msg::ModelUpdate& model);
 zmq::message_t encode_envelope(std::uint64_t sequence, const msg::EndOfStream& end);
 

@@ -7,23 +7,25 @@
 namespace {
 using namespace driftflow;
 
+constexpr Output<Samples> kOut{"out"};
+
 class CounterSource : public Node {
  public:
   explicit CounterSource(const Params& p)
-      : total_(static_cast<std::uint64_t>(p.get_int("samples"))),
-        batch_(static_cast<std::uint64_t>(p.get_int("batch_size"))),
-        sleep_ms_(p.get_int("sleep_ms")) {}
+      : total_(static_cast<std::uint64_t>(p.get<std::int64_t>("samples"))),
+        batch_(static_cast<std::uint64_t>(p.get<std::int64_t>("batch_size"))),
+        sleep_ms_(p.get<std::int64_t>("sleep_ms")) {}
 
   bool produce(Context& ctx) override {
     if (next_ >= total_) return false;
-    msg::Batch batch;
-    batch.set_channels(1);
+    const std::uint64_t end = std::min(total_, next_ + batch_);
+    OutputBatch batch = ctx.allocate(kOut, end - next_, 1);
     batch.set_sample_rate_hz(100);
     batch.set_first_index(next_);
     batch.set_first_timestamp_ns(static_cast<std::int64_t>(next_) * 10'000'000);
-    const std::uint64_t end = std::min(total_, next_ + batch_);
-    for (std::uint64_t i = next_; i < end; ++i) batch.add_values(static_cast<double>(i));
-    ctx.emit("out", batch);
+    auto values = batch.values();
+    for (std::uint64_t i = next_; i < end; ++i) values[i - next_] = static_cast<double>(i);
+    ctx.emit(kOut, std::move(batch));
     next_ = end;
     if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms_));
     return true;
@@ -39,10 +41,9 @@ class CounterSource : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "test_counter";
-  info.version = "0.0.1";
+  info.version = "0.0.2";
   info.summary = "test: emits 0, 1, 2, ... as samples";
-  info.role = NodeRole::kSource;
-  info.ports = {output("out", MessageKind::kBatch, "the counter")};
+  info.ports = {port(kOut, "the counter")};
   info.params = {param("samples", ParamType::kInt, "1000", "how many").range(0, 1e12),
                  param("batch_size", ParamType::kInt, "64", "per message").range(1, 1e6),
                  param("sleep_ms", ParamType::kInt, "0", "pause after each batch").range(0, 1e4)};

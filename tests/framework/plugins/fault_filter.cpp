@@ -1,32 +1,37 @@
 // Test filter: passes samples through, and throws where it is told to
 // (constructor, a batch after N samples, end of stream).
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 
 namespace {
 using namespace driftflow;
 
+constexpr Input<Samples> kIn{"in"};
+constexpr Output<Samples> kOut{"out"};
+
+enum class FailIn { kNone, kConstructor, kBatch, kFinish };
+
 class FaultFilter : public Node {
  public:
   explicit FaultFilter(const Params& p)
-      : where_(p.get_string("fail_in")), after_(static_cast<std::uint64_t>(p.get_int("after"))) {
-    if (where_ == "constructor") throw std::runtime_error("injected fault in constructor");
+      : where_(p.get_enum<FailIn>("fail_in")),
+        after_(static_cast<std::uint64_t>(p.get<std::int64_t>("after"))) {
+    if (where_ == FailIn::kConstructor) throw std::runtime_error("injected fault in constructor");
   }
 
-  void on_batch(const std::string&, const msg::Batch& batch, Context& ctx) override {
-    seen_ += sample_count(batch);
-    if (where_ == "batch" && seen_ > after_) {
+  void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
+    seen_ += batch.samples();
+    if (where_ == FailIn::kBatch && seen_ > after_) {
       throw std::runtime_error("injected fault after " + std::to_string(seen_) + " samples");
     }
-    ctx.emit("out", batch);
+    ctx.forward(kOut, batch);
   }
 
   void finish(Context&) override {
-    if (where_ == "finish") throw std::runtime_error("injected fault at end of stream");
+    if (where_ == FailIn::kFinish) throw std::runtime_error("injected fault at end of stream");
   }
 
  private:
-  std::string where_;
+  FailIn where_;
   std::uint64_t after_;
   std::uint64_t seen_ = 0;
 };
@@ -34,11 +39,9 @@ class FaultFilter : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "test_fault";
-  info.version = "0.0.1";
+  info.version = "0.0.2";
   info.summary = "test: pass-through that throws on request";
-  info.role = NodeRole::kFilter;
-  info.ports = {input("in", MessageKind::kBatch, "samples"),
-                output("out", MessageKind::kBatch, "the same samples")};
+  info.ports = {port(kIn, "samples"), port(kOut, "the same samples")};
   info.params = {
       param("fail_in", ParamType::kString, "none", "where to throw")
           .one_of({"none", "constructor", "batch", "finish"}),

@@ -4,12 +4,14 @@
 namespace {
 using namespace driftflow;
 
+constexpr Output<Model> kModel{"model"};
+
 class ModelSource : public Node {
  public:
   bool produce(Context& ctx) override {
     msg::ModelUpdate model;
     model.add_ar(0.5);
-    ctx.emit("model", model);
+    ctx.emit(kModel, model);
     return false;
   }
 };
@@ -17,10 +19,9 @@ class ModelSource : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "test_model_source";
-  info.version = "0.0.1";
+  info.version = "0.0.2";
   info.summary = "test: emits one ModelUpdate";
-  info.role = NodeRole::kSource;
-  info.ports = {output("model", MessageKind::kModel, "a model")};
+  info.ports = {port(kModel, "a model")};
   return info;
 }
 }  // namespace

@@ -1,0 +1,106 @@
+#include "engine/network_input.hpp"
+
+#include <chrono>
+#include <cstring>
+
+#include "engine/input_queues.hpp"
+#include "engine/node_runner.hpp"
+#include "runtime/envelope_codec.hpp"
+#include "runtime/tsan_handoff.hpp"
+
+namespace driftflow {
+namespace {
+
+constexpr auto kPollInterval = std::chrono::milliseconds(100);
+
+}  // namespace
+
+NetworkInput::NetworkInput(std::string stream, zmq::socket_t socket, RunShared& shared)
+    : stream_(std::move(stream)), socket_(std::move(socket)), shared_(shared) {}
+
+void NetworkInput::add_link(std::unique_ptr<Link> link, const std::string& node,
+                            const std::string& port) {
+  if (links_.empty()) {
+    blame_node_ = node;
+    where_ = "input '" + port + "' (stream '" + stream_ + "')";
+  }
+  links_.push_back(std::move(link));
+}
+
+void NetworkInput::refuse(const std::string& what) const {
+  throw NodeFailure{blame_node_, where_ + ": " + what};
+}
+
+void NetworkInput::run() {
+  try {
+    bool ended = false;
+    while (!ended) {
+      if (shared_.abort) throw Aborted{};
+      zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+      zmq::poll(&item, 1, kPollInterval);
+      if ((item.revents & ZMQ_POLLIN) == 0) continue;
+      zmq::message_t message;
+      if (!socket_.recv(message, zmq::recv_flags::dontwait)) continue;
+      handoff_acquire(message);
+      handle(message, ended);
+    }
+  } catch (const Aborted&) {
+  } catch (const NodeFailure& failure) {
+    shared_.fail(failure.node, failure.what);
+  } catch (const std::exception& e) {
+    shared_.fail(blame_node_, where_ + ": " + e.what());
+  }
+}
+
+void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
+  if (!decode_envelope(message, scratch_)) {
+    refuse("undecodable message of " + std::to_string(message.size()) + " bytes");
+  }
+  const std::uint64_t sequence = scratch_.sequence();
+  if (sequence != expected_sequence_) {
+    refuse("message gap: expected sequence " + std::to_string(expected_sequence_) + ", got " +
+           std::to_string(sequence));
+  }
+  ++expected_sequence_;
+  switch (scratch_.body_case()) {
+    case msg::Envelope::kBatch: {
+      const auto& wire = scratch_.batch();
+      // The same shape a node's emit could have produced, and nothing else.
+      if (wire.channels() == 0 || wire.values_size() % static_cast<int>(wire.channels()) != 0) {
+        refuse("malformed batch of " + std::to_string(wire.values_size()) + " values and " +
+               std::to_string(wire.channels()) + " channels");
+      }
+      OutputBatch batch = pool_.allocate(
+          static_cast<std::size_t>(wire.values_size()) / wire.channels(), wire.channels());
+      if (wire.values_size() > 0) {
+        std::memcpy(batch.values().data(), wire.values().data(),
+                    static_cast<std::size_t>(wire.values_size()) * sizeof(double));
+      }
+      batch.set_sample_rate_hz(wire.sample_rate_hz());
+      batch.set_unit(wire.unit());
+      batch.set_label(wire.label());
+      batch.set_first_index(wire.first_index());
+      batch.set_first_timestamp_ns(wire.first_timestamp_ns());
+      BatchPtr shared = batch.release();
+      for (std::size_t i = 0; i + 1 < links_.size(); ++i) {
+        BatchPtr copy = shared;
+        links_[i]->push_batch(std::move(copy), sequence);
+      }
+      links_.back()->push_batch(std::move(shared), sequence);
+      break;
+    }
+    case msg::Envelope::kModel: {
+      const auto model = std::make_shared<const msg::ModelUpdate>(scratch_.model());
+      for (auto& link : links_) link->push_model(model, sequence);
+      break;
+    }
+    case msg::Envelope::kEnd:
+      for (auto& link : links_) link->push_end(scratch_.end().samples(), sequence);
+      ended = true;
+      break;
+    case msg::Envelope::BODY_NOT_SET:
+      refuse("message without body");
+  }
+}
+
+}  // namespace driftflow

@@ -1,0 +1,40 @@
+#pragma once
+// Where a stream enters the process: the network receiver's thread
+// (net/receiver.hpp) forwards the Envelopes it accepted, renumbered, into
+// an inproc socket; this worker decodes each one into a pooled Batch (or a
+// ModelUpdate) and hands it to the stream's consumers, which run on this
+// thread when they read nothing else.
+#include <memory>
+#include <string>
+#include <vector>
+#include <zmq.hpp>
+
+#include "engine/link.hpp"
+#include "runtime/run_state.hpp"
+
+namespace driftflow {
+
+class NetworkInput {
+ public:
+  NetworkInput(std::string stream, zmq::socket_t socket, RunShared& shared);
+  // A malformed message is reported as the first consumer's input error,
+  // where it would have surfaced had the consumer decoded it.
+  void add_link(std::unique_ptr<Link> link, const std::string& node, const std::string& port);
+  // The worker body; never throws (errors go to RunShared::fail).
+  void run();
+
+ private:
+  [[noreturn]] void refuse(const std::string& what) const;
+  void handle(const zmq::message_t& message, bool& ended);
+  std::string stream_;
+  zmq::socket_t socket_;
+  RunShared& shared_;
+  std::vector<std::unique_ptr<Link>> links_;
+  BatchPool pool_;
+  msg::Envelope scratch_;  // reused so decoding allocates nothing in steady state
+  std::uint64_t expected_sequence_ = 0;
+  std::string blame_node_;
+  std::string where_;
+};
+
+}  // namespace driftflow
