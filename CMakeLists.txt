@@ -9,6 +9,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# -O3 rather than CMake's -O2: GCC 12 vectorizes element-wise kernels
+# (widening f32, subtracting a mean, finiteness checks) only from -O3 on.
+# Element-wise vectorization changes no result; reductions stay in order.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG" CACHE STRING "" FORCE)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "" FORCE)
 
 option(DRIFTFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DRIFTFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)

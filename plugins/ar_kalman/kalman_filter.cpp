@@ -135,35 +135,45 @@ class Filter final : public KalmanFilter {
   }
 
   // AR(1) with a constant gain K: x_k = phi x_{k-1} + K (z_k - phi x_{k-1})
-  // = a x_{k-1} + K z_k with a = (1 - K) phi. Four samples at a time,
+  // = a x_{k-1} + K z_k with a = (1 - K) phi. Eight samples at a time,
   //   x_{k+j} = a^(j+1) x_{k-1} + c_j,  c_j = a c_{j-1} + K z_{k+j},
   // so the chain that carries the state from one block to the next is one
-  // multiply-add per four samples; the c_j do not depend on the state and
+  // multiply-add per eight samples; the c_j do not depend on the state and
   // overlap with it. Same numbers as the one-step form within rounding.
   void run_scalar_steady(std::span<const double> z, std::span<double> out,
                          std::span<double> innovation, std::size_t n, std::size_t stride,
                          std::size_t offset) {
+    constexpr std::size_t kBlock = 8;
     const double phi = phi_(0, 0);
     const double k = k_(0);
     const double a = (1.0 - k) * phi;
-    const double a2 = a * a;
-    const double a3 = a2 * a;
-    const double a4 = a2 * a2;
+    double power[kBlock];  // a^1 .. a^8
+    power[0] = a;
+    for (std::size_t j = 1; j < kBlock; ++j) power[j] = power[j - 1] * a;
     double x = x_(0);
     const double* zp = z.data() + offset;
     double* op = out.data() + offset;
     std::size_t i = 0;
-    if (innovation.empty()) {
-      for (; i + 4 <= n; i += 4) {
-        const double c0 = k * zp[i * stride];
-        const double c1 = a * c0 + k * zp[(i + 1) * stride];
-        const double c2 = a * c1 + k * zp[(i + 2) * stride];
-        const double c3 = a * c2 + k * zp[(i + 3) * stride];
-        op[i * stride] = a * x + c0;
-        op[(i + 1) * stride] = a2 * x + c1;
-        op[(i + 2) * stride] = a3 * x + c2;
-        x = a4 * x + c3;
-        op[(i + 3) * stride] = x;
+    if (innovation.empty() && stride == 1) {
+      // One channel, the common case: the products K z and the outputs
+      // a^(j+1) x + c_j are independent across j and vectorize.
+      for (; i + kBlock <= n; i += kBlock) {
+        double c[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) c[j] = k * zp[i + j];
+        for (std::size_t j = 1; j < kBlock; ++j) c[j] += a * c[j - 1];
+        for (std::size_t j = 0; j < kBlock; ++j) op[i + j] = power[j] * x + c[j];
+        // The same expression as the last output: the state never waits
+        // for a store to be read back.
+        x = power[kBlock - 1] * x + c[kBlock - 1];
+      }
+    } else if (innovation.empty()) {
+      for (; i + kBlock <= n; i += kBlock) {
+        double c[kBlock];
+        c[0] = k * zp[i * stride];
+        for (std::size_t j = 1; j < kBlock; ++j) c[j] = a * c[j - 1] + k * zp[(i + j) * stride];
+        for (std::size_t j = 0; j + 1 < kBlock; ++j) op[(i + j) * stride] = power[j] * x + c[j];
+        x = power[kBlock - 1] * x + c[kBlock - 1];
+        op[(i + kBlock - 1) * stride] = x;
       }
     }
     double* ep = innovation.empty() ? nullptr : innovation.data() + offset;

@@ -12,7 +12,6 @@
 // kalman.json.
 #include <algorithm>
 #include <cstdio>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <memory>
@@ -27,10 +26,16 @@
 
 namespace {
 
+using driftflow::Batch;
+using driftflow::BatchPtr;
 using driftflow::Context;
-using driftflow::msg::Batch;
 using driftflow::msg::ModelUpdate;
 namespace ak = ar_kalman;
+
+constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
+constexpr driftflow::Input<driftflow::Model> kModel{"model", 1, driftflow::kOptional};
+constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
+constexpr driftflow::Output<driftflow::Samples> kInnovation{"innovation", 1, driftflow::kOptional};
 
 std::string fmt(double v) {
   char buf[32];
@@ -47,40 +52,34 @@ std::string fmt_list(const std::vector<double>& v) {
 class ArKalmanNode : public driftflow::Node {
  public:
   explicit ArKalmanNode(const driftflow::Params& p)
-      : param_phi_(p.has("phi") ? p.get_double_list("phi") : std::vector<double>{}),
-        param_q_(p.given("q") ? p.get_double("q") : -1.0),
-        param_r_(p.given("r") ? p.get_double("r") : -1.0),
-        estimate_samples_(static_cast<std::size_t>(p.get_int("estimate_samples"))),
-        report_file_(p.get_string("report_file")) {
-    options_.covariance =
-        p.get_string("covariance") == "paper" ? ak::Covariance::kPaper : ak::Covariance::kTextbook;
-    options_.gain = p.get_string("gain") == "steady" ? ak::Gain::kSteady : ak::Gain::kAdaptive;
-    options_.p0 = p.given("p0") ? p.get_double("p0") : -1.0;
+      : param_phi_(p.optional<std::vector<double>>("phi").value_or(std::vector<double>{})),
+        param_q_(p.optional<double>("q")),
+        param_r_(p.optional<double>("r")),
+        estimate_samples_(static_cast<std::size_t>(p.get<std::int64_t>("estimate_samples"))),
+        report_file_(p.get<std::string>("report_file")) {
+    // The choices are listed in the order of the enums.
+    options_.covariance = p.get_enum<ak::Covariance>("covariance");
+    options_.gain = p.get_enum<ak::Gain>("gain");
+    options_.p0 = p.optional<double>("p0").value_or(-1.0);
     if (param_phi_.size() > ak::kMaxOrder) {
       throw std::runtime_error("phi has " + std::to_string(param_phi_.size()) +
                                " coefficients; at most " + std::to_string(ak::kMaxOrder));
     }
   }
 
-  void on_batch(const std::string&, const Batch& batch, Context& ctx) override {
+  void on_batch(driftflow::PortIndex, const Batch& batch, Context& ctx) override {
     if (samples_in_ == 0 && pending_.empty()) start_stream(batch, ctx);
-    const unsigned nch = batch.channels();
-    if (nch != channels_) {
-      throw std::runtime_error("input changed from " + std::to_string(channels_) + " to " +
-                               std::to_string(nch) + " channels at sample " +
-                               std::to_string(batch.first_index()));
-    }
-    samples_in_ += driftflow::sample_count(batch);
+    samples_in_ += batch.samples();
     if (!filters_.empty()) {
       filter_and_emit(batch, ctx);
       return;
     }
-    pending_.push_back(batch);
-    pending_samples_ += driftflow::sample_count(batch);
+    pending_.emplace_back(&batch);  // held, not copied, until there is a model
+    pending_samples_ += batch.samples();
     try_start(ctx, /*end_of_input=*/false);
   }
 
-  void on_model(const std::string&, const ModelUpdate& model, Context& ctx) override {
+  void on_model(driftflow::PortIndex, const ModelUpdate& model, Context& ctx) override {
     if (model.ar_size() == 0) {
       ctx.log("ignoring a ModelUpdate without AR coefficients");
       return;
@@ -99,8 +98,8 @@ class ArKalmanNode : public driftflow::Node {
     }
   }
 
-  void on_input_end(const std::string& port, Context& ctx) override {
-    if (port == "model") {
+  void on_input_end(driftflow::PortIndex port, Context& ctx) override {
+    if (port == kModel) {
       model_ended_ = true;
       if (!model_ && waiting_for_model_) {
         if (param_phi_.empty()) {
@@ -140,8 +139,8 @@ class ArKalmanNode : public driftflow::Node {
     unit_ = batch.unit();
     // Context::connected answers for wired ports; when the `model` input is
     // wired, samples wait for its first model.
-    waiting_for_model_ = ctx.connected("model") && !model_ended_;
-    emit_innovation_ = ctx.connected("innovation");
+    waiting_for_model_ = ctx.connected(kModel) && !model_ended_;
+    emit_innovation_ = ctx.connected(kInnovation);
     if (waiting_for_model_ && !model_) {
       ctx.log("holding samples until the first model arrives on 'model'");
     }
@@ -149,15 +148,16 @@ class ArKalmanNode : public driftflow::Node {
 
   bool need_estimate() const {
     const bool phi_known = (model_ && model_->ar_size() > 0) || !param_phi_.empty();
-    const bool q_known = (model_ && model_->process_variance() > 0) || param_q_ >= 0;
-    const bool r_known = (model_ && model_->measurement_variance() > 0) || param_r_ >= 0;
+    const bool q_known = (model_ && model_->process_variance() > 0) || param_q_.has_value();
+    const bool r_known = (model_ && model_->measurement_variance() > 0) || param_r_.has_value();
     return !(phi_known && q_known && r_known);
   }
 
   // The model for channel c from the sources in priority order.
   ak::ArModel resolve(unsigned c) {
     std::vector<double> phi = param_phi_;
-    double q = param_q_, r = param_r_;
+    // -1: not known yet (the estimate below fills it in).
+    double q = param_q_.value_or(-1.0), r = param_r_.value_or(-1.0);
     source_ = {"parameter", "parameter", "parameter"};
     if (model_) {
       phi.assign(model_->ar().begin(), model_->ar().end());
@@ -219,7 +219,10 @@ class ArKalmanNode : public driftflow::Node {
     }
     log_models(ctx, "using");
     for (const auto& n : notes_) ctx.log(n);
-    for (const Batch& b : pending_) filter_and_emit(b, ctx);
+    for (BatchPtr& held : pending_) {
+      filter_and_emit(*held, ctx);
+      held.reset();
+    }
     pending_.clear();
     pending_.shrink_to_fit();
     pending_samples_ = 0;
@@ -232,8 +235,8 @@ class ArKalmanNode : public driftflow::Node {
         estimate_samples_ > 0 ? std::min(estimate_samples_, pending_samples_) : pending_samples_;
     std::vector<double> window;
     window.reserve(n * channels_);
-    for (const Batch& b : pending_) {
-      const auto v = driftflow::values(b);
+    for (const BatchPtr& b : pending_) {
+      const auto v = b->values();
       const std::size_t take = std::min(v.size(), n * channels_ - window.size());
       window.insert(window.end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(take));
       if (window.size() == n * channels_) break;
@@ -246,22 +249,22 @@ class ArKalmanNode : public driftflow::Node {
   }
 
   void filter_and_emit(const Batch& batch, Context& ctx) {
-    const auto z = driftflow::values(batch);
-    const std::size_t n = driftflow::sample_count(batch);
-    Batch out = driftflow::batch_like(batch);
-    out.mutable_values()->Resize(static_cast<int>(z.size()), 0.0);
-    std::span<double> y(out.mutable_values()->mutable_data(), z.size());
-    std::optional<Batch> innov;
+    const std::size_t n = batch.samples();
+    std::optional<driftflow::OutputBatch> innovation;
     std::span<double> e;
     if (emit_innovation_) {
-      innov = driftflow::batch_like(batch);
-      innov->set_label("innovation");
-      innov->mutable_values()->Resize(static_cast<int>(z.size()), 0.0);
-      e = {innov->mutable_values()->mutable_data(), z.size()};
+      innovation = ctx.allocate_like(kInnovation, batch);
+      innovation->set_label("innovation");
+      e = innovation->values();
     }
+    // z and the output share memory when the filter may write in place: the
+    // filter reads z[i] before it writes y[i].
+    driftflow::OutputBatch out = ctx.modify(kOut, batch);
+    const std::span<double> y = out.values();
+    const std::span<const double> z = y;
     for (unsigned c = 0; c < channels_; ++c) filters_[c]->run(z, y, e, n, channels_, c);
-    ctx.emit("out", out);
-    if (innov) ctx.emit("innovation", *innov);
+    ctx.emit(kOut, std::move(out));
+    if (innovation) ctx.emit(kInnovation, std::move(*innovation));
   }
 
   void log_models(Context& ctx, const char* verb) {
@@ -316,7 +319,7 @@ class ArKalmanNode : public driftflow::Node {
   }
 
   std::vector<double> param_phi_;
-  double param_q_, param_r_;
+  std::optional<double> param_q_, param_r_;
   std::size_t estimate_samples_;
   std::string report_file_;
   ak::FilterOptions options_;
@@ -331,7 +334,7 @@ class ArKalmanNode : public driftflow::Node {
   bool said_buffering_ = false;
   std::optional<ModelUpdate> model_;
   unsigned models_received_ = 0;
-  std::vector<Batch> pending_;
+  std::vector<BatchPtr> pending_;
   std::size_t pending_samples_ = 0;
   std::uint64_t samples_in_ = 0;
   std::vector<std::vector<double>> autocov_;
@@ -345,17 +348,15 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "ar_kalman";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Kalman filter for an AR(p) drift model plus white measurement noise";
-  info.role = NodeRole::kFilter;
   info.ports = {
-      input("in", MessageKind::kBatch, "measurements z (centered), any channel count"),
-      input("model", MessageKind::kModel,
-            "ModelUpdate: phi (ar), q (process_variance), r (measurement_variance); samples wait "
-            "for the first one, later ones update the filter",
-            true),
-      output("out", MessageKind::kBatch, "filtered estimate of x"),
-      output("innovation", MessageKind::kBatch, "innovations z - x^- (optional)", true),
+      port(kIn, "measurements z (centered), any channel count"),
+      port(kModel,
+           "ModelUpdate: phi (ar), q (process_variance), r (measurement_variance); samples wait "
+           "for the first one, later ones update the filter"),
+      port(kOut, "filtered estimate of x"),
+      port(kInnovation, "innovations z - x^- (optional)"),
   };
   info.params = {
       param("phi", ParamType::kDoubleList, "",

@@ -4,7 +4,6 @@
 // is logged and written to centering.json in the output folder.
 #include <cmath>
 #include <cstdio>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <nlohmann/json.hpp>
@@ -17,8 +16,12 @@
 
 namespace {
 
+using driftflow::Batch;
+using driftflow::BatchPtr;
 using driftflow::Context;
-using driftflow::msg::Batch;
+
+constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
+constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
 
 std::string format_values(const std::vector<double>& v, const std::string& unit) {
   std::string out;
@@ -33,36 +36,31 @@ std::string format_values(const std::vector<double>& v, const std::string& unit)
 class CenteringNode : public driftflow::Node {
  public:
   explicit CenteringNode(const driftflow::Params& p)
-      : mode_(centering::parse_mode(p.get_string("mode"), p.get_string("running"))),
-        first_samples_(static_cast<std::uint64_t>(p.get_int("first_samples"))),
-        time_constant_s_(p.get_double("time_constant_s")),
-        fixed_(p.has("value") ? p.get_double_list("value") : std::vector<double>{}),
-        report_file_(p.get_string("report_file")) {
+      : mode_(centering::parse_mode(p.get<std::string>("mode"), p.get<std::string>("running"))),
+        first_samples_(static_cast<std::uint64_t>(p.get<std::int64_t>("first_samples"))),
+        time_constant_s_(p.get<double>("time_constant_s")),
+        fixed_(p.optional<std::vector<double>>("value").value_or(std::vector<double>{})),
+        report_file_(p.get<std::string>("report_file")) {
     if (mode_ == centering::Mode::kFixed && fixed_.empty()) {
       throw std::runtime_error(
           "mode 'fixed' needs parameter 'value' (one value, or one per channel)");
     }
   }
 
-  void on_batch(const std::string&, const Batch& batch, Context& ctx) override {
+  void on_batch(driftflow::PortIndex, const Batch& batch, Context& ctx) override {
     if (!center_) start(batch, ctx);
-    if (batch.channels() != channels_) {
-      throw std::runtime_error("input changed from " + std::to_string(channels_) + " to " +
-                               std::to_string(batch.channels()) + " channels at sample " +
-                               std::to_string(batch.first_index()));
-    }
     if (center_->ready()) {
-      Batch out = batch;
-      center(out);
-      ctx.emit("out", out);
+      auto out = ctx.modify(kOut, batch);  // in place when no one else reads the input
+      center_->apply(out.values());
+      ctx.emit(kOut, std::move(out));
       return;
     }
-    center_->observe(driftflow::values(batch));
-    pending_.push_back(batch);
+    center_->observe(batch.values());
+    pending_.emplace_back(&batch);     // held, not copied, until the mean is known
     if (center_->ready()) flush(ctx);  // `first`: the N-th sample just arrived
   }
 
-  void on_input_end(const std::string&, Context& ctx) override {
+  void on_input_end(driftflow::PortIndex, Context& ctx) override {
     if (!center_) {
       ctx.log("input ended without samples; nothing to center");
       return;
@@ -139,14 +137,12 @@ class CenteringNode : public driftflow::Node {
     }
   }
 
-  void center(Batch& b) {
-    center_->apply({b.mutable_values()->mutable_data(), static_cast<std::size_t>(b.values_size())});
-  }
-
   void flush(Context& ctx) {
-    for (Batch& b : pending_) {
-      center(b);
-      ctx.emit("out", b);
+    for (BatchPtr& held : pending_) {
+      auto out = ctx.modify(kOut, *held);
+      held.reset();
+      center_->apply(out.values());
+      ctx.emit(kOut, std::move(out));
     }
     pending_.clear();
     pending_.shrink_to_fit();
@@ -161,18 +157,16 @@ class CenteringNode : public driftflow::Node {
   double rate_ = 0.0;
   std::string unit_;
   std::optional<centering::Centering> center_;
-  std::vector<Batch> pending_;
+  std::vector<BatchPtr> pending_;
 };
 
 driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "centering";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Removes the mean per channel: whole record, first N, running, or fixed";
-  info.role = NodeRole::kFilter;
-  info.ports = {input("in", MessageKind::kBatch, "samples"),
-                output("out", MessageKind::kBatch, "centered samples (same batches)")};
+  info.ports = {port(kIn, "samples"), port(kOut, "centered samples (same batches)")};
   info.params = {
       param("mode", ParamType::kString, "all",
             "all: mean of the whole record (buffers until end of stream); first: mean of the "

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,11 @@ class BinaryReader {
   // Throws std::runtime_error naming the file on open failure or bad size.
   BinaryReader(const std::string& path, SampleFormat format, std::size_t channels);
 
-  // Appends up to max_samples samples (channels values each); 0 at the end.
-  // Throws on a non-finite value, naming the sample index.
+  // Fills `out` with up to out.size() / channels samples (channels values
+  // each) and returns how many; 0 at the end. Throws on a non-finite
+  // value, naming the sample index.
+  std::size_t read(std::span<double> out);
+  // The same, appended to `values`.
   std::size_t read(std::size_t max_samples, std::vector<double>& values);
   std::uint64_t total_samples() const { return total_samples_; }
 
@@ -30,7 +34,16 @@ class BinaryReader {
   std::size_t width_;
   std::uint64_t total_samples_ = 0;
   std::uint64_t read_samples_ = 0;
-  std::vector<unsigned char> buffer_;
+  // Little-endian hosts read the file in chunks of kChunkBytes (one system
+  // call serves many batches) into the format's own type; `chunk_first_` is
+  // the next value not yet handed out.
+  template <class Float>
+  std::size_t read_chunked(std::vector<Float>& chunk, std::span<double> out);
+  std::vector<float> floats_;
+  std::vector<double> doubles_;
+  std::size_t chunk_first_ = 0;
+  bool any_non_finite_ = false;        // in what read_chunked handed out last
+  std::vector<unsigned char> buffer_;  // big-endian hosts only
 };
 
 }  // namespace driftflow::file_source

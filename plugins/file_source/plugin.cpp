@@ -1,6 +1,7 @@
 // file_source: replays a recording (delimiter-separated text or raw
 // little-endian binary) as a Batch stream, as fast as possible or at the
 // declared rate.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <driftflow/plugin.hpp>
@@ -19,6 +20,8 @@ using file_source::BinaryReader;
 using file_source::CsvOptions;
 using file_source::CsvReader;
 using file_source::CsvRow;
+
+constexpr Output<Samples> kOut{"out"};
 
 std::vector<std::string> split_list(const std::string& text) {
   std::vector<std::string> out;
@@ -43,49 +46,58 @@ char delimiter_of(const std::string& name) {
 class FileSource : public Node {
  public:
   explicit FileSource(const Params& p)
-      : path_(p.get_string("path")),
-        rate_(p.get_double("sample_rate_hz")),
-        unit_(p.get_string("unit")),
-        label_(p.get_string("label")),
-        batch_size_(static_cast<std::size_t>(p.get_int("batch_size"))),
-        realtime_(p.get_bool("realtime")),
-        allow_empty_(p.get_bool("allow_empty")),
-        time_tolerance_(p.get_double("time_tolerance")),
-        nonuniform_is_error_(p.get_string("on_nonuniform") == "error") {
-    const std::string& format = p.get_string("format");
+      : path_(p.get<std::string>("path")),
+        rate_(p.get<double>("sample_rate_hz")),
+        unit_(p.get<std::string>("unit")),
+        label_(p.get<std::string>("label")),
+        batch_size_(static_cast<std::size_t>(p.get<std::int64_t>("batch_size"))),
+        realtime_(p.get<bool>("realtime")),
+        allow_empty_(p.get<bool>("allow_empty")),
+        time_tolerance_(p.get<double>("time_tolerance")),
+        nonuniform_is_error_(p.get<std::string>("on_nonuniform") == "error") {
+    const std::string& format = p.get<std::string>("format");
     if (format == "csv") {
       text_.open(path_, std::ios::binary);
       if (!text_) throw std::runtime_error(path_ + ": cannot open file");
       CsvOptions options;
-      options.delimiter = delimiter_of(p.get_string("delimiter"));
-      options.skip_lines = static_cast<std::size_t>(p.get_int("skip_lines"));
-      options.header_line = static_cast<std::size_t>(p.get_int("header_line"));
-      options.columns = split_list(p.get_string("columns"));
-      options.skip_malformed = p.get_string("on_error") == "skip";
-      options.time_column = p.get_int("time_column") - 1;
+      options.delimiter = delimiter_of(p.get<std::string>("delimiter"));
+      options.skip_lines = static_cast<std::size_t>(p.get<std::int64_t>("skip_lines"));
+      options.header_line = static_cast<std::size_t>(p.get<std::int64_t>("header_line"));
+      options.columns = split_list(p.get<std::string>("columns"));
+      options.skip_malformed = p.get<std::string>("on_error") == "skip";
+      options.time_column = p.get<std::int64_t>("time_column") - 1;
       time_column_given_ = options.time_column >= 0;
       csv_ = std::make_unique<CsvReader>(text_, path_, options);
     } else {
+      channels_ = static_cast<std::uint32_t>(p.get<std::int64_t>("channels"));
       binary_ =
           std::make_unique<BinaryReader>(path_,
                                          format == "f32" ? file_source::SampleFormat::kFloat32
                                                          : file_source::SampleFormat::kFloat64,
-                                         static_cast<std::size_t>(p.get_int("channels")));
+                                         channels_);
+      return;
     }
     values_.reserve(batch_size_ * 8);
   }
 
   bool produce(Context& ctx) override {
-    values_.clear();
-    rows_.clear();
-    const std::size_t got =
-        csv_ ? csv_->read(batch_size_, values_, &rows_) : binary_->read(batch_size_, values_);
-    if (got == 0) return false;
-    const auto channels =
-        static_cast<std::uint32_t>(csv_ ? csv_->channels() : values_.size() / got);
-    if (time_column_given_) check_uniform(ctx);
-    msg::Batch batch;
-    batch.set_channels(channels);
+    OutputBatch batch;
+    std::size_t got = 0;
+    if (csv_) {
+      values_.clear();
+      rows_.clear();
+      got = csv_->read(batch_size_, values_, &rows_);
+      if (got == 0) return false;
+      batch = ctx.allocate(kOut, got, static_cast<std::uint32_t>(csv_->channels()));
+      std::copy(values_.begin(), values_.end(), batch.values().begin());
+      if (time_column_given_) check_uniform(ctx);
+    } else {
+      // Binary samples are read straight into the batch.
+      batch = ctx.allocate(kOut, batch_size_, channels_);
+      got = binary_->read(batch.values());
+      if (got == 0) return false;
+      batch.shrink(got);
+    }
     batch.set_sample_rate_hz(rate_);
     batch.set_first_index(next_index_);
     const double t0 = !time_column_given_ || rows_.empty()
@@ -94,9 +106,8 @@ class FileSource : public Node {
     batch.set_first_timestamp_ns(static_cast<std::int64_t>(std::llround(t0 * 1e9)));
     batch.set_unit(unit_);
     batch.set_label(label_);
-    batch.mutable_values()->Add(values_.begin(), values_.end());
     if (realtime_) pace(got);
-    ctx.emit("out", batch);
+    ctx.emit(kOut, std::move(batch));
     next_index_ += got;
     return true;
   }
@@ -167,7 +178,8 @@ class FileSource : public Node {
   std::ifstream text_;
   std::unique_ptr<CsvReader> csv_;
   std::unique_ptr<BinaryReader> binary_;
-  std::vector<double> values_;
+  std::uint32_t channels_ = 1;  // binary
+  std::vector<double> values_;  // text: one batch as parsed
   std::vector<CsvRow> rows_;
   std::uint64_t next_index_ = 0;
   bool time_column_given_ = false;
@@ -180,10 +192,9 @@ class FileSource : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "file_source";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Replays a recorded file (CSV/text or raw f32/f64) as a sample stream";
-  info.role = NodeRole::kSource;
-  info.ports = {output("out", MessageKind::kBatch, "the selected columns, one channel each")};
+  info.ports = {port(kOut, "the selected columns, one channel each")};
   info.params = {
       param("path", ParamType::kString, "", "file to read").require(),
       param("format", ParamType::kString, "csv",

@@ -3,7 +3,6 @@
 // with `latency`, also how late samples arrive (latency_recorder.hpp).
 #include <chrono>
 #include <cstdio>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <nlohmann/json.hpp>
@@ -13,19 +12,20 @@
 
 namespace {
 
+constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
+
 class NullSink : public driftflow::Node {
  public:
   explicit NullSink(const driftflow::Params& params)
-      : quiet_(params.get_bool("quiet")),
-        latency_(params.get_bool("latency")),
+      : quiet_(params.get<bool>("quiet")),
+        latency_(params.get<bool>("latency")),
         warmup_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(params.get_double("latency_warmup_s")))) {}
+            std::chrono::duration<double>(params.get<double>("latency_warmup_s")))) {}
 
-  void on_batch(const std::string&, const driftflow::msg::Batch& batch,
-                driftflow::Context&) override {
+  void on_batch(driftflow::PortIndex, const driftflow::Batch& batch, driftflow::Context&) override {
     const auto now = std::chrono::steady_clock::now();
     if (!started_) started_ = now;
-    const std::uint64_t n = driftflow::sample_count(batch);
+    const std::uint64_t n = batch.samples();
     samples_ += n;
     if (latency_ && n > 0 && now - *started_ >= warmup_) {
       recorder_.add(
@@ -89,10 +89,9 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "null_sink";
-  info.version = "1.1.0";
+  info.version = "2.0.0";
   info.summary = "Counts and discards samples; prints samples and samples/s at the end";
-  info.role = NodeRole::kSink;
-  info.ports = {input("in", MessageKind::kBatch, "samples to count")};
+  info.ports = {port(kIn, "samples to count")};
   info.params = {
       param("quiet", ParamType::kBool, "false", "print nothing at the end"),
       param("latency", ParamType::kBool, "false",
