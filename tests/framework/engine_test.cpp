@@ -21,7 +21,7 @@ std::vector<double> counting(std::size_t n) {
 }
 
 TEST(Engine, EndOfStreamFlowsThroughAChainAndEverySampleArrivesInOrder) {
-  const auto dir = testing::scratch_dir("chain");
+  const testing::ScratchDir dir("chain");
   const auto result = testing::run_text(R"(
 name: "chain"
 node { name: "src" plugin: "test_counter" output_stream: "a"
@@ -36,7 +36,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "c" param { key: "file" val
 }
 
 TEST(Engine, FanOutGivesEveryConsumerEveryMessage) {
-  const auto dir = testing::scratch_dir("fanout");
+  const testing::ScratchDir dir("fanout");
   const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "5000" } param { key: "batch_size" value: "7" } }
@@ -51,7 +51,7 @@ node { name: "right" plugin: "csv_sink" input_stream: "b" param { key: "file" va
 }
 
 TEST(Engine, AFailingMiddleNodeStopsTheGraphAndIsNamed) {
-  const auto dir = testing::scratch_dir("fail");
+  const testing::ScratchDir dir("fail");
   const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "100000000" } param { key: "batch_size" value: "10" } }
@@ -67,7 +67,7 @@ node { name: "sink" plugin: "null_sink" input_stream: "b" param { key: "quiet" v
 
 TEST(Engine, ConstructorAndEndOfStreamFaultsAreNamed) {
   for (const std::string where : {"constructor", "finish"}) {
-    const auto dir = testing::scratch_dir(where);
+    const testing::ScratchDir dir(where);
     const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a" }
 node { name: "bad" plugin: "test_fault" input_stream: "a" output_stream: "b"
@@ -85,7 +85,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "b" }
 }
 
 TEST(Engine, StopRequestDrainsAndLetsTheSinkWrite) {
-  const auto dir = testing::scratch_dir("stop");
+  const testing::ScratchDir dir("stop");
   const Registry registry = testing::test_registry();
   const auto graph = resolve_graph(parse_graph_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"

@@ -94,7 +94,7 @@ TEST(CsvReader, EmptyAndHeaderOnlyGiveNoSamples) {
 }
 
 TEST(BinaryReader, ReadsLittleEndianFloatsAndRefusesTornFiles) {
-  const auto dir = testing::scratch_dir("binary");
+  const testing::ScratchDir dir("binary");
   const std::vector<float> samples{1.5f, -2.0f, 3.25f};
   {
     std::ofstream out(dir / "ok.f32", std::ios::binary);
@@ -120,8 +120,8 @@ TEST(BinaryReader, ReadsLittleEndianFloatsAndRefusesTornFiles) {
 }
 
 TEST(FileSource, EmptyFileIsAnErrorThroughTheGraph) {
-  const auto dir = testing::scratch_dir("empty");
-  testing::write_file(dir / "empty.csv", "time,value\n");
+  const testing::ScratchDir dir("empty");
+  testing::write_text(dir / "empty.csv", "time,value\n");
   const auto result = testing::run_text(R"(
 node { name: "source" plugin: "file_source" output_stream: "a"
        param { key: "path" value: ")" + (dir / "empty.csv").string() +
@@ -134,8 +134,8 @@ node { name: "sink" plugin: "null_sink" input_stream: "a" })",
 }
 
 TEST(FileSource, NonUniformTimestampsAreRefusedWithTheLine) {
-  const auto dir = testing::scratch_dir("uneven");
-  testing::write_file(dir / "t.csv", "0.00,1\n0.01,2\n0.02,3\n0.05,4\n");
+  const testing::ScratchDir dir("uneven");
+  testing::write_text(dir / "t.csv", "0.00,1\n0.01,2\n0.02,3\n0.05,4\n");
   const auto result = testing::run_text(R"(
 node { name: "source" plugin: "file_source" output_stream: "a"
        param { key: "path" value: ")" + (dir / "t.csv").string() +

@@ -1,7 +1,7 @@
 # End-to-end tests of network streams: two driftflow processes (or one and
 # a hand-made ZeroMQ peer) on 127.0.0.1 with ephemeral ports.
 driftflow_add_test(test_network SOURCES network_e2e_test.cpp network_peer_test.cpp
-  network_fan_test.cpp process.cpp link_helpers.cpp
+  network_fan_test.cpp link_helpers.cpp
   LIBS driftflow::host nlohmann_json::nlohmann_json)
 add_dependencies(test_network driftflow_cli file_source csv_sink null_sink)
 
@@ -9,6 +9,5 @@ add_dependencies(test_network driftflow_cli file_source csv_sink null_sink)
 # made of network namespaces (root only; skipped otherwise).
 driftflow_add_test(test_network_links
   SOURCES network_link_cut_test.cpp network_netns_test.cpp tcp_proxy.cpp link_helpers.cpp
-          process.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_network_links driftflow_cli file_source csv_sink)

@@ -1,14 +1,26 @@
 #include "link_helpers.hpp"
 
-#include <sys/wait.h>
-
-#include <chrono>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <thread>
 
 namespace nettest {
+
+Child run_graph(const std::filesystem::path& graph, const std::filesystem::path& out,
+                const std::filesystem::path& log) {
+  return spawn_cli({"run", graph.string(), "--out", out.string()}, log);
+}
+
+void write_ramp_csv(const std::filesystem::path& path, std::size_t samples) {
+  std::string text = "value\n";
+  text.reserve(samples * 12);
+  for (std::size_t i = 0; i < samples; ++i) {
+    text += std::to_string(i / 4);
+    static const char* quarters[] = {"", ".25", ".5", ".75"};
+    text += quarters[i % 4];
+    text += '\n';
+  }
+  write_text(path, text);
+}
 
 std::string capture_graph_text(const std::filesystem::path& input, const std::string& extra_params,
                                const std::string& endpoint, const std::string& binding) {
@@ -39,37 +51,6 @@ std::uint16_t port_of(const std::string& endpoint) {
   const auto colon = endpoint.rfind(':');
   if (colon == std::string::npos) return 0;
   return static_cast<std::uint16_t>(std::stoul(endpoint.substr(colon + 1)));
-}
-
-int wait_exit_within(Child& child, int seconds) {
-  if (child.pid <= 0) return -2;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
-  while (true) {
-    int status = 0;
-    const pid_t got = waitpid(child.pid, &status, WNOHANG);
-    if (got == child.pid) {
-      child.pid = -1;
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    if (got < 0) {
-      child.pid = -1;  // not our child any more: no exit code to report
-      return -2;
-    }
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill_hard(child);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-}
-
-Reaper::~Reaper() {
-  for (auto& c : children_) kill_hard(*c);
-}
-
-Child& Reaper::add(Child child) {
-  children_.push_back(std::make_unique<Child>(child));
-  return *children_.back();
 }
 
 std::vector<Range> reported_gaps(const std::string& log) {

@@ -1,16 +1,38 @@
 #pragma once
-// Helpers shared by the link tests (proxy cuts, network namespaces): graph
-// text for a capture and a processing graph, the sender's bound endpoint,
-// and children that are always killed, even when an assertion fails.
+// Helpers shared by the network tests: graph text for a capture and a
+// processing graph, starting them, the sender's bound endpoint, the input
+// ramp, and what the receiver reports lost.
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "files.hpp"
 #include "process.hpp"
+#include "scratch_dir.hpp"
 
 namespace nettest {
+
+using namespace driftflow::testing;
+
+// Length of the long streams: ThreadSanitizer runs these graphs some 50
+// times slower, and the races it looks for do not need the volume.
+constexpr std::uint64_t stream_samples(std::uint64_t normal) {
+#if defined(__SANITIZE_THREAD__)
+  return normal / 10;
+#else
+  return normal;
+#endif
+}
+
+// `driftflow run GRAPH --out OUT`, stdout and stderr to LOG.
+Child run_graph(const std::filesystem::path& graph, const std::filesystem::path& out,
+                const std::filesystem::path& log);
+
+// One column "value", row i holds i * 0.25 (exact in binary).
+void write_ramp_csv(const std::filesystem::path& path, std::size_t samples);
+
+using Row = SinkSample;
 
 // file_source (the ramp in `input`, plus `extra_params`) -> stream "raw"
 // bound at `endpoint` with the binding fields `binding`.
@@ -22,23 +44,6 @@ std::string process_graph_text(const std::string& endpoint, const std::string& b
 // "tcp://HOST:PORT" from the sender's "bound at" log line, or "".
 std::string bound_endpoint(const Child& sender);
 std::uint16_t port_of(const std::string& endpoint);
-
-// Exit code, or -1 after `seconds` (the child is then killed).
-int wait_exit_within(Child& child, int seconds);
-
-// Kills (SIGKILL) and reaps every registered child that still runs when
-// the test leaves its scope, whichever way it leaves.
-class Reaper {
- public:
-  Reaper() = default;
-  Reaper(const Reaper&) = delete;
-  Reaper& operator=(const Reaper&) = delete;
-  ~Reaper();
-  Child& add(Child child);
-
- private:
-  std::vector<std::unique_ptr<Child>> children_;
-};
 
 // Gap ranges [first, end) from the receiver's "gap: ... lost samples [a, b)" lines.
 struct Range {

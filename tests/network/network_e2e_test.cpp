@@ -7,7 +7,6 @@
 #include <regex>
 
 #include "link_helpers.hpp"
-#include "process.hpp"
 
 namespace {
 
@@ -40,7 +39,7 @@ void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_
 // a state file gets it all again from sample 0.
 TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   constexpr std::size_t kSamples = stream_samples(1000000);
-  const auto dir = scratch("restart");
+  const ScratchDir dir("restart");
   write_ramp_csv(dir / "in.csv", kSamples);
   write_text(dir / "capture.pbtxt",
              capture_graph(dir / "in.csv",
@@ -67,7 +66,7 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
   std::cout << "receiver killed mid-stream " << mid_stream_kills << " of 2 times\n";
-  expect_ramp(read_sink_csv(dir / "final" / "out.csv"), 0, kSamples);
+  expect_ramp(read_sink_samples(dir / "final" / "out.csv"), 0, kSamples);
   const std::string received = read_text(dir / "final" / "network.json");
   EXPECT_EQ(json_field(received, "samples"), kSamples);
   EXPECT_EQ(json_field(received, "gaps"), 0u);
@@ -80,7 +79,7 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
 // position: the final sink holds exactly the samples from that position on.
 TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
   constexpr std::size_t kSamples = 200000;
-  const auto dir = scratch("state");
+  const ScratchDir dir("state");
   write_ramp_csv(dir / "in.csv", kSamples);
   write_text(dir / "capture.pbtxt",
              capture_graph(dir / "in.csv",
@@ -112,7 +111,7 @@ TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
                       ", sample " + std::string(m[3])),
             std::string::npos)
       << read_text(second.log);
-  expect_ramp(read_sink_csv(dir / "run1" / "out.csv"), sample, kSamples);
+  expect_ramp(read_sink_samples(dir / "run1" / "out.csv"), sample, kSamples);
 }
 
 // drop_oldest with a buffer of 10 s at 100 Hz = 1000 samples and no
@@ -120,7 +119,7 @@ TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
 // and the receiver says exactly so.
 TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
   constexpr std::size_t kSamples = 10000;
-  const auto dir = scratch("overflow");
+  const ScratchDir dir("overflow");
   write_ramp_csv(dir / "in.csv", kSamples);
   write_text(dir / "capture.pbtxt",
              capture_graph(dir / "in.csv",
@@ -139,7 +138,7 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
   EXPECT_NE(read_text(receiver.log).find("lost samples [0, 9000) = 9000 samples"),
             std::string::npos)
       << read_text(receiver.log);
-  expect_ramp(read_sink_csv(dir / "run" / "out.csv"), 9000, kSamples);
+  expect_ramp(read_sink_samples(dir / "run" / "out.csv"), 9000, kSamples);
   const std::string received = read_text(dir / "run" / "network.json");
   EXPECT_EQ(json_field(received, "gaps"), 1u);
   EXPECT_EQ(json_field(received, "lost_samples"), 9000u);
@@ -151,7 +150,7 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
 }
 
 TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
-  const auto dir = scratch("nokeys");
+  const ScratchDir dir("nokeys");
   write_ramp_csv(dir / "in.csv", 10);
   write_text(dir / "capture.pbtxt", capture_graph(dir / "in.csv", "", ""));
   Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");

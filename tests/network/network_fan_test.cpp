@@ -6,7 +6,6 @@
 #include <map>
 
 #include "link_helpers.hpp"
-#include "process.hpp"
 
 namespace {
 
@@ -27,7 +26,7 @@ void expect_each_index(const std::vector<Row>& rows, int times) {
 }
 
 TEST(NetworkFan, OneCaptureStreamReachesTwoProcessingGraphsWhole) {
-  const auto dir = scratch("fan_out");
+  const ScratchDir dir("fan_out");
   write_ramp_csv(dir / "in.csv", kSamples);
   // receivers: 2 — the capture waits until both have acknowledged the end;
   // its replay buffer holds the whole stream, so the receiver that comes
@@ -35,25 +34,23 @@ TEST(NetworkFan, OneCaptureStreamReachesTwoProcessingGraphsWhole) {
   write_text(dir / "capture.pbtxt",
              capture_graph_text(dir / "in.csv", "", "tcp://127.0.0.1:*",
                                 "insecure: true receivers: 2 replay_seconds: 100000"));
-  Reaper reaper;
-  Child& sender =
-      reaper.add(run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log"));
+  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-  std::vector<Child*> receivers;
+  std::vector<Child> receivers;
   for (const std::string name : {"a", "b"}) {
     write_text(dir / ("process_" + name + ".pbtxt"),
                process_graph_text(endpoint, "insecure: true peer_id: \"process-" + name + "\""));
-    receivers.push_back(&reaper.add(run_graph(dir / ("process_" + name + ".pbtxt"),
-                                              dir / ("run_" + name), dir / (name + ".log"))));
+    receivers.push_back(run_graph(dir / ("process_" + name + ".pbtxt"), dir / ("run_" + name),
+                                  dir / (name + ".log")));
   }
-  for (Child* receiver : receivers) {
-    ASSERT_EQ(wait_exit_within(*receiver, 60), 0) << read_text(receiver->log);
+  for (Child& receiver : receivers) {
+    ASSERT_EQ(wait_exit(receiver, std::chrono::seconds(60)), 0) << read_text(receiver.log);
   }
-  ASSERT_EQ(wait_exit_within(sender, 30), 0) << read_text(sender.log);
+  ASSERT_EQ(wait_exit(sender, std::chrono::seconds(30)), 0) << read_text(sender.log);
   for (const std::string name : {"a", "b"}) {
     SCOPED_TRACE("receiver " + name);
-    expect_each_index(read_sink_csv(dir / ("run_" + name) / "out.csv"), 1);
+    expect_each_index(read_sink_samples(dir / ("run_" + name) / "out.csv"), 1);
     EXPECT_NE(read_text(sender.log).find("receiver 'process-" + name + "' has the whole stream"),
               std::string::npos)
         << read_text(sender.log);
@@ -61,27 +58,26 @@ TEST(NetworkFan, OneCaptureStreamReachesTwoProcessingGraphsWhole) {
 }
 
 TEST(NetworkFan, TwoCaptureGraphsIntoOneProcessingGraphKeepTheirProducerIds) {
-  const auto dir = scratch("fan_in");
+  const ScratchDir dir("fan_in");
   write_ramp_csv(dir / "in.csv", kSamples);
   // The processing graph binds and waits for two producers' ends.
   write_text(dir / "process.pbtxt",
              process_graph_text("tcp://127.0.0.1:*", "mode: BIND insecure: true producers: 2"));
-  Reaper reaper;
-  Child& receiver = reaper.add(run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log"));
+  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   const std::string endpoint = bound_endpoint(receiver);
   ASSERT_FALSE(endpoint.empty()) << read_text(receiver.log);
-  std::vector<Child*> senders;
+  std::vector<Child> senders;
   for (const std::string name : {"east", "west"}) {
     write_text(dir / ("capture_" + name + ".pbtxt"),
                capture_graph_text(dir / "in.csv", "", endpoint,
                                   "mode: CONNECT insecure: true peer_id: \"" + name + "\""));
-    senders.push_back(&reaper.add(run_graph(dir / ("capture_" + name + ".pbtxt"),
-                                            dir / ("cap_" + name), dir / (name + ".log"))));
+    senders.push_back(run_graph(dir / ("capture_" + name + ".pbtxt"), dir / ("cap_" + name),
+                                dir / (name + ".log")));
   }
-  ASSERT_EQ(wait_exit_within(receiver, 60), 0) << read_text(receiver.log);
-  for (Child* sender : senders)
-    ASSERT_EQ(wait_exit_within(*sender, 30), 0) << read_text(sender->log);
-  expect_each_index(read_sink_csv(dir / "run" / "out.csv"), 2);
+  ASSERT_EQ(wait_exit(receiver, std::chrono::seconds(60)), 0) << read_text(receiver.log);
+  for (Child& sender : senders)
+    ASSERT_EQ(wait_exit(sender, std::chrono::seconds(30)), 0) << read_text(sender.log);
+  expect_each_index(read_sink_samples(dir / "run" / "out.csv"), 2);
   const std::string log = read_text(receiver.log);
   for (const std::string name : {"east", "west"}) {
     EXPECT_NE(log.find("producer '" + name + "' ended its stream after sample 20000"),

@@ -44,16 +44,14 @@ bool wait_cuts(const TcpProxy& proxy, int n, const Child& receiver) {
 
 TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
   constexpr std::uint64_t kSamples = stream_samples(1000000);
-  const auto dir = scratch("link_cut");
+  const ScratchDir dir("link_cut");
   write_ramp_csv(dir / "in.csv", kSamples);
   // Unpaced: the sender's replay buffer (64 MiB) holds the whole stream,
   // so under `block` nothing may be lost however long the outage.
   write_text(dir / "capture.pbtxt",
              capture_graph_text(dir / "in.csv", "  param { key: \"batch_size\" value: \"500\" }\n",
                                 "tcp://127.0.0.1:*", "insecure: true"));
-  Reaper reaper;
-  Child& sender =
-      reaper.add(run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log"));
+  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   TcpProxy proxy(port_of(endpoint));
@@ -61,7 +59,7 @@ TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
       dir / "process.pbtxt",
       process_graph_text("tcp://127.0.0.1:" + std::to_string(proxy.port()), "insecure: true"));
   proxy.cut_after(2 * kMinBytesPerSample / 8 * kSamples);
-  Child& receiver = reaper.add(run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log"));
+  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_TRUE(wait_cuts(proxy, 1, receiver)) << read_text(receiver.log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // outage: reconnects refused
   proxy.cut_after(5 * kMinBytesPerSample / 8 * kSamples);
@@ -70,9 +68,9 @@ TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   proxy.restore();
 
-  ASSERT_EQ(wait_exit_within(receiver, 60), 0) << read_text(receiver.log);
-  ASSERT_EQ(wait_exit_within(sender, 30), 0) << read_text(sender.log);
-  expect_exact_ramp(read_sink_csv(dir / "run" / "out.csv"), kSamples);
+  ASSERT_EQ(wait_exit(receiver, std::chrono::seconds(60)), 0) << read_text(receiver.log);
+  ASSERT_EQ(wait_exit(sender, std::chrono::seconds(30)), 0) << read_text(sender.log);
+  expect_exact_ramp(read_sink_samples(dir / "run" / "out.csv"), kSamples);
   const std::string received = read_text(dir / "run" / "network.json");
   EXPECT_EQ(json_field(received, "samples"), kSamples) << received;
   EXPECT_EQ(json_field(received, "gaps"), 0u) << received;
@@ -100,7 +98,7 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
                   "under ThreadSanitizer the whole stream is evicted first";
 #endif
   constexpr std::uint64_t kSamples = 300000;
-  const auto dir = scratch("link_cut_drop");
+  const ScratchDir dir("link_cut_drop");
   write_ramp_csv(dir / "in.csv", kSamples);
   write_text(dir / "capture.pbtxt",
              capture_graph_text(dir / "in.csv",
@@ -110,9 +108,7 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
                                 "tcp://127.0.0.1:*",
                                 "insecure: true replay_seconds: 0.02 backpressure: "
                                 "\"drop_oldest\""));
-  Reaper reaper;
-  Child& sender =
-      reaper.add(run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log"));
+  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   TcpProxy proxy(port_of(endpoint));
@@ -120,7 +116,7 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
       dir / "process.pbtxt",
       process_graph_text("tcp://127.0.0.1:" + std::to_string(proxy.port()), "insecure: true"));
   proxy.cut_after(kMinBytesPerSample * kSamples / 4);
-  Child& receiver = reaper.add(run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log"));
+  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_TRUE(wait_cuts(proxy, 1, receiver)) << read_text(receiver.log);
   // The outage outlasts the buffer: wait for the sender to say it evicted.
   const std::size_t log_before = read_text(sender.log).size();
@@ -135,9 +131,9 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   proxy.restore();
 
-  ASSERT_EQ(wait_exit_within(receiver, 60), 0) << read_text(receiver.log);
-  ASSERT_EQ(wait_exit_within(sender, 30), 0) << read_text(sender.log);
-  const auto rows = read_sink_csv(dir / "run" / "out.csv");
+  ASSERT_EQ(wait_exit(receiver, std::chrono::seconds(60)), 0) << read_text(receiver.log);
+  ASSERT_EQ(wait_exit(sender, std::chrono::seconds(30)), 0) << read_text(sender.log);
+  const auto rows = read_sink_samples(dir / "run" / "out.csv");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_TRUE(i == 0 || rows[i].index > rows[i - 1].index)
         << "row " << i << ": index " << rows[i].index << " after " << rows[i - 1].index;

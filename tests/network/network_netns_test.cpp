@@ -4,16 +4,12 @@
 // every sample of the ramp must arrive (row i holds i * 0.25). Needs root
 // and iproute2; skipped with the reason otherwise. The namespaces are
 // deleted and the processes killed however the test ends.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <unistd.h>
 
-#include <cstdlib>
+#include <fstream>
 
 #include "link_helpers.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -26,9 +22,13 @@ std::string find_ip() {
   return "";
 }
 
-// Runs a shell command, its output into `log`; true on exit code 0.
-bool sh(const std::string& command, const std::filesystem::path& log) {
-  return std::system((command + " >>" + log.string() + " 2>&1").c_str()) == 0;
+// Runs `ip ARGS`, its output appended to `log`; true on exit code 0.
+bool ip_command(const std::string& ip, std::vector<std::string> args,
+                const std::filesystem::path& log) {
+  args.insert(args.begin(), ip);
+  const auto r = run_process(args);
+  std::ofstream(log, std::ios::app) << r.out;
+  return r.exit_code == 0;
 }
 
 // Namespaces left by an earlier run of this test that was killed before
@@ -42,7 +42,7 @@ void delete_stale_namespaces(const std::string& ip, const std::filesystem::path&
     const std::string pid = name.substr(11, name.find('x') - 11);
     if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
     if (std::filesystem::exists("/proc/" + pid, ec)) continue;
-    sh(ip + " netns delete " + name, log);
+    ip_command(ip, {"netns", "delete", name}, log);
   }
 }
 
@@ -56,23 +56,22 @@ class NamespacePair {
     b_ = "driftflow_b" + tag;
     // Interface names are limited to 15 characters.
     const std::string va = "dfa" + tag.substr(0, 11), vb = "dfb" + tag.substr(0, 11);
-    made_a_ = sh(ip_ + " netns add " + a_, log_);
-    made_b_ = made_a_ && sh(ip_ + " netns add " + b_, log_);
+    made_a_ = run_ip({"netns", "add", a_});
+    made_b_ = made_a_ && run_ip({"netns", "add", b_});
     ok_ =
         made_b_ &&
-        sh(ip_ + " link add " + va + " netns " + a_ + " type veth peer name " + vb + " netns " + b_,
-           log_) &&
-        sh(ip_ + " -n " + a_ + " addr add 10.200.0.1/24 dev " + va, log_) &&
-        sh(ip_ + " -n " + b_ + " addr add 10.200.0.2/24 dev " + vb, log_) &&
-        sh(ip_ + " -n " + a_ + " link set " + va + " up", log_) &&
-        sh(ip_ + " -n " + b_ + " link set " + vb + " up", log_) &&
-        sh(ip_ + " -n " + a_ + " link set lo up", log_) &&
-        sh(ip_ + " -n " + b_ + " link set lo up", log_);
+        run_ip({"link", "add", va, "netns", a_, "type", "veth", "peer", "name", vb, "netns", b_}) &&
+        run_ip({"-n", a_, "addr", "add", "10.200.0.1/24", "dev", va}) &&
+        run_ip({"-n", b_, "addr", "add", "10.200.0.2/24", "dev", vb}) &&
+        run_ip({"-n", a_, "link", "set", va, "up"}) &&
+        run_ip({"-n", b_, "link", "set", vb, "up"}) &&
+        run_ip({"-n", a_, "link", "set", "lo", "up"}) &&
+        run_ip({"-n", b_, "link", "set", "lo", "up"});
   }
   ~NamespacePair() {
     // Deleting a namespace destroys its end of the veth, and with it the pair.
-    if (made_a_) sh(ip_ + " netns delete " + a_, log_);
-    if (made_b_) sh(ip_ + " netns delete " + b_, log_);
+    if (made_a_) run_ip({"netns", "delete", a_});
+    if (made_b_) run_ip({"netns", "delete", b_});
   }
   NamespacePair(const NamespacePair&) = delete;
   NamespacePair& operator=(const NamespacePair&) = delete;
@@ -83,6 +82,8 @@ class NamespacePair {
   const std::string& b() const { return b_; }
 
  private:
+  bool run_ip(const std::vector<std::string>& args) { return ip_command(ip_, args, log_); }
+
   std::string ip_;
   std::filesystem::path log_;
   std::string a_, b_;
@@ -109,7 +110,7 @@ TEST(NetworkNamespaces, CaptureAndProcessingOnTwoHostsGetEverySample) {
                     "network namespaces";
   }
   constexpr std::uint64_t kSamples = 100000;
-  const auto dir = scratch("netns");
+  const ScratchDir dir("netns");
   const auto setup_log = dir / "ip.log";
   delete_stale_namespaces(ip, setup_log);
   NamespacePair hosts(ip, setup_log);
@@ -125,20 +126,20 @@ TEST(NetworkNamespaces, CaptureAndProcessingOnTwoHostsGetEverySample) {
   write_text(dir / "capture.pbtxt",
              capture_graph_text(dir / "in.csv", "  param { key: \"batch_size\" value: \"250\" }\n",
                                 "tcp://10.200.0.1:*", "insecure: true"));
-  Reaper reaper;  // declared after `hosts`: the processes die before the namespaces go
-  Child& sender = reaper.add(
-      run_in_namespace(ip, hosts.a(), dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log"));
+  // Declared after `hosts`: the processes die before the namespaces go.
+  Child sender =
+      run_in_namespace(ip, hosts.a(), dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
   ASSERT_GT(sender.pid, 0) << "cannot start " << ip;
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_EQ(endpoint.rfind("tcp://10.200.0.1:", 0), 0u) << read_text(dir / "capture.log");
   write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
-  Child& receiver = reaper.add(
-      run_in_namespace(ip, hosts.b(), dir / "process.pbtxt", dir / "run", dir / "process.log"));
+  Child receiver =
+      run_in_namespace(ip, hosts.b(), dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_GT(receiver.pid, 0) << "cannot start " << ip;
 
-  ASSERT_EQ(wait_exit_within(receiver, 60), 0) << read_text(receiver.log);
-  ASSERT_EQ(wait_exit_within(sender, 30), 0) << read_text(sender.log);
-  const auto rows = read_sink_csv(dir / "run" / "out.csv");
+  ASSERT_EQ(wait_exit(receiver, std::chrono::seconds(60)), 0) << read_text(receiver.log);
+  ASSERT_EQ(wait_exit(sender, std::chrono::seconds(30)), 0) << read_text(sender.log);
+  const auto rows = read_sink_samples(dir / "run" / "out.csv");
   ASSERT_EQ(rows.size(), kSamples);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].index, i) << "row " << i;

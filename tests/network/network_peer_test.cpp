@@ -11,7 +11,6 @@
 #include "link_helpers.hpp"
 #include "network_protocol.hpp"
 #include "network_security.hpp"
-#include "process.hpp"
 
 namespace {
 
@@ -61,7 +60,7 @@ std::optional<WireHeader> receive(zmq::socket_t& socket, int ms) {
 }
 
 TEST(NetworkPeer, SenderRefusesAReceiverWithAnotherMajorVersion) {
-  const auto dir = scratch("version_sender");
+  const ScratchDir dir("version_sender");
   write_text(dir / "capture.pbtxt", slow_capture(dir, "insecure: true"));
   Child sender = run_graph(dir / "capture.pbtxt", dir / "out", dir / "capture.log");
   const std::string endpoint = bound_endpoint(sender);
@@ -81,7 +80,7 @@ TEST(NetworkPeer, SenderRefusesAReceiverWithAnotherMajorVersion) {
 }
 
 TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
-  const auto dir = scratch("version_receiver");
+  const ScratchDir dir("version_receiver");
   zmq::context_t context;
   zmq::socket_t router(context, zmq::socket_type::router);
   router.set(zmq::sockopt::linger, 0);
@@ -122,7 +121,7 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
 // sender keeps waiting; the repeated one gets BYE, again for every repeat;
 // once the receiver has gone the sender exits 0 without a stop signal.
 TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceiverLeaves) {
-  const auto dir = scratch("bye");
+  const ScratchDir dir("bye");
   write_text(dir / "capture.pbtxt", slow_capture(dir, "insecure: true"));
   Child sender = run_graph(dir / "capture.pbtxt", dir / "out", dir / "capture.log");
   const std::string endpoint = bound_endpoint(sender);
@@ -167,7 +166,7 @@ TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceive
                                    << read_text(sender.log);
   }
   dealer.reset();  // the receiver leaves
-  EXPECT_EQ(wait_exit_within(sender, 10), 0) << read_text(sender.log);
+  EXPECT_EQ(wait_exit(sender, std::chrono::seconds(10)), 0) << read_text(sender.log);
   EXPECT_NE(read_text(sender.log).find("receiver 'test-peer' has the whole stream"),
             std::string::npos)
       << read_text(sender.log);
@@ -195,7 +194,7 @@ void curve_client(zmq::socket_t& socket, const Keys& keys, const std::filesystem
 }
 
 TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
-  const auto dir = scratch("curve");
+  const ScratchDir dir("curve");
   const Keys keys = make_keys(dir);
   write_text(dir / "capture.pbtxt", slow_capture(dir, "secret_key_file: \"" + keys.server.string() +
                                                           ".key\" trusted_key_file: \"" +
@@ -235,7 +234,7 @@ TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
-  const auto rows = read_sink_csv(dir / "run" / "out.csv");
+  const auto rows = read_sink_samples(dir / "run" / "out.csv");
   ASSERT_EQ(rows.size(), 2000u);
   EXPECT_EQ(rows.back().index, 1999u);
   EXPECT_EQ(rows.back().value, 1999 * 0.25);
@@ -245,7 +244,7 @@ TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
 }
 
 TEST(NetworkCurve, InsecureReceiverGetsNothingFromASecureSender) {
-  const auto dir = scratch("curve_insecure");
+  const ScratchDir dir("curve_insecure");
   const Keys keys = make_keys(dir);
   write_text(dir / "capture.pbtxt", slow_capture(dir, "secret_key_file: \"" + keys.server.string() +
                                                           ".key\" trusted_key_file: \"" +

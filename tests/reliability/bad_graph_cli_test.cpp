@@ -13,25 +13,25 @@ node { name: "k" plugin: "null_sink" input_stream: "a" }
 )";
 
 TEST(BadGraphCli, EmptyFileHasNoNodes) {
-  const auto dir = testing::scratch_dir("rel_empty_graph");
-  const auto r = run_graph_text(dir, "", "", "empty.pbtxt");
+  const testing::ScratchDir dir("rel_empty_graph");
+  const auto r = run_graph_text(dir, "", {}, "empty.pbtxt");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r, "empty.pbtxt: graph has no nodes")) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "nothing ran";
 }
 
 TEST(BadGraphCli, BinaryGarbageIsASyntaxErrorAtLineOne) {
-  const auto dir = testing::scratch_dir("rel_garbage_graph");
+  const testing::ScratchDir dir("rel_garbage_graph");
   std::string garbage;
   for (int i = 0; i < 256; ++i) garbage += static_cast<char>((i * 167 + 13) & 0xFF);
-  const auto r = run_graph_text(dir, garbage, "", "garbage.pbtxt");
+  const auto r = run_graph_text(dir, garbage, {}, "garbage.pbtxt");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r, "garbage.pbtxt:1:")) << r.out;
   EXPECT_TRUE(has(r, "syntax error")) << r.out;
 }
 
 TEST(BadGraphCli, UnknownTopLevelFieldNamesLineAndField) {
-  const auto dir = testing::scratch_dir("rel_unknown_field");
+  const testing::ScratchDir dir("rel_unknown_field");
   const auto r = run_graph_text(dir, "name: \"x\"\n" + kCounterAndSink + "bogus_field: 3\n");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r,
@@ -41,14 +41,14 @@ TEST(BadGraphCli, UnknownTopLevelFieldNamesLineAndField) {
 }
 
 TEST(BadGraphCli, UnterminatedBlockIsASyntaxError) {
-  const auto dir = testing::scratch_dir("rel_unterminated");
+  const testing::ScratchDir dir("rel_unterminated");
   const auto r = run_graph_text(dir, "name: \"x\"\nnode { name: \"s\" plugin: \"test_counter\"\n");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r, "g.pbtxt:3:1: syntax error")) << r.out;
 }
 
 TEST(BadGraphCli, NodeWithoutPluginOrName) {
-  const auto dir = testing::scratch_dir("rel_node_fields");
+  const testing::ScratchDir dir("rel_node_fields");
   const auto no_plugin = run_graph_text(dir, "node { name: \"a\" }\n");
   EXPECT_EQ(no_plugin.exit_code, 2) << no_plugin.out;
   EXPECT_TRUE(has(no_plugin, "g.pbtxt:1:1: node 'a': unknown plugin ''")) << no_plugin.out;
@@ -61,7 +61,7 @@ TEST(BadGraphCli, NodeWithoutPluginOrName) {
 }
 
 TEST(BadGraphCli, WrongParameterTypesAreAllReportedWithTheirColumn) {
-  const auto dir = testing::scratch_dir("rel_param_types");
+  const testing::ScratchDir dir("rel_param_types");
   const auto r = run_graph_text(dir, R"(name: "x"
 node { name: "s" plugin: "test_counter" output_stream: "a" }
 node { name: "k" plugin: "test_fault" input_stream: "a" output_stream: "b" param { key: "taps" value: "1,x,3" } param { key: "after" value: "2.5" } }
@@ -79,14 +79,14 @@ node { name: "z" plugin: "null_sink" input_stream: "b" param { key: "quiet" valu
 }
 
 TEST(BadGraphCli, MissingGraphFileIsNamed) {
-  const auto dir = testing::scratch_dir("rel_missing_graph");
-  const auto r = testing::run_command(testing::cli() + "run " + (dir / "nope.pbtxt").string());
+  const testing::ScratchDir dir("rel_missing_graph");
+  const auto r = testing::run_cli({"run", (dir / "nope.pbtxt").string()});
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r, (dir / "nope.pbtxt").string() + ": cannot open graph file")) << r.out;
 }
 
 TEST(BadGraphCli, BadNetworkEndpointIsFoundAtValidationWithItsLine) {
-  const auto dir = testing::scratch_dir("rel_bad_endpoint");
+  const testing::ScratchDir dir("rel_bad_endpoint");
   const auto r = run_graph_text(
       dir, "name: \"x\"\n" + kCounterAndSink + "network { stream: \"a\" endpoint: \"udp://x\" }\n");
   EXPECT_EQ(r.exit_code, 2) << r.out;
@@ -100,15 +100,14 @@ TEST(BadGraphCli, BadNetworkEndpointIsFoundAtValidationWithItsLine) {
 
 // `validate` finds the same problems as `run`, each with its line.
 TEST(BadGraphCli, ValidateNamesEveryBadNetworkBinding) {
-  const auto dir = testing::scratch_dir("rel_bad_bindings");
-  testing::write_file(dir / "g.pbtxt",
+  const testing::ScratchDir dir("rel_bad_bindings");
+  testing::write_text(dir / "g.pbtxt",
                       "name: \"x\"\n" + kCounterAndSink +
                           "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:5\" insecure: true"
                           " state_file: \"pos\" }\n"
                           "network { stream: \"nobody\" endpoint: \"tcp://127.0.0.1:6\" }\n"
                           "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:7\" }\n");
-  const auto r = testing::run_command(testing::cli() + "validate " + (dir / "g.pbtxt").string() +
-                                      kTestPlugins);
+  const auto r = cli_with_test_plugins({"validate", (dir / "g.pbtxt").string()});
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r, "g.pbtxt:5:1: network stream 'a': state_file is for input streams")) << r.out;
   EXPECT_TRUE(

@@ -11,20 +11,10 @@
 namespace driftflow::reliability {
 namespace {
 
-std::string file_to_csv(const std::filesystem::path& input, const std::string& format) {
-  return R"(name: "rec"
-node { name: "source" plugin: "file_source" output_stream: "raw"
-  param { key: "path" value: ")" +
-         input.string() + R"(" } param { key: "format" value: ")" + format + R"(" }
-  param { key: "sample_rate_hz" value: "100" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "file" value: "r.csv" } }
-)";
-}
-
 void write_f32(const std::filesystem::path& path, const std::vector<float>& values) {
   std::string bytes(values.size() * sizeof(float), '\0');
   std::memcpy(bytes.data(), values.data(), bytes.size());  // little-endian host
-  testing::write_file(path, bytes);
+  testing::write_text(path, bytes);
 }
 
 bool plugin_built(const std::string& name) {
@@ -32,8 +22,8 @@ bool plugin_built(const std::string& name) {
 }
 
 TEST(BadRecordCli, NanAndInfInACsvAreRefusedWithTheLine) {
-  const auto dir = testing::scratch_dir("rel_nan_csv");
-  testing::write_file(dir / "nan.csv", "1\n2\nnan\n3\n");
+  const testing::ScratchDir dir("rel_nan_csv");
+  testing::write_text(dir / "nan.csv", "1\n2\nnan\n3\n");
   const auto r = run_graph_text(dir, file_to_csv(dir / "nan.csv", "csv"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r, "failed: node 'source': " + (dir / "nan.csv").string() +
@@ -41,14 +31,14 @@ TEST(BadRecordCli, NanAndInfInACsvAreRefusedWithTheLine) {
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv")) << "no result from a bad record";
 
-  testing::write_file(dir / "inf.csv", "1\n-inf\n");
+  testing::write_text(dir / "inf.csv", "1\n-inf\n");
   const auto inf = run_graph_text(dir, file_to_csv(dir / "inf.csv", "csv"));
   EXPECT_EQ(inf.exit_code, 1) << inf.out;
   EXPECT_TRUE(has(inf, (dir / "inf.csv").string() + ":2: field 1 is not finite (-inf)")) << inf.out;
 }
 
 TEST(BadRecordCli, NanAndInfInAnF32FileAreRefusedWithTheSample) {
-  const auto dir = testing::scratch_dir("rel_nan_f32");
+  const testing::ScratchDir dir("rel_nan_f32");
   write_f32(dir / "bad.f32", {1.0f, 2.0f, std::nanf(""), INFINITY, 3.0f});
   const auto r = run_graph_text(dir, file_to_csv(dir / "bad.f32", "f32"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
@@ -59,10 +49,10 @@ TEST(BadRecordCli, NanAndInfInAnF32FileAreRefusedWithTheSample) {
 }
 
 TEST(BadRecordCli, ZeroLengthRecordIsAnErrorUnlessAllowed) {
-  const auto dir = testing::scratch_dir("rel_zero_length");
+  const testing::ScratchDir dir("rel_zero_length");
   for (const std::string format : {"f32", "csv"}) {
     const auto file = dir / ("empty." + format);
-    testing::write_file(file, "");
+    testing::write_text(file, "");
     const auto r = run_graph_text(dir, file_to_csv(file, format));
     EXPECT_EQ(r.exit_code, 1) << format << ": " << r.out;
     EXPECT_TRUE(has(r, "failed: node 'source': " + file.string() +
@@ -73,7 +63,7 @@ TEST(BadRecordCli, ZeroLengthRecordIsAnErrorUnlessAllowed) {
 }
 
 TEST(BadRecordCli, MissingRecordIsNamedBeforeAnyThreadStarts) {
-  const auto dir = testing::scratch_dir("rel_missing_record");
+  const testing::ScratchDir dir("rel_missing_record");
   const auto r = run_graph_text(dir, file_to_csv(dir / "absent.csv", "csv"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r, "failed: node 'source': cannot create node: " + (dir / "absent.csv").string() +
@@ -82,10 +72,10 @@ TEST(BadRecordCli, MissingRecordIsNamedBeforeAnyThreadStarts) {
 }
 
 TEST(BadRecordCli, ConstantRecordPassesUnchangedThroughFileSourceAndSink) {
-  const auto dir = testing::scratch_dir("rel_constant_plain");
+  const testing::ScratchDir dir("rel_constant_plain");
   std::string text;
   for (int i = 0; i < 3000; ++i) text += "-9.8\n";
-  testing::write_file(dir / "const.csv", text);
+  testing::write_text(dir / "const.csv", text);
   const auto r = run_graph_text(dir, file_to_csv(dir / "const.csv", "csv"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto rows = testing::read_sink_csv(dir / "out" / "r.csv");
@@ -97,10 +87,10 @@ TEST(BadRecordCli, ConstantRecordStopsTheKalmanFilterWithTheReason) {
   if (!plugin_built("centering") || !plugin_built("ar_kalman")) {
     GTEST_SKIP() << "centering / ar_kalman not built in this tree";
   }
-  const auto dir = testing::scratch_dir("rel_constant_chain");
+  const testing::ScratchDir dir("rel_constant_chain");
   std::string text;
   for (int i = 0; i < 5000; ++i) text += "-9.8\n";
-  testing::write_file(dir / "const.csv", text);
+  testing::write_text(dir / "const.csv", text);
   const std::string graph = R"(name: "chain"
 node { name: "source" plugin: "file_source" output_stream: "raw"
   param { key: "path" value: ")" +

@@ -11,12 +11,12 @@
 
 #include "driftflow/messages.pb.h"
 #include "driftflow/wire.pb.h"
-#include "process.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 using driftflow::wire::WireHeader;
-using namespace nettest;
+using namespace driftflow::testing;
 
 zmq::message_t bytes_frame(const std::string& bytes) {
   return zmq::message_t(bytes.data(), bytes.size());
@@ -134,11 +134,12 @@ Child start_receiver(const std::filesystem::path& dir, const std::string& endpoi
                  param + " }\nnetwork { stream: \"raw\" endpoint: \"" + endpoint +
                  "\" insecure: true drain_timeout_ms: " + std::to_string(drain_timeout_ms) +
                  " }\n");
-  return run_graph(dir / "rx.pbtxt", dir / "out", dir / "rx.log");
+  return spawn_cli({"run", (dir / "rx.pbtxt").string(), "--out", (dir / "out").string()},
+                   dir / "rx.log");
 }
 
 TEST(HostilePeer, GarbageHeaderFramesAreDroppedAndTheStreamStillCompletes) {
-  const auto dir = scratch("hostile_headers");
+  const ScratchDir dir("hostile_headers");
   FakeSender sender;
   Child rx = start_receiver(dir, sender.endpoint(), "csv_sink");
   ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
@@ -158,7 +159,7 @@ TEST(HostilePeer, GarbageHeaderFramesAreDroppedAndTheStreamStillCompletes) {
                                    "of stream within 500 ms"),
             std::string::npos)
       << read_text(rx.log);
-  const auto rows = read_sink_csv(dir / "out" / "r.csv");
+  const auto rows = read_sink_samples(dir / "out" / "r.csv");
   ASSERT_EQ(rows.size(), 300u) << read_text(rx.log);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].index, i);
@@ -170,7 +171,7 @@ TEST(HostilePeer, GarbageHeaderFramesAreDroppedAndTheStreamStillCompletes) {
 // its final acknowledgement, and leaves as soon as BYE comes, long before
 // its drain timeout (10 s here).
 TEST(HostilePeer, ReceiverRepeatsItsFinalAcknowledgementUntilTheSenderSaysBye) {
-  const auto dir = scratch("hostile_late_bye");
+  const ScratchDir dir("hostile_late_bye");
   FakeSender sender;
   Child rx = start_receiver(dir, sender.endpoint(), "csv_sink", 10000);
   ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
@@ -189,11 +190,11 @@ TEST(HostilePeer, ReceiverRepeatsItsFinalAcknowledgementUntilTheSenderSaysBye) {
   ASSERT_EQ(wait_exit(rx), 0) << read_text(rx.log);
   EXPECT_LT(std::chrono::steady_clock::now() - bye_sent, std::chrono::seconds(5));
   EXPECT_EQ(read_text(rx.log).find("did not confirm"), std::string::npos) << read_text(rx.log);
-  EXPECT_EQ(read_sink_csv(dir / "out" / "r.csv").size(), 300u);
+  EXPECT_EQ(read_sink_samples(dir / "out" / "r.csv").size(), 300u);
 }
 
 TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
-  const auto dir = scratch("hostile_truncated");
+  const ScratchDir dir("hostile_truncated");
   FakeSender sender;
   Child rx = start_receiver(dir, sender.endpoint(), "csv_sink");
   ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
@@ -210,12 +211,12 @@ TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
             std::string::npos)
       << log;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv"));
-  const auto rows = read_sink_csv(dir / "out" / "r.csv.partial");
+  const auto rows = read_sink_samples(dir / "out" / "r.csv.partial");
   EXPECT_EQ(rows.size(), 100u) << "the first, good message is kept";
 }
 
 TEST(HostilePeer, EnvelopeClaimingMoreBytesThanItHasIsRefusedWithoutAllocating) {
-  const auto dir = scratch("hostile_length");
+  const ScratchDir dir("hostile_length");
   FakeSender sender;
   Child rx = start_receiver(dir, sender.endpoint(), "null_sink");
   ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
@@ -233,7 +234,7 @@ TEST(HostilePeer, EnvelopeClaimingMoreBytesThanItHasIsRefusedWithoutAllocating) 
 TEST(HostilePeer, OversizedMessageIsDeliveredWhole) {
   // No size limit on a DATA message (docs/reliability.md): 2 million samples
   // (16 MB) in one message arrive complete.
-  const auto dir = scratch("hostile_oversized");
+  const ScratchDir dir("hostile_oversized");
   FakeSender sender;
   Child rx = start_receiver(dir, sender.endpoint(), "null_sink");
   ASSERT_TRUE(sender.handshake()) << read_text(rx.log);

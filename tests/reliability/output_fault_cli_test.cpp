@@ -15,61 +15,57 @@ namespace {
 std::string ramp_to_csv(const std::filesystem::path& dir) {
   std::string text;
   for (int i = 0; i < 100000; ++i) text += std::to_string(i) + "\n";
-  testing::write_file(dir / "ramp.csv", text);
-  return R"(name: "full"
-node { name: "source" plugin: "file_source" output_stream: "raw"
-  param { key: "path" value: ")" +
-         (dir / "ramp.csv").string() + R"(" } param { key: "sample_rate_hz" value: "100" } }
-node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "file" value: "r.csv" } }
-)";
+  testing::write_text(dir / "ramp.csv", text);
+  return file_to_csv(dir / "ramp.csv");
 }
 
 TEST(OutputFaultCli, FullFileSystemStopsTheSinkAndKeepsTheEarlierResult) {
-  const auto dir = testing::scratch_dir("rel_disk_full");
+  const testing::ScratchDir dir("rel_disk_full");
   const auto out = dir / "out";
   std::filesystem::create_directories(out);
   if (::mount("tmpfs", out.c_str(), "tmpfs", 0, "size=64k") != 0) {
     GTEST_SKIP() << "cannot mount a tmpfs here (needs CAP_SYS_ADMIN); see "
                     "FileSizeLimitActsAsAFullDisk for the same fault without privileges";
   }
-  testing::write_file(out / "r.csv", "earlier result\n");
+  testing::write_text(out / "r.csv", "earlier result\n");
   const auto r = run_graph_text(dir, ramp_to_csv(dir));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(
       has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
       << r.out;
-  EXPECT_EQ(read_all(out / "r.csv"), "earlier result\n");
+  EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
   EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
   EXPECT_TRUE(std::filesystem::exists(out / "r.csv.partial"));
   ::umount(out.c_str());
 }
 
 TEST(OutputFaultCli, FileSizeLimitActsAsAFullDisk) {
-  const auto dir = testing::scratch_dir("rel_fsize");
+  const testing::ScratchDir dir("rel_fsize");
   const auto out = dir / "out";
   std::filesystem::create_directories(out);
-  testing::write_file(out / "r.csv", "earlier result\n");
-  testing::write_file(dir / "g.pbtxt", ramp_to_csv(dir));
+  testing::write_text(out / "r.csv", "earlier result\n");
+  testing::write_text(dir / "g.pbtxt", ramp_to_csv(dir));
   // SIGXFSZ ignored (kept across exec): writes past 32 KiB fail with EFBIG.
-  const auto r =
-      testing::run_command("sh -c \"trap '' XFSZ; ulimit -f 64; exec " + testing::cli() + "run " +
-                           (dir / "g.pbtxt").string() + " --out " + out.string() + "\"");
+  const auto r = testing::run_process({"/bin/sh", "-c",
+                                       "trap '' XFSZ; ulimit -f 64; exec \"$0\" run \"$1\" --out "
+                                       "\"$2\"",
+                                       DRIFTFLOW_CLI, (dir / "g.pbtxt").string(), out.string()});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(
       has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
       << r.out;
-  EXPECT_EQ(read_all(out / "r.csv"), "earlier result\n");
+  EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
   EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
   // What was written before the fault is kept, marked as partial: a prefix
   // of the rows, each complete up to the limit.
-  const std::string partial = read_all(out / "r.csv.partial");
+  const std::string partial = testing::read_text(out / "r.csv.partial");
   EXPECT_EQ(partial.size(), 32768u);
   EXPECT_EQ(partial.rfind("index,", 0), 0u) << partial.substr(0, 40);
 }
 
 TEST(OutputFaultCli, OutputFolderThatIsAFileIsNamed) {
-  const auto dir = testing::scratch_dir("rel_out_is_file");
-  testing::write_file(dir / "out", "not a folder\n");
+  const testing::ScratchDir dir("rel_out_is_file");
+  testing::write_text(dir / "out", "not a folder\n");
   const auto r = run_graph_text(dir, ramp_to_csv(dir));
   // Found before any node starts: a usage error, like a bad graph.
   EXPECT_EQ(r.exit_code, 2) << r.out;
@@ -77,7 +73,7 @@ TEST(OutputFaultCli, OutputFolderThatIsAFileIsNamed) {
                          ": cannot create it: Not a directory (give another with --out)"))
       << r.out;
   EXPECT_FALSE(has(r, "[source]")) << "no node may have run: " << r.out;
-  EXPECT_EQ(read_all(dir / "out"), "not a folder\n");
+  EXPECT_EQ(testing::read_text(dir / "out"), "not a folder\n");
 }
 
 }  // namespace

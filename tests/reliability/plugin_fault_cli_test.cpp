@@ -28,22 +28,21 @@ std::size_t gapless_rows(const std::filesystem::path& file) {
 class PluginFaultCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = testing::scratch_dir("rel_plugin_fault");
     const auto good = run_graph_text(dir_, kChain);
     ASSERT_EQ(good.exit_code, 0) << good.out;
-    earlier_ = read_all(dir_ / "out" / "r.csv");
+    earlier_ = testing::read_text(dir_ / "out" / "r.csv");
     ASSERT_EQ(gapless_rows(dir_ / "out" / "r.csv"), 1000u);
   }
   void expect_earlier_result_intact() {
-    EXPECT_EQ(read_all(dir_ / "out" / "r.csv"), earlier_) << "the earlier result changed";
+    EXPECT_EQ(testing::read_text(dir_ / "out" / "r.csv"), earlier_) << "the earlier result changed";
     EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "r.csv.tmp"));
   }
-  std::filesystem::path dir_;
+  const testing::ScratchDir dir_{"rel_plugin_fault"};
   std::string earlier_;
 };
 
 TEST_F(PluginFaultCli, ThrowInConstructorStopsBeforeAnyThreadAndLeavesNoFile) {
-  const auto r = run_graph_text(dir_, kChain, "--set mid.fail_in=constructor");
+  const auto r = run_graph_text(dir_, kChain, {"--set", "mid.fail_in=constructor"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r,
                   "driftflow: graph 'faulty' failed: node 'mid': cannot create node: injected "
@@ -55,7 +54,8 @@ TEST_F(PluginFaultCli, ThrowInConstructorStopsBeforeAnyThreadAndLeavesNoFile) {
 
 TEST_F(PluginFaultCli, ThrowInProcessingKeepsWhatArrivedAsPartial) {
   const auto r = run_graph_text(
-      dir_, kChain, "--set src.samples=100000 --set mid.fail_in=batch --set mid.after=500");
+      dir_, kChain,
+      {"--set", "src.samples=100000", "--set", "mid.fail_in=batch", "--set", "mid.after=500"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(
       has(r, "driftflow: graph 'faulty' failed: node 'mid': injected fault after 510 samples"))
@@ -70,7 +70,7 @@ TEST_F(PluginFaultCli, ThrowInProcessingKeepsWhatArrivedAsPartial) {
 }
 
 TEST_F(PluginFaultCli, ThrowAtEndOfStreamNeverPublishesTheResult) {
-  const auto r = run_graph_text(dir_, kChain, "--set mid.fail_in=finish");
+  const auto r = run_graph_text(dir_, kChain, {"--set", "mid.fail_in=finish"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(
       has(r, "driftflow: graph 'faulty' failed: node 'mid': injected fault at end of stream"))
@@ -84,8 +84,7 @@ TEST_F(PluginFaultCli, ThrowAtEndOfStreamNeverPublishesTheResult) {
 }
 
 TEST(PluginAbiCli, LibraryOfAnotherAbiIsListedAsRefusedAndNeverUsed) {
-  const auto list =
-      testing::run_command(testing::cli() + "plugins --plugin-path " + BAD_PLUGIN_DIR);
+  const auto list = testing::run_cli({"plugins", "--plugin-path", BAD_PLUGIN_DIR});
   EXPECT_EQ(list.exit_code, 0) << list.out;
   EXPECT_TRUE(has(list, "wrong_abi.so: plugin ABI version 999, this driftflow expects " +
                             std::to_string(kAbiVersion) +

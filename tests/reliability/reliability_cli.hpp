@@ -4,33 +4,45 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
 namespace driftflow::reliability {
 
-inline const std::string kTestPlugins = std::string(" --plugin-path ") + TEST_PLUGIN_DIR;
+// `args` followed by the test plugins' folder on the plugin path.
+inline testing::ProcessResult cli_with_test_plugins(std::vector<std::string> args) {
+  args.insert(args.end(), {"--plugin-path", TEST_PLUGIN_DIR});
+  return testing::run_cli(args);
+}
 
 // Writes `text` to DIR/NAME and runs `driftflow run` on it with the test
 // plugins on the path and DIR/out as output folder, plus `extra` arguments.
-inline testing::CommandResult run_graph_text(const std::filesystem::path& dir,
-                                             const std::string& text, const std::string& extra = "",
+inline testing::ProcessResult run_graph_text(const std::filesystem::path& dir,
+                                             const std::string& text,
+                                             const std::vector<std::string>& extra = {},
                                              const std::string& name = "g.pbtxt") {
-  testing::write_file(dir / name, text);
-  return testing::run_command(testing::cli() + "run " + (dir / name).string() + kTestPlugins +
-                              " --out " + (dir / "out").string() + " " + extra);
+  testing::write_text(dir / name, text);
+  std::vector<std::string> args{"run", (dir / name).string(), "--out", (dir / "out").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return cli_with_test_plugins(args);
 }
 
-inline bool has(const testing::CommandResult& r, const std::string& text) {
+inline bool has(const testing::ProcessResult& r, const std::string& text) {
   return r.out.find(text) != std::string::npos;
 }
 
-inline std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+// file_source reading `input` (`format`, 100 Hz) into csv_sink's r.csv.
+inline std::string file_to_csv(const std::filesystem::path& input,
+                               const std::string& format = "csv") {
+  return R"(name: "rec"
+node { name: "source" plugin: "file_source" output_stream: "raw"
+  param { key: "path" value: ")" +
+         input.string() + R"(" } param { key: "format" value: ")" + format + R"(" }
+  param { key: "sample_rate_hz" value: "100" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "file" value: "r.csv" } }
+)";
 }
 
 }  // namespace driftflow::reliability
