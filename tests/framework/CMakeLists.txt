@@ -1,7 +1,6 @@
 driftflow_add_test(test_framework
   SOURCES registry_test.cpp params_test.cpp graph_validation_test.cpp engine_test.cpp
-          file_source_test.cpp
-  LIBS driftflow::host file_source_core)
+  LIBS driftflow::host)
 add_dependencies(test_framework driftflow_test_plugins file_source csv_sink null_sink)
 
 driftflow_add_test(test_cli SOURCES cli_test.cpp LIBS driftflow::host)

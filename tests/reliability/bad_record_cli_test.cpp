@@ -1,7 +1,7 @@
 // Records that cannot be processed, through `driftflow run`: non-finite
 // samples, zero-length files, a missing file, a constant record. Each stops
 // the graph with exit code 1, the node and the file (and line) named.
-// Malformed rows, torn binary files, non-uniform time: tests/framework/
+// Malformed rows, torn binary files, non-uniform time: tests/file_source/
 // file_source_test.cpp.
 #include <cmath>
 #include <cstring>
