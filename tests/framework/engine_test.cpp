@@ -1,6 +1,7 @@
 // The engine: end of stream through chains, fan-out, failures, stop.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "test_support.hpp"
@@ -99,15 +100,17 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "file" val
   options.output_dir = dir;
   options.stop_signal = &stop;
   options.log = [](const std::string&) {};
+  // Stops once the sink has opened its file, or at the deadline: a run
+  // that never gets there must fail the test, not wait for ever.
+  std::atomic<bool> sink_opened{false};
   std::thread stopper([&] {
-    while (!std::filesystem::exists(dir / "a.csv.tmp")) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    sink_opened = testing::wait_until([&] { return std::filesystem::exists(dir / "a.csv.tmp"); });
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     stop = 15;
   });
   const auto result = run_graph(graph, options);
   stopper.join();
+  EXPECT_TRUE(sink_opened) << "the sink never opened " << (dir / "a.csv.tmp");
   EXPECT_EQ(result.exit_code, 128 + 15);
   const auto values = first_column(dir / "a.csv");
   ASSERT_FALSE(values.empty());
