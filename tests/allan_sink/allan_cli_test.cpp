@@ -2,79 +2,50 @@
 // graph (`driftflow run`), the `driftflow allan` verb, their errors, and the
 // real T-stick record against numpy (skipped where ../shared/data is absent).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "allan_curve.hpp"
 #include "test_noise.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using driftflow::testing::read_json;
+using driftflow::testing::read_text;
 
 class AllanCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("allan_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // TMPDIR is private to the test, so it can check that the verb cleans up.
-  CliResult run(const std::string& args) {
-    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+  // TMPDIR is private to the test, so it can check that the verb cleans
+  // up; stdout (the JSON) and stderr are kept apart.
+  driftflow::testing::ProcessResult run(const std::vector<std::string>& args) {
     fs::create_directories(dir_ / "tmp");
-    const std::string cmd = "TMPDIR=" + (dir_ / "tmp").string() + " " + std::string(DRIFTFLOW_CLI) +
-                            " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return driftflow::testing::run_cli(
+        args, {.env = {"TMPDIR=" + (dir_ / "tmp").string()}, .merge_stderr = false});
   }
 
   fs::path write_column(const std::string& name, const std::vector<double>& y) {
     const auto p = dir_ / name;
-    std::ofstream f(p);
-    char line[40];
-    for (double v : y) {
-      std::snprintf(line, sizeof line, "%.17g\n", v);
-      f << line;
-    }
+    driftflow::testing::write_column(p, y);
     return p;
   }
 
-  fs::path dir_;
+  const driftflow::testing::ScratchDir dir_{"allan_cli"};
 };
 
 TEST_F(AllanCli, VerbPrintsTheSinksJsonForOneStream) {
   const double sigma = 2e-3, fs = 100.0;
   const auto y = allan_test::white(20000, sigma, 99, -9.80665);
   const auto csv = write_column("white.csv", y);
-  const CliResult r = run("allan " + csv.string() + " --rate 100 --unit m/s^2 --tau decade");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const auto r =
+      run({"allan", csv.string(), "--rate", "100", "--unit", "m/s^2", "--tau", "decade"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);  // stdout is only the JSON
   ASSERT_EQ(j["streams"].size(), 1u);
   const auto& s = j["streams"][0];
@@ -98,15 +69,15 @@ TEST_F(AllanCli, VerbPrintsTheSinksJsonForOneStream) {
 
 TEST_F(AllanCli, VerbRejectsABadTauGridAndAMissingRate) {
   const auto csv = write_column("x.csv", allan_test::white(100, 1.0, 1));
-  CliResult r = run("allan " + csv.string() + " --rate 100 --tau weekly");
-  EXPECT_EQ(r.code, 2);
+  auto r = run({"allan", csv.string(), "--rate", "100", "--tau", "weekly"});
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--tau: expected octave, decade or all, got 'weekly'"), std::string::npos)
       << r.err;
-  r = run("allan " + csv.string());
-  EXPECT_EQ(r.code, 2);
+  r = run({"allan", csv.string()});
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("rate"), std::string::npos) << r.err;
-  r = run("allan " + (dir_ / "missing.csv").string() + " --rate 100");
-  EXPECT_EQ(r.code, 1);
+  r = run({"allan", (dir_ / "missing.csv").string(), "--rate", "100"});
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.csv"), std::string::npos) << r.err;
 }
 
@@ -125,9 +96,9 @@ TEST_F(AllanCli, GraphWithRawAndFilteredPortsWritesJsonCsvAndSvg) {
                        << "  input_stream: \"filtered:fi\" input_stream: \"raw:ra\"\n"
                        << "  param { key: \"file_stem\" value: \"study\" }\n"
                        << "  param { key: \"ci\" value: \"simple\" } }\n";
-  const CliResult r = run("run " + graph.string() + " --out " + (dir_ / "out").string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(dir_ / "out" / "study.json"));
+  const auto r = run({"run", graph.string(), "--out", (dir_ / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = read_json(dir_ / "out" / "study.json");
   ASSERT_EQ(j["streams"].size(), 2u);
   EXPECT_EQ(j["streams"][0]["label"], "raw");  // port order, labels = port names
   EXPECT_EQ(j["streams"][1]["label"], "filtered");
@@ -137,9 +108,9 @@ TEST_F(AllanCli, GraphWithRawAndFilteredPortsWritesJsonCsvAndSvg) {
                        j["streams"][1]["bias_instability"]["adev"].get<double>();
   EXPECT_GT(ratio, 5.0);  // sigma ratio 10, minima of short white records scatter
   EXPECT_LT(ratio, 20.0);
-  const std::string csv = slurp(dir_ / "out" / "study.csv");
+  const std::string csv = read_text(dir_ / "out" / "study.csv");
   EXPECT_EQ(csv.rfind("label,unit,tau_s,", 0), 0u);
-  EXPECT_EQ(slurp(dir_ / "out" / "study.svg").rfind("<?xml", 0), 0u);
+  EXPECT_EQ(read_text(dir_ / "out" / "study.svg").rfind("<?xml", 0), 0u);
   EXPECT_NE(r.err.find("raw: 6000 samples at 100 Hz"), std::string::npos) << r.err;
 }
 
@@ -151,8 +122,8 @@ TEST_F(AllanCli, GraphErrorsNameTheParameter) {
                        << "  param { key: \"path\" value: \"" << raw.string() << "\" } }\n"
                        << "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:ra\"\n"
                        << "  param { key: \"tau\" value: \"list\" } }\n";
-  const CliResult r = run("run " + graph.string() + " --out " + (dir_ / "out").string());
-  EXPECT_NE(r.code, 0);
+  const auto r = run({"run", graph.string(), "--out", (dir_ / "out").string()});
+  EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("taus"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("allan"), std::string::npos) << r.err;
 }
@@ -163,13 +134,12 @@ TEST_F(AllanCli, RealTStickRecordMatchesNumpy) {
     GTEST_SKIP() << "real recordings not present at " << data
                  << " (../shared/data is not part of the repository)";
   }
-  const CliResult r =
-      run("allan " + data.string() +
-          " --rate 100 --column 8 --skip-lines 2 --delimiter semicolon --unit m/s^2");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const auto r = run({"allan", data.string(), "--rate", "100", "--column", "8", "--skip-lines", "2",
+                      "--delimiter", "semicolon", "--unit", "m/s^2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = nlohmann::json::parse(r.out)["streams"][0];
-  std::ifstream in(std::string(DRIFTFLOW_FIXTURE_DIR) + "/allan_sink/tstick_reference.json");
-  const auto ref = nlohmann::json::parse(in);
+  const auto ref =
+      read_json(std::string(DRIFTFLOW_FIXTURE_DIR) + "/allan_sink/tstick_reference.json");
   EXPECT_EQ(s["n"], ref["n"]);
   ASSERT_EQ(s["adev"].size(), ref["octave"].size());
   for (std::size_t i = 0; i < s["adev"].size(); ++i) {

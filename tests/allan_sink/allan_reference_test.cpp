@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "allan_curve.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -27,9 +28,7 @@ std::vector<double> nbs1000() {
 }
 
 nlohmann::json load_json(const std::string& name) {
-  std::ifstream in(kFixtures + name);
-  EXPECT_TRUE(in) << "missing fixture " << kFixtures + name;
-  return nlohmann::json::parse(in);
+  return driftflow::testing::read_json(kFixtures + name);
 }
 
 allan::Curve curve_at(const std::vector<double>& y, double fs, std::vector<double> m) {

@@ -3,69 +3,31 @@
 // the node and the parameter).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "kalman_filter.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using driftflow::testing::read_csv;
+using driftflow::testing::read_json;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun cli(const std::string& args) {
-  const std::string cmd = "cd '" DRIFTFLOW_SOURCE_DIR "' && '" DRIFTFLOW_CLI "' " + args +
-                          " --plugin-path '" DRIFTFLOW_PLUGIN_DIR "' 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path out_dir(const std::string& name) {
-  const fs::path dir = fs::path(DRIFTFLOW_BINARY_DIR) / "test_out" / name;
-  fs::remove_all(dir);
-  return dir;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::vector<double> column(const fs::path& csv, int col) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> v;
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::string field;
-    for (int c = 0; c < col; ++c) std::getline(s, field, ',');
-    v.push_back(std::stod(field));
-  }
-  return v;
+// The graphs name their inputs relative to the source tree.
+driftflow::testing::ProcessResult cli(std::vector<std::string> args) {
+  args.insert(args.end(), {"--plugin-path", DRIFTFLOW_PLUGIN_DIR});
+  return driftflow::testing::run_cli(args, {.cwd = DRIFTFLOW_SOURCE_DIR});
 }
 
 TEST(StaticDriftGraph, RunsOnTheBundledRecordAndFiltersWithTheReportedModel) {
-  const fs::path dir = out_dir("static_drift");
-  const CliRun r = cli("run graphs/static_drift.pbtxt --out '" + dir.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto data = column(fs::path(DRIFTFLOW_SOURCE_DIR) / "data/static_sim_100hz.csv", 1);
+  const driftflow::testing::ScratchDir dir("static_drift");
+  const auto r = cli({"run", "graphs/static_drift.pbtxt", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto data =
+      read_csv(fs::path(DRIFTFLOW_SOURCE_DIR) / "data/static_sim_100hz.csv").column(0);
   ASSERT_EQ(data.size(), 12000u);
   long double sum = 0;
   for (double x : data) sum += x;
@@ -91,33 +53,37 @@ TEST(StaticDriftGraph, RunsOnTheBundledRecordAndFiltersWithTheReportedModel) {
   for (double v : z) lag0 += v * v;
   EXPECT_NEAR(m.phi[0], static_cast<double>(lag1 / lag0), 1e-3);
   ar_kalman::make_filter(m, {})->run(z, want, {}, z.size(), 1, 0);
-  const auto got = column(dir / "filtered.csv", 3);
+  const auto got = read_csv(dir / "filtered.csv").column(2);
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t i = 0; i < got.size(); i += 97) EXPECT_NEAR(got[i], want[i], 1e-15) << i;
   EXPECT_TRUE(fs::exists(dir / "allan.json"));
 }
 
 TEST(StaticDriftGraph, BadParametersStopTheGraphWithTheirName) {
-  const std::string dir = out_dir("bad").string();
-  CliRun r = cli("run graphs/static_drift_sim.pbtxt --out '" + dir + "' --set source.samples=100");
+  const driftflow::testing::ScratchDir dir("bad");
+  const auto run_sim = [&](std::vector<std::string> sets) {
+    std::vector<std::string> args{"run", "graphs/static_drift_sim.pbtxt", "--out", dir.string()};
+    for (auto& set : sets) args.insert(args.end(), {"--set", std::move(set)});
+    return cli(args);
+  };
+  auto r = run_sim({"source.samples=100"});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("'samples' or 'duration_s'"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("'samples' or 'duration_s'"), std::string::npos) << r.out;
 
-  r = cli("run graphs/static_drift_sim.pbtxt --out '" + dir + "' --set source.bi_sigma=0.1");
+  r = run_sim({"source.bi_sigma=0.1"});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("bi_tau_s"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("bi_tau_s"), std::string::npos) << r.out;
 
-  r = cli("run graphs/static_drift_sim.pbtxt --out '" + dir + "' --set center.mode=fixed");
+  r = run_sim({"center.mode=fixed"});
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("'value'"), std::string::npos) << r.output;
+  EXPECT_NE(r.out.find("'value'"), std::string::npos) << r.out;
 
   // White data (no AR part at all) cannot give q and r apart.
-  r = cli("run graphs/static_drift_sim.pbtxt --out '" + dir +
-          "' --set source.ar_sigma=0 --set source.bi_sigma=0,0 --set source.rate_random_walk=0 "
-          "--set source.quantization_step=0 --set kalman.phi=0");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("kalman"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("cannot be separated"), std::string::npos) << r.output;
+  r = run_sim({"source.ar_sigma=0", "source.bi_sigma=0,0", "source.rate_random_walk=0",
+               "source.quantization_step=0", "kalman.phi=0"});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("kalman"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cannot be separated"), std::string::npos) << r.out;
 }
 
 }  // namespace
@@ -132,26 +98,17 @@ TEST(StaticDriftGraph, RunsOnTheRealTStickRecord) {
   if (!fs::exists(record)) {
     GTEST_SKIP() << record << " is absent (real recordings are not part of the repository)";
   }
-  const fs::path dir = out_dir("static_drift_tstick");
-  const CliRun r =
-      cli("run graphs/static_drift.pbtxt --set source.path='" + record.string() +
-          "' --set source.skip_lines=2 --set source.columns=8 --out '" + dir.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const driftflow::testing::ScratchDir dir("static_drift_tstick");
+  const auto r =
+      cli({"run", "graphs/static_drift.pbtxt", "--set", "source.path=" + record.string(), "--set",
+           "source.skip_lines=2", "--set", "source.columns=8", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
 
   // The removed mean equals the mean of column 8 computed here.
-  std::ifstream in(record);
-  std::string line;
-  std::getline(in, line);
-  std::getline(in, line);
+  const auto column = read_csv(record, {.delimiter = ';', .header_lines = 2}).column(7);
   long double sum = 0;
-  std::size_t n = 0;
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string field;
-    for (int c = 0; c < 8; ++c) std::getline(fields, field, ';');
-    sum += std::stod(field);
-    ++n;
-  }
+  for (double x : column) sum += x;
+  const std::size_t n = column.size();
   ASSERT_EQ(n, 18154u);
   EXPECT_NEAR(read_json(dir / "centering.json")["mean"][0].get<double>(),
               static_cast<double>(sum / n), 1e-12);
@@ -164,8 +121,8 @@ TEST(StaticDriftGraph, RunsOnTheRealTStickRecord) {
 
   // The raw Allan curve equals the independent numpy reference of this
   // column (tests/fixtures/allan_sink/make_reference.py) at every octave tau.
-  std::ifstream ref_in(fs::path(DRIFTFLOW_FIXTURE_DIR) / "allan_sink/tstick_reference.json");
-  const auto ref = nlohmann::json::parse(ref_in)["octave"];
+  const auto ref =
+      read_json(fs::path(DRIFTFLOW_FIXTURE_DIR) / "allan_sink/tstick_reference.json")["octave"];
   const auto allan = read_json(dir / "allan.json");
   const auto& raw = allan["streams"][0];
   ASSERT_EQ(raw["label"], "raw");

@@ -3,8 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
 
 #include "adf.hpp"
 #include "arma_fit.hpp"
@@ -12,17 +11,13 @@
 #include "correlogram.hpp"
 #include "identify.hpp"
 #include "reference_fixture.hpp"
+#include "test_support.hpp"
 
 namespace model_identifier::test {
 
 const nlohmann::json& reference() {
-  static const nlohmann::json j = [] {
-    const std::string path =
-        std::string(DRIFTFLOW_FIXTURE_DIR) + "/model_identifier/statsmodels_reference.json";
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open fixture " + path);
-    return nlohmann::json::parse(in);
-  }();
+  static const nlohmann::json j = driftflow::testing::read_json(
+      std::string(DRIFTFLOW_FIXTURE_DIR) + "/model_identifier/statsmodels_reference.json");
   return j;
 }
 
@@ -31,20 +26,11 @@ std::optional<std::vector<double>> series_values(const std::string& name) {
   if (s.contains("values")) return s["values"].get<std::vector<double>>();
   const std::string path =
       std::string(DRIFTFLOW_SHARED_DATA_DIR) + "/" + s["data_file"].get<std::string>();
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  const int column = s["column"].get<int>();  // 1-based
-  std::vector<double> out;
-  std::string line;
-  for (int skip = 0; skip < 2 && std::getline(in, line); ++skip) {
-  }
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string field;
-    for (int c = 1; c <= column && std::getline(fields, field, ';'); ++c) {
-    }
-    out.push_back(std::stod(field));
-  }
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  const auto column = s["column"].get<std::size_t>();  // 1-based
+  // The RepoIMU layout: two header lines, ';' between fields.
+  auto out =
+      driftflow::testing::read_csv(path, {.delimiter = ';', .header_lines = 2}).column(column - 1);
   if (s.value("centered", false)) {
     double mean = 0;
     for (double v : out) mean += v;

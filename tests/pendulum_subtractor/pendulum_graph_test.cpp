@@ -1,53 +1,34 @@
 // End-to-end: the pendulum graphs through the driftflow CLI. The simulated
 // graph knows the true motion; the real recording is used when present.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using driftflow::testing::read_json;
+using driftflow::testing::ScratchDir;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun run_graph(const std::string& graph, const fs::path& out, const std::string& sets = "") {
-  fs::remove_all(out);
-  const std::string cmd = std::string("cd '") + DRIFTFLOW_SOURCE_DIR + "' && '" + DRIFTFLOW_CLI +
-                          "' run " + graph + " --out '" + out.string() + "' --plugin-path '" +
-                          DRIFTFLOW_PLUGIN_DIR + "' " + sets + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
-fs::path scratch(const std::string& name) {
-  return fs::path(DRIFTFLOW_BINARY_DIR) / "test_out" / "pendulum" / name;
+// `driftflow run GRAPH --out OUT` from the source tree (the graphs name
+// their inputs relative to it), with each of `sets` as --set.
+driftflow::testing::ProcessResult run_graph(const std::string& graph, const fs::path& out,
+                                            const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> args{"run",        graph,           "--out",
+                                out.string(), "--plugin-path", DRIFTFLOW_PLUGIN_DIR};
+  for (const auto& set : sets) args.insert(args.end(), {"--set", set});
+  return driftflow::testing::run_cli(args, {.cwd = DRIFTFLOW_SOURCE_DIR});
 }
 
 TEST(PendulumGraph, SimulationFitsTruthAndFilteringReducesTheError) {
-  const auto out = scratch("sim");
-  const CliRun r = run_graph("graphs/pendulum_sim.pbtxt", out);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ScratchDir out("sim");
+  const auto r = run_graph("graphs/pendulum_sim.pbtxt", out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto fit = read_json(out / "pendulum.json");
   EXPECT_EQ(fit["status"], "fitted");
   EXPECT_TRUE(fit["convergence"]["converged"]);
@@ -69,12 +50,12 @@ TEST(PendulumGraph, SimulationFitsTruthAndFilteringReducesTheError) {
 }
 
 TEST(PendulumGraph, TooShortRecordIsRefusedWithAReport) {
-  const auto out = scratch("short");
-  const CliRun r = run_graph("graphs/pendulum_sim.pbtxt", out,
-                             "--set measured.duration_s=2 --set truth.duration_s=2");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("fewer than two periods"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("pendulum"), std::string::npos);
+  const ScratchDir out("short");
+  const auto r =
+      run_graph("graphs/pendulum_sim.pbtxt", out, {"measured.duration_s=2", "truth.duration_s=2"});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("fewer than two periods"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pendulum"), std::string::npos);
   const auto report = read_json(out / "pendulum.json");
   EXPECT_EQ(report["status"], "refused");
 }
@@ -83,10 +64,9 @@ TEST(PendulumGraph, RealRecordingFitsTheFreeSwing) {
   const fs::path data =
       fs::path(DRIFTFLOW_SHARED_DATA_DIR) / "repoimu_pendulum_damped_test03_trial1_segment1.csv";
   if (!fs::exists(data)) GTEST_SKIP() << "real recording absent: " << data;
-  const auto out = scratch("real");
-  const CliRun r =
-      run_graph("graphs/pendulum.pbtxt", out, "--set source.path='" + data.string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ScratchDir out("real");
+  const auto r = run_graph("graphs/pendulum.pbtxt", out, {"source.path=" + data.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto fit = read_json(out / "pendulum.json");
   EXPECT_TRUE(fit["convergence"]["converged"]);
   // The data README measures peaks every ~1.47 s and an envelope ~exp(-0.085 t)
@@ -104,18 +84,19 @@ TEST(PendulumGraph, RealRecordingReadAsUniformIsRefused) {
   if (!fs::exists(data)) GTEST_SKIP() << "real recording absent: " << data;
   // Checking the time column against a nominal rate (what a graph without
   // `resample` would have to assume) stops at the first uneven step.
-  const CliRun r = run_graph("graphs/pendulum.pbtxt", scratch("uniform"),
-                             "--set source.path='" + data.string() +
-                                 "' --set source.time_column=1 --set source.sample_rate_hz=166.7");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("not uniformly sampled"), std::string::npos) << r.output;
+  const ScratchDir out("uniform");
+  const auto r = run_graph(
+      "graphs/pendulum.pbtxt", out,
+      {"source.path=" + data.string(), "source.time_column=1", "source.sample_rate_hz=166.7"});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("not uniformly sampled"), std::string::npos) << r.out;
 }
 
 TEST(PendulumGraph, FitWindowAndFixedParameters) {
-  const auto out = scratch("window");
-  const CliRun r = run_graph("graphs/pendulum_sim.pbtxt", out,
-                             "--set pendulum.window_s=10 --set pendulum.offset=-0.3");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ScratchDir out("window");
+  const auto r =
+      run_graph("graphs/pendulum_sim.pbtxt", out, {"pendulum.window_s=10", "pendulum.offset=-0.3"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto fit = read_json(out / "pendulum.json");
   EXPECT_EQ(fit["window"]["samples"], 1000);
   EXPECT_EQ(fit["parameters"]["offset"]["value"], -0.3);
@@ -126,11 +107,9 @@ TEST(PendulumGraph, FitWindowAndFixedParameters) {
 }
 
 TEST(PendulumGraph, CombineRefusesMisalignedStreams) {
-  const auto dir = scratch("misaligned");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const ScratchDir dir("misaligned");
   const auto graph = dir / "misaligned.pbtxt";
-  std::ofstream(graph) << R"(name: "misaligned"
+  driftflow::testing::write_text(graph, R"(name: "misaligned"
 node { name: "a" plugin: "mems_sim_source" output_stream: "a"
        param { key: "duration_s" value: "2" } }
 node { name: "b" plugin: "mems_sim_source" output_stream: "b"
@@ -138,23 +117,22 @@ node { name: "b" plugin: "mems_sim_source" output_stream: "b"
 node { name: "add" plugin: "combine" input_stream: "a:a" input_stream: "b:b"
        output_stream: "out:sum" }
 node { name: "sink" plugin: "null_sink" input_stream: "sum" }
-)";
-  const CliRun r = run_graph("'" + graph.string() + "'", dir / "out");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("not sample-aligned"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("50 Hz"), std::string::npos) << r.output;
+)");
+  const auto r = run_graph(graph.string(), dir / "out");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("not sample-aligned"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("50 Hz"), std::string::npos) << r.out;
 }
 
 TEST(PendulumGraph, AllParametersFixedReproducesTheSimulatorsPendulum) {
   // mems_sim_source evaluates the pendulum on its own (mems_sim.cpp); with
   // the true parameters fixed, our model must match it sample for sample:
   // this pins the time base t = index / rate and the phase convention.
-  const auto out = scratch("fixed");
-  const CliRun r = run_graph("graphs/pendulum_sim.pbtxt", out,
-                             "--set pendulum.x0=3 --set pendulum.alpha=0.085 "
-                             "--set pendulum.omega=4.27 --set pendulum.phase=0.6 "
-                             "--set pendulum.offset=-0.3");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const ScratchDir out("fixed");
+  const auto r = run_graph("graphs/pendulum_sim.pbtxt", out,
+                           {"pendulum.x0=3", "pendulum.alpha=0.085", "pendulum.omega=4.27",
+                            "pendulum.phase=0.6", "pendulum.offset=-0.3"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_LT(read_json(out / "pendulum_errors.json")["rms_error_model"].get<double>(), 1e-12);
   EXPECT_EQ(read_json(out / "pendulum.json")["status"], "fixed");
 }

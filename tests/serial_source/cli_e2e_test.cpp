@@ -1,45 +1,30 @@
 // The plugin inside a graph, through the driftflow CLI: a recorded binary
 // stream replayed from a file, a garbage stream, and a missing device.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "frame_encoder.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string output;
-};
+using driftflow::testing::read_json;
+using driftflow::testing::ScratchDir;
 
-Run run_graph(const std::string& sets, const fs::path& out) {
-  const std::string cmd = std::string(DRIFTFLOW_CLI) + " run " + DRIFTFLOW_SOURCE_DIR +
-                          "/graphs/serial_capture.pbtxt --plugin-path " + DRIFTFLOW_PLUGIN_DIR +
-                          " --out " + out.string() + " " + sets + " 2>&1";
-  Run r{-1, ""};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path temp_dir(const std::string& name) {
-  auto p = fs::temp_directory_path() /
-           ("driftflow_serial_e2e_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+driftflow::testing::ProcessResult run_graph(const std::vector<std::string>& sets,
+                                            const fs::path& out) {
+  std::vector<std::string> args{
+      "run",           DRIFTFLOW_SOURCE_DIR "/graphs/serial_capture.pbtxt",
+      "--plugin-path", DRIFTFLOW_PLUGIN_DIR,
+      "--out",         out.string()};
+  for (const auto& set : sets) args.insert(args.end(), {"--set", set});
+  return driftflow::testing::run_cli(args);
 }
 
 std::size_t lines_in(const fs::path& p) {
@@ -49,15 +34,17 @@ std::size_t lines_in(const fs::path& p) {
   return n;
 }
 
-const char* kBinarySets =
-    "--set source.framing=binary --set source.fields=i16,i16,i16 --set source.counter_bytes=2 "
-    "--set source.checksum=crc16 --set source.scale=0.001";
+// The sets of a binary stream: three i16 fields, a 2-byte counter, CRC-16.
+std::vector<std::string> binary_sets(const fs::path& device) {
+  return {"source.framing=binary", "source.fields=i16,i16,i16", "source.counter_bytes=2",
+          "source.checksum=crc16", "source.scale=0.001",        "source.device=" + device.string()};
+}
 
 }  // namespace
 
 TEST(SerialSourceGraph, ReplaysABinaryRecordingWithAGap) {
   if (!fs::exists(DRIFTFLOW_CLI)) GTEST_SKIP() << "driftflow CLI not built: " << DRIFTFLOW_CLI;
-  const auto dir = temp_dir("replay");
+  const ScratchDir dir("replay");
   serial::BinaryFramingConfig b;
   b.counter_bytes = 2;
   b.checksum = serial::ChecksumKind::kCrc16CcittFalse;
@@ -74,12 +61,10 @@ TEST(SerialSourceGraph, ReplaysABinaryRecordingWithAGap) {
               static_cast<std::streamsize>(bytes.size()));
     }
   }
-  const auto r = run_graph(
-      std::string(kBinarySets) + " --set source.device=" + (dir / "rec.bin").string(), dir / "out");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::ifstream in(dir / "out" / "serial_stats.json");
-  ASSERT_TRUE(in) << r.output;
-  const auto stats = nlohmann::json::parse(in);
+  const auto r = run_graph(binary_sets(dir / "rec.bin"), dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_TRUE(fs::exists(dir / "out" / "serial_stats.json")) << r.out;
+  const auto stats = read_json(dir / "out" / "serial_stats.json");
   EXPECT_EQ(stats["good_frames"], 997);
   EXPECT_EQ(stats["bad_checksums"], 1);
   EXPECT_EQ(stats["gaps"], 2);
@@ -87,13 +72,12 @@ TEST(SerialSourceGraph, ReplaysABinaryRecordingWithAGap) {
   EXPECT_EQ(stats["gap_list"][0]["index"], 500);
   EXPECT_EQ(stats["end_reason"], "end of input");
   EXPECT_EQ(lines_in(dir / "out" / "capture.csv"), 997u + 1);  // + header
-  EXPECT_NE(r.output.find("gap: 2 samples missing at index 500"), std::string::npos) << r.output;
-  fs::remove_all(dir);
+  EXPECT_NE(r.out.find("gap: 2 samples missing at index 500"), std::string::npos) << r.out;
 }
 
 TEST(SerialSourceGraph, GarbageStreamFailsWithTheWrongBaudMessage) {
   if (!fs::exists(DRIFTFLOW_CLI)) GTEST_SKIP() << "driftflow CLI not built: " << DRIFTFLOW_CLI;
-  const auto dir = temp_dir("garbage");
+  const ScratchDir dir("garbage");
   {
     std::ofstream f(dir / "noise.bin", std::ios::binary);
     std::uint32_t s = 7;
@@ -102,30 +86,25 @@ TEST(SerialSourceGraph, GarbageStreamFailsWithTheWrongBaudMessage) {
       f.put(static_cast<char>(s >> 24));
     }
   }
-  const auto r =
-      run_graph(std::string(kBinarySets) + " --set source.device=" + (dir / "noise.bin").string(),
-                dir / "out");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("wrong baud rate"), std::string::npos) << r.output;
+  const auto r = run_graph(binary_sets(dir / "noise.bin"), dir / "out");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("wrong baud rate"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "out" / "serial_stats.json"));  // evidence survives the failure
-  fs::remove_all(dir);
 }
 
 TEST(SerialSourceGraph, MissingDeviceFailsWithErrnoText) {
   if (!fs::exists(DRIFTFLOW_CLI)) GTEST_SKIP() << "driftflow CLI not built: " << DRIFTFLOW_CLI;
-  const auto dir = temp_dir("missing");
-  const auto r = run_graph("--set source.device=/dev/ttyUSB_driftflow_missing", dir / "out");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("No such file or directory"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("source"), std::string::npos) << r.output;
-  fs::remove_all(dir);
+  const ScratchDir dir("missing");
+  const auto r = run_graph({"source.device=/dev/ttyUSB_driftflow_missing"}, dir / "out");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("No such file or directory"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("source"), std::string::npos) << r.out;
 }
 
 TEST(SerialSourceGraph, UnsupportedBaudIsABadParameter) {
   if (!fs::exists(DRIFTFLOW_CLI)) GTEST_SKIP() << "driftflow CLI not built: " << DRIFTFLOW_CLI;
-  const auto dir = temp_dir("baud");
-  const auto r = run_graph("--set source.device=/dev/null --set source.baud=460500", dir / "out");
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("460800"), std::string::npos) << r.output;
-  fs::remove_all(dir);
+  const ScratchDir dir("baud");
+  const auto r = run_graph({"source.device=/dev/null", "source.baud=460500"}, dir / "out");
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("460800"), std::string::npos) << r.out;
 }
