@@ -28,16 +28,20 @@ build: setup $(BUILD)/build.ninja
 demo: build
 	@./scripts/demo.sh $(BUILD)
 
+# After ctest, each test target lists the skipped tests with their reason
+# (scripts/ctest_skipped.sh) and then exits with ctest's status.
 test: build
-	@cd $(BUILD) && ctest -j $(JOBS) --output-on-failure --timeout 600
+	@cd $(BUILD) && status=0 && { ctest -j $(JOBS) --output-on-failure --timeout 600 || status=$$?; } && \
+	  $(CURDIR)/scripts/ctest_skipped.sh . && exit $$status
 
 test-sanitize: setup
 	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDRIFTFLOW_SANITIZE=ON \
 	  -DDRIFTFLOW_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
-	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	@cd $(ASAN_BUILD) && status=0 && { ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest -j $(JOBS) --output-on-failure --timeout 900
+	  ctest -j $(JOBS) --output-on-failure --timeout 900 || status=$$?; } && \
+	  $(CURDIR)/scripts/ctest_skipped.sh . && exit $$status
 
 # Debian's libzmq is not instrumented: tests/tsan_suppressions.txt says
 # what that hides and why; the hand-over of message buffers is annotated
@@ -46,9 +50,10 @@ test-tsan: setup
 	@cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFTFLOW_TSAN=ON \
 	  -DDRIFTFLOW_BUILD_BENCH=OFF -DDRIFTFLOW_ONLY='$(TSAN_ONLY)' $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(TSAN_BUILD) -j $(JOBS)
-	@cd $(TSAN_BUILD) && \
+	@cd $(TSAN_BUILD) && status=0 && { \
 	  TSAN_OPTIONS="halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/tsan_suppressions.txt" \
-	  ctest -j $(JOBS) --output-on-failure --timeout 900
+	  ctest -j $(JOBS) --output-on-failure --timeout 900 || status=$$?; } && \
+	  $(CURDIR)/scripts/ctest_skipped.sh . && exit $$status
 
 bench: build
 	@./scripts/bench.sh $(BUILD)
