@@ -34,6 +34,21 @@ std::string capture_graph_text(const std::filesystem::path& input, const std::st
          " }\n";
 }
 
+std::string paced(int rate_hz, int batch) {
+  return "  param { key: \"sample_rate_hz\" value: \"" + std::to_string(rate_hz) +
+         "\" }\n  param { key: \"batch_size\" value: \"" + std::to_string(batch) +
+         "\" }\n  param { key: \"realtime\" value: \"true\" }\n";
+}
+
+Child start_capture(const std::filesystem::path& dir, std::size_t samples,
+                    const std::string& extra_params, const std::string& binding,
+                    const std::string& endpoint) {
+  write_ramp_csv(dir / "in.csv", samples);
+  write_text(dir / "capture.pbtxt",
+             capture_graph_text(dir / "in.csv", extra_params, endpoint, binding));
+  return run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+}
+
 std::string process_graph_text(const std::string& endpoint, const std::string& binding) {
   return "name: \"process\"\n"
          "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"

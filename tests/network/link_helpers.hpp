@@ -38,6 +38,17 @@ using Row = SinkSample;
 // bound at `endpoint` with the binding fields `binding`.
 std::string capture_graph_text(const std::filesystem::path& input, const std::string& extra_params,
                                const std::string& endpoint, const std::string& binding);
+// file_source parameters (for capture_graph_text) that send the ramp at
+// `rate_hz` in real time, `batch` samples a message.
+std::string paced(int rate_hz, int batch);
+
+// The ramp of `samples` rows in DIR/in.csv sent by a capture graph
+// (DIR/capture.pbtxt: capture_graph_text with `extra_params` and
+// `binding`) that binds `endpoint`; its output in DIR/cap_out, its log in
+// DIR/capture.log.
+Child start_capture(const std::filesystem::path& dir, std::size_t samples,
+                    const std::string& extra_params, const std::string& binding,
+                    const std::string& endpoint = "tcp://127.0.0.1:*");
 // stream "raw" from `endpoint` -> csv_sink out.csv.
 std::string process_graph_text(const std::string& endpoint, const std::string& binding);
 

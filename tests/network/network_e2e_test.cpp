@@ -1,7 +1,9 @@
 // Two driftflow processes on 127.0.0.1: a capture graph (file_source ->
 // network stream) and a processing graph (network stream -> csv_sink).
 // The reference is the input itself: row i of the ramp holds i * 0.25, so
-// the sink's CSV must hold exactly indices 0..N-1 with those values.
+// the sink's CSV must hold exactly indices 0..N-1 with those values. The
+// capture graph listens on an ephemeral loopback port; the processing
+// graph connects to what the sender logs as bound (link_helpers.hpp).
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -11,17 +13,6 @@
 namespace {
 
 using namespace nettest;
-
-// The capture graph listens on an ephemeral loopback port; the processing
-// graph connects to what the sender logs as bound (link_helpers.hpp).
-std::string capture_graph(const std::filesystem::path& input, const std::string& extra_node,
-                          const std::string& binding) {
-  return capture_graph_text(input, extra_node, "tcp://127.0.0.1:*", binding);
-}
-
-std::string process_graph(const std::string& endpoint, const std::string& binding) {
-  return process_graph_text(endpoint, binding);
-}
 
 void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_t end) {
   ASSERT_EQ(rows.size(), end - first);
@@ -40,17 +31,11 @@ void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_
 TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   constexpr std::size_t kSamples = stream_samples(1000000);
   const ScratchDir dir("restart");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"400000\" }\n"
-                           "  param { key: \"batch_size\" value: \"400\" }\n"
-                           "  param { key: \"realtime\" value: \"true\" }\n",
-                           "insecure: true replay_seconds: 10"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender =
+      start_capture(dir, kSamples, paced(400000, 400), "insecure: true replay_seconds: 10");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-  write_text(dir / "process.pbtxt", process_graph(endpoint, "insecure: true"));
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
 
   int mid_stream_kills = 0;
   for (int run = 0; run < 2; ++run) {
@@ -80,19 +65,13 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
 TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
   constexpr std::size_t kSamples = 200000;
   const ScratchDir dir("state");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"100000\" }\n"
-                           "  param { key: \"batch_size\" value: \"100\" }\n"
-                           "  param { key: \"realtime\" value: \"true\" }\n",
-                           "insecure: true replay_seconds: 10"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender =
+      start_capture(dir, kSamples, paced(100000, 100), "insecure: true replay_seconds: 10");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   const auto state = dir / "position.state";
   write_text(dir / "process.pbtxt",
-             process_graph(endpoint, "insecure: true state_file: \"" + state.string() + "\""));
+             process_graph_text(endpoint, "insecure: true state_file: \"" + state.string() + "\""));
   Child first = run_graph(dir / "process.pbtxt", dir / "run0", dir / "process0.log");
   ASSERT_TRUE(wait_for_file(state, &first)) << read_text(first.log);
   kill_hard(first);
@@ -120,18 +99,15 @@ TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
 TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
   constexpr std::size_t kSamples = 10000;
   const ScratchDir dir("overflow");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"100\" }\n"
-                           "  param { key: \"batch_size\" value: \"100\" }\n",
-                           "insecure: true replay_seconds: 10 backpressure: \"drop_oldest\""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender = start_capture(dir, kSamples,
+                               "  param { key: \"sample_rate_hz\" value: \"100\" }\n"
+                               "  param { key: \"batch_size\" value: \"100\" }\n",
+                               "insecure: true replay_seconds: 10 backpressure: \"drop_oldest\"");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   ASSERT_FALSE(wait_for(sender.log, "9000 samples so far", &sender).empty())
       << read_text(sender.log);
-  write_text(dir / "process.pbtxt", process_graph(endpoint, "insecure: true"));
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
@@ -151,9 +127,7 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
 
 TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
   const ScratchDir dir("nokeys");
-  write_ramp_csv(dir / "in.csv", 10);
-  write_text(dir / "capture.pbtxt", capture_graph(dir / "in.csv", "", ""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender = start_capture(dir, 10, "", "");
   EXPECT_EQ(wait_exit(sender), 2) << "a graph problem, found before anything runs";
   EXPECT_NE(read_text(sender.log).find("tcp endpoint without keys"), std::string::npos)
       << read_text(sender.log);

@@ -27,14 +27,11 @@ void expect_each_index(const std::vector<Row>& rows, int times) {
 
 TEST(NetworkFan, OneCaptureStreamReachesTwoProcessingGraphsWhole) {
   const ScratchDir dir("fan_out");
-  write_ramp_csv(dir / "in.csv", kSamples);
   // receivers: 2 — the capture waits until both have acknowledged the end;
   // its replay buffer holds the whole stream, so the receiver that comes
   // second still finds sample 0.
-  write_text(dir / "capture.pbtxt",
-             capture_graph_text(dir / "in.csv", "", "tcp://127.0.0.1:*",
-                                "insecure: true receivers: 2 replay_seconds: 100000"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender =
+      start_capture(dir, kSamples, "", "insecure: true receivers: 2 replay_seconds: 100000");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   std::vector<Child> receivers;

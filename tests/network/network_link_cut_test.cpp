@@ -42,24 +42,27 @@ bool wait_cuts(const TcpProxy& proxy, int n, const Child& receiver) {
   return true;
 }
 
-TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
-  constexpr std::uint64_t kSamples = stream_samples(1000000);
-  const ScratchDir dir("link_cut");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  // Unpaced: the sender's replay buffer (64 MiB) holds the whole stream,
-  // so under `block` nothing may be lost however long the outage.
-  write_text(dir / "capture.pbtxt",
-             capture_graph_text(dir / "in.csv", "  param { key: \"batch_size\" value: \"500\" }\n",
-                                "tcp://127.0.0.1:*", "insecure: true"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
-  const std::string endpoint = bound_endpoint(sender);
-  ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-  TcpProxy proxy(port_of(endpoint));
+// The processing graph (DIR/process.pbtxt) connected through the proxy:
+// output in DIR/run, log in DIR/process.log.
+Child start_receiver_through(const TcpProxy& proxy, const std::filesystem::path& dir) {
   write_text(
       dir / "process.pbtxt",
       process_graph_text("tcp://127.0.0.1:" + std::to_string(proxy.port()), "insecure: true"));
+  return run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
+}
+
+TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
+  constexpr std::uint64_t kSamples = stream_samples(1000000);
+  const ScratchDir dir("link_cut");
+  // Unpaced: the sender's replay buffer (64 MiB) holds the whole stream,
+  // so under `block` nothing may be lost however long the outage.
+  Child sender = start_capture(dir, kSamples, "  param { key: \"batch_size\" value: \"500\" }\n",
+                               "insecure: true");
+  const std::string endpoint = bound_endpoint(sender);
+  ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
+  TcpProxy proxy(port_of(endpoint));
   proxy.cut_after(2 * kMinBytesPerSample / 8 * kSamples);
-  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
+  Child receiver = start_receiver_through(proxy, dir);
   ASSERT_TRUE(wait_cuts(proxy, 1, receiver)) << read_text(receiver.log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // outage: reconnects refused
   proxy.cut_after(5 * kMinBytesPerSample / 8 * kSamples);
@@ -99,24 +102,14 @@ TEST(NetworkLinkCut, DropOldestGapAcrossACutEqualsTheSamplesMissingFromTheSink) 
 #endif
   constexpr std::uint64_t kSamples = 300000;
   const ScratchDir dir("link_cut_drop");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph_text(dir / "in.csv",
-                                "  param { key: \"sample_rate_hz\" value: \"200000\" }\n"
-                                "  param { key: \"batch_size\" value: \"200\" }\n"
-                                "  param { key: \"realtime\" value: \"true\" }\n",
-                                "tcp://127.0.0.1:*",
-                                "insecure: true replay_seconds: 0.02 backpressure: "
-                                "\"drop_oldest\""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender = start_capture(dir, kSamples, paced(200000, 200),
+                               "insecure: true replay_seconds: 0.02 backpressure: "
+                               "\"drop_oldest\"");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   TcpProxy proxy(port_of(endpoint));
-  write_text(
-      dir / "process.pbtxt",
-      process_graph_text("tcp://127.0.0.1:" + std::to_string(proxy.port()), "insecure: true"));
   proxy.cut_after(kMinBytesPerSample * kSamples / 4);
-  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
+  Child receiver = start_receiver_through(proxy, dir);
   ASSERT_TRUE(wait_cuts(proxy, 1, receiver)) << read_text(receiver.log);
   // The outage outlasts the buffer: wait for the sender to say it evicted.
   const std::size_t log_before = read_text(sender.log).size();

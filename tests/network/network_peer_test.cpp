@@ -17,17 +17,12 @@ namespace {
 using namespace nettest;
 using driftflow::wire::WireHeader;
 
-std::string slow_capture(const std::filesystem::path& dir, const std::string& binding) {
-  write_ramp_csv(dir / "in.csv", 2000);
-  return "name: \"capture\"\n"
-         "node { name: \"source\" plugin: \"file_source\" output_stream: \"raw\"\n"
-         "  param { key: \"path\" value: \"" +
-         (dir / "in.csv").string() +
-         "\" }\n  param { key: \"skip_lines\" value: \"1\" }\n"
-         "  param { key: \"sample_rate_hz\" value: \"1000\" }\n"
-         "  param { key: \"batch_size\" value: \"100\" } }\n"
-         "network { stream: \"raw\" endpoint: \"tcp://127.0.0.1:*\" " +
-         binding + " }\n";
+// 2000 samples paced at 1 kHz in batches of 100: two seconds to talk to it.
+Child slow_capture(const std::filesystem::path& dir, const std::string& binding) {
+  return start_capture(dir, 2000,
+                       "  param { key: \"sample_rate_hz\" value: \"1000\" }\n"
+                       "  param { key: \"batch_size\" value: \"100\" }\n",
+                       binding);
 }
 
 zmq::message_t frame(const WireHeader& h) {
@@ -61,8 +56,7 @@ std::optional<WireHeader> receive(zmq::socket_t& socket, int ms) {
 
 TEST(NetworkPeer, SenderRefusesAReceiverWithAnotherMajorVersion) {
   const ScratchDir dir("version_sender");
-  write_text(dir / "capture.pbtxt", slow_capture(dir, "insecure: true"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "out", dir / "capture.log");
+  Child sender = slow_capture(dir, "insecure: true");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(sender.log);
   zmq::context_t context;
@@ -122,8 +116,7 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
 // once the receiver has gone the sender exits 0 without a stop signal.
 TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceiverLeaves) {
   const ScratchDir dir("bye");
-  write_text(dir / "capture.pbtxt", slow_capture(dir, "insecure: true"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "out", dir / "capture.log");
+  Child sender = slow_capture(dir, "insecure: true");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(sender.log);
   zmq::context_t context;
@@ -185,6 +178,13 @@ Keys make_keys(const std::filesystem::path& dir) {
   return {dir / "server", dir / "client", dir / "stranger"};
 }
 
+// The binding fields of a CURVE endpoint: this side's key pair (OWN.key)
+// and the one peer it trusts (TRUSTED.pub).
+std::string curve_binding(const std::filesystem::path& own, const std::filesystem::path& trusted) {
+  return "secret_key_file: \"" + own.string() + ".key\" trusted_key_file: \"" + trusted.string() +
+         ".pub\"";
+}
+
 void curve_client(zmq::socket_t& socket, const Keys& keys, const std::filesystem::path& own) {
   const auto pair = driftflow::net::read_secret_key_file(own.string() + ".key");
   socket.set(zmq::sockopt::curve_serverkey,
@@ -196,10 +196,7 @@ void curve_client(zmq::socket_t& socket, const Keys& keys, const std::filesystem
 TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
   const ScratchDir dir("curve");
   const Keys keys = make_keys(dir);
-  write_text(dir / "capture.pbtxt", slow_capture(dir, "secret_key_file: \"" + keys.server.string() +
-                                                          ".key\" trusted_key_file: \"" +
-                                                          keys.client.string() + ".pub\""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender = slow_capture(dir, curve_binding(keys.server, keys.client));
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(sender.log);
   zmq::context_t context;
@@ -225,12 +222,7 @@ TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
 
   // The trusted processing graph gets the whole stream.
   write_text(dir / "process.pbtxt",
-             "name: \"process\"\n"
-             "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"
-             "  param { key: \"file\" value: \"out.csv\" } }\n"
-             "network { stream: \"raw\" endpoint: \"" +
-                 endpoint + "\" secret_key_file: \"" + keys.client.string() +
-                 ".key\" trusted_key_file: \"" + keys.server.string() + ".pub\" }\n");
+             process_graph_text(endpoint, curve_binding(keys.client, keys.server)));
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
@@ -246,18 +238,10 @@ TEST(NetworkCurve, OnlyTheTrustedKeyGetsData) {
 TEST(NetworkCurve, InsecureReceiverGetsNothingFromASecureSender) {
   const ScratchDir dir("curve_insecure");
   const Keys keys = make_keys(dir);
-  write_text(dir / "capture.pbtxt", slow_capture(dir, "secret_key_file: \"" + keys.server.string() +
-                                                          ".key\" trusted_key_file: \"" +
-                                                          keys.client.string() + ".pub\""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  Child sender = slow_capture(dir, curve_binding(keys.server, keys.client));
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(sender.log);
-  write_text(dir / "process.pbtxt",
-             "name: \"process\"\n"
-             "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"
-             "  param { key: \"file\" value: \"out.csv\" } }\n"
-             "network { stream: \"raw\" endpoint: \"" +
-                 endpoint + "\" insecure: true }\n");
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   EXPECT_FALSE(wait_for(sender.log, "handshake with a peer", &sender).empty())
       << read_text(sender.log);
