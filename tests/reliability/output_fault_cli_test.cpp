@@ -19,6 +19,18 @@ std::string ramp_to_csv(const std::filesystem::path& dir) {
   return file_to_csv(dir / "ramp.csv");
 }
 
+// The sink stopped the graph naming the file it could not write, the
+// earlier r.csv is untouched and no temporary file is left.
+void expect_write_failed_and_earlier_result_kept(const testing::ProcessResult& r,
+                                                 const std::filesystem::path& out) {
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(
+      has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
+      << r.out;
+  EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
+  EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
+}
+
 TEST(OutputFaultCli, FullFileSystemStopsTheSinkAndKeepsTheEarlierResult) {
   const testing::ScratchDir dir("rel_disk_full");
   const auto out = dir / "out";
@@ -29,12 +41,7 @@ TEST(OutputFaultCli, FullFileSystemStopsTheSinkAndKeepsTheEarlierResult) {
   }
   testing::write_text(out / "r.csv", "earlier result\n");
   const auto r = run_graph_text(dir, ramp_to_csv(dir));
-  EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(
-      has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
-      << r.out;
-  EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
-  EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
+  expect_write_failed_and_earlier_result_kept(r, out);
   EXPECT_TRUE(std::filesystem::exists(out / "r.csv.partial"));
   ::umount(out.c_str());
 }
@@ -50,12 +57,7 @@ TEST(OutputFaultCli, FileSizeLimitActsAsAFullDisk) {
                                        "trap '' XFSZ; ulimit -f 64; exec \"$0\" run \"$1\" --out "
                                        "\"$2\"",
                                        DRIFTFLOW_CLI, (dir / "g.pbtxt").string(), out.string()});
-  EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(
-      has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
-      << r.out;
-  EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
-  EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
+  expect_write_failed_and_earlier_result_kept(r, out);
   // What was written before the fault is kept, marked as partial: a prefix
   // of the rows, each complete up to the limit.
   const std::string partial = testing::read_text(out / "r.csv.partial");
