@@ -12,6 +12,7 @@
 
 #include "pty_pair.hpp"
 #include "serial_device.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using serial::DeviceConfig;
@@ -26,13 +27,6 @@ std::string error_of(const DeviceConfig& c) {
     return e.what();
   }
   return "";
-}
-fs::path temp_dir(const std::string& name) {
-  auto p =
-      fs::temp_directory_path() / ("driftflow_serial_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
 }
 }  // namespace
 
@@ -68,7 +62,7 @@ TEST(SerialDevice, DirectoryIsRejected) {
 }
 
 TEST(SerialDevice, ZeroByteFileEndsAtOnce) {
-  const auto dir = temp_dir("empty");
+  const driftflow::testing::ScratchDir dir("empty");
   std::ofstream(dir / "empty.txt").close();
   DeviceConfig c;
   c.path = (dir / "empty.txt").string();
@@ -76,7 +70,6 @@ TEST(SerialDevice, ZeroByteFileEndsAtOnce) {
   EXPECT_EQ(d.kind(), serial::DeviceKind::kFile);
   std::uint8_t buf[64];
   EXPECT_EQ(d.read(buf, 100).status, serial::ReadStatus::kEnd);
-  fs::remove_all(dir);
 }
 
 TEST(SerialDevice, DevNullEndsAtOnce) {
@@ -88,7 +81,7 @@ TEST(SerialDevice, DevNullEndsAtOnce) {
 }
 
 TEST(SerialDevice, FifoWaitsForAWriterThenEnds) {
-  const auto dir = temp_dir("fifo");
+  const driftflow::testing::ScratchDir dir("fifo");
   const auto path = (dir / "f").string();
   ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
   DeviceConfig c;
@@ -108,7 +101,6 @@ TEST(SerialDevice, FifoWaitsForAWriterThenEnds) {
     ASSERT_NE(r.status, serial::ReadStatus::kVanished);
   }
   EXPECT_EQ(got, "1,2,3\n");
-  fs::remove_all(dir);
 }
 
 TEST(SerialDevice, PtyIsConfiguredRawAtTheRequestedSettings) {

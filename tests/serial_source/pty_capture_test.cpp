@@ -8,6 +8,7 @@
 
 #include "binary_framer.hpp"
 #include "capture_rig.hpp"
+#include "test_support.hpp"
 #include "text_framer.hpp"
 #include "uart_misclock.hpp"
 
@@ -201,9 +202,7 @@ TEST(PtyCapture, FarEndClosingMidStreamIsAClearErrorAfterTheIntactFrames) {
 }
 
 TEST(PtyCapture, ReconnectReportsTheExactGapFromTheCounter) {
-  const auto dir =
-      fs::temp_directory_path() / ("driftflow_serial_rc_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const driftflow::testing::ScratchDir dir("rc");
   const auto b = binary_layout(serial::ChecksumKind::kCrc16CcittFalse);
   auto cfg = capture_config(115200);
   cfg.reconnect = true;
@@ -234,7 +233,6 @@ TEST(PtyCapture, ReconnectReportsTheExactGapFromTheCounter) {
     expect_ramp(rig.out, 93);
     EXPECT_GE(rig.out.notices.size(), 2u);  // "vanished; reconnecting", "is back"
   }
-  fs::remove_all(dir);
 }
 
 TEST(PtyCapture, ReadTimeoutEndsASilentStream) {
@@ -291,9 +289,7 @@ TEST(PtyCapture, CorrectBaudPassesTheGarbageCheck) {
 }
 
 TEST(FileReplay, BinaryFileIsReadToTheEnd) {
-  const auto dir =
-      fs::temp_directory_path() / ("driftflow_serial_file_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const driftflow::testing::ScratchDir dir("file");
   const auto b = binary_layout(serial::ChecksumKind::kCrc32);
   FaultPlan plan;
   plan.drop = {100};
@@ -320,7 +316,6 @@ TEST(FileReplay, BinaryFileIsReadToTheEnd) {
   ASSERT_EQ(out.gaps.size(), 1u);
   EXPECT_EQ(out.gaps[0].index, 100u);
   expect_ramp(out, 999);
-  fs::remove_all(dir);
 }
 
 TEST(FileReplay, ZeroByteDeviceEndsCleanly) {
