@@ -1,6 +1,7 @@
 // The engine: end of stream through chains, fan-out, failures, stop.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "test_support.hpp"
@@ -21,7 +22,7 @@ std::vector<double> counting(std::size_t n) {
 }
 
 TEST(Engine, EndOfStreamFlowsThroughAChainAndEverySampleArrivesInOrder) {
-  const auto dir = testing::scratch_dir("chain");
+  const testing::ScratchDir dir("chain");
   const auto result = testing::run_text(R"(
 name: "chain"
 node { name: "src" plugin: "test_counter" output_stream: "a"
@@ -36,7 +37,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "c" param { key: "report_fi
 }
 
 TEST(Engine, FanOutGivesEveryConsumerEveryMessage) {
-  const auto dir = testing::scratch_dir("fanout");
+  const testing::ScratchDir dir("fanout");
   const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "5000" } param { key: "batch_size" value: "7" } }
@@ -51,7 +52,7 @@ node { name: "right" plugin: "csv_sink" input_stream: "b" param { key: "report_f
 }
 
 TEST(Engine, AFailingMiddleNodeStopsTheGraphAndIsNamed) {
-  const auto dir = testing::scratch_dir("fail");
+  const testing::ScratchDir dir("fail");
   const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
        param { key: "samples" value: "100000000" } param { key: "batch_size" value: "10" } }
@@ -67,7 +68,7 @@ node { name: "sink" plugin: "null_sink" input_stream: "b" param { key: "quiet" v
 
 TEST(Engine, ConstructorAndEndOfStreamFaultsAreNamed) {
   for (const std::string where : {"constructor", "finish"}) {
-    const auto dir = testing::scratch_dir(where);
+    const testing::ScratchDir dir(where);
     const auto result = testing::run_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a" }
 node { name: "bad" plugin: "test_fault" input_stream: "a" output_stream: "b"
@@ -85,7 +86,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "b" }
 }
 
 TEST(Engine, StopRequestDrainsAndLetsTheSinkWrite) {
-  const auto dir = testing::scratch_dir("stop");
+  const testing::ScratchDir dir("stop");
   const Registry registry = testing::test_registry();
   const auto graph = resolve_graph(parse_graph_text(R"(
 node { name: "src" plugin: "test_counter" output_stream: "a"
@@ -99,15 +100,17 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
   options.output_dir = dir;
   options.stop_signal = &stop;
   options.log = [](const std::string&) {};
+  // Stops once the sink has opened its file, or at the deadline: a run
+  // that never gets there must fail the test, not wait for ever.
+  std::atomic<bool> sink_opened{false};
   std::thread stopper([&] {
-    while (!std::filesystem::exists(dir / "a.csv.tmp")) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    sink_opened = testing::wait_until([&] { return std::filesystem::exists(dir / "a.csv.tmp"); });
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     stop = 15;
   });
   const auto result = run_graph(graph, options);
   stopper.join();
+  EXPECT_TRUE(sink_opened) << "the sink never opened " << (dir / "a.csv.tmp");
   EXPECT_EQ(result.exit_code, 128 + 15);
   const auto values = first_column(dir / "a.csv");
   ASSERT_FALSE(values.empty());

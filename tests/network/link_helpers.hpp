@@ -1,44 +1,60 @@
 #pragma once
-// Helpers shared by the link tests (proxy cuts, network namespaces): graph
-// text for a capture and a processing graph, the sender's bound endpoint,
-// and children that are always killed, even when an assertion fails.
+// Helpers shared by the network tests: graph text for a capture and a
+// processing graph, starting them, the sender's bound endpoint, the input
+// ramp, and what the receiver reports lost.
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "files.hpp"
 #include "process.hpp"
+#include "scratch_dir.hpp"
 
 namespace nettest {
+
+using namespace driftflow::testing;
+
+// Length of the long streams: ThreadSanitizer runs these graphs some 50
+// times slower, and the races it looks for do not need the volume.
+constexpr std::uint64_t stream_samples(std::uint64_t normal) {
+#if defined(__SANITIZE_THREAD__)
+  return normal / 10;
+#else
+  return normal;
+#endif
+}
+
+// `driftflow run GRAPH --out OUT`, stdout and stderr to LOG.
+Child run_graph(const std::filesystem::path& graph, const std::filesystem::path& out,
+                const std::filesystem::path& log);
+
+// One column "value", row i holds i * 0.25 (exact in binary).
+void write_ramp_csv(const std::filesystem::path& path, std::size_t samples);
+
+using Row = SinkSample;
 
 // file_source (the ramp in `input`, plus `extra_params`) -> stream "raw"
 // bound at `endpoint` with the binding fields `binding`.
 std::string capture_graph_text(const std::filesystem::path& input, const std::string& extra_params,
                                const std::string& endpoint, const std::string& binding);
+// file_source parameters (for capture_graph_text) that send the ramp at
+// `rate_hz` in real time, `batch` samples a message.
+std::string paced(int rate_hz, int batch);
+
+// The ramp of `samples` rows in DIR/in.csv sent by a capture graph
+// (DIR/capture.pbtxt: capture_graph_text with `extra_params` and
+// `binding`) that binds `endpoint`; its output in DIR/cap_out, its log in
+// DIR/capture.log.
+Child start_capture(const std::filesystem::path& dir, std::size_t samples,
+                    const std::string& extra_params, const std::string& binding,
+                    const std::string& endpoint = "tcp://127.0.0.1:*");
 // stream "raw" from `endpoint` -> csv_sink out.csv.
 std::string process_graph_text(const std::string& endpoint, const std::string& binding);
 
 // "tcp://HOST:PORT" from the sender's "bound at" log line, or "".
 std::string bound_endpoint(const Child& sender);
 std::uint16_t port_of(const std::string& endpoint);
-
-// Exit code, or -1 after `seconds` (the child is then killed).
-int wait_exit_within(Child& child, int seconds);
-
-// Kills (SIGKILL) and reaps every registered child that still runs when
-// the test leaves its scope, whichever way it leaves.
-class Reaper {
- public:
-  Reaper() = default;
-  Reaper(const Reaper&) = delete;
-  Reaper& operator=(const Reaper&) = delete;
-  ~Reaper();
-  Child& add(Child child);
-
- private:
-  std::vector<std::unique_ptr<Child>> children_;
-};
 
 // Gap ranges [first, end) from the receiver's "gap: ... lost samples [a, b)" lines.
 struct Range {

@@ -1,28 +1,18 @@
 // Two driftflow processes on 127.0.0.1: a capture graph (file_source ->
 // network stream) and a processing graph (network stream -> csv_sink).
 // The reference is the input itself: row i of the ramp holds i * 0.25, so
-// the sink's CSV must hold exactly indices 0..N-1 with those values.
+// the sink's CSV must hold exactly indices 0..N-1 with those values. The
+// capture graph listens on an ephemeral loopback port; the processing
+// graph connects to what the sender logs as bound (link_helpers.hpp).
 #include <gtest/gtest.h>
 
 #include <regex>
 
 #include "link_helpers.hpp"
-#include "process.hpp"
 
 namespace {
 
 using namespace nettest;
-
-// The capture graph listens on an ephemeral loopback port; the processing
-// graph connects to what the sender logs as bound (link_helpers.hpp).
-std::string capture_graph(const std::filesystem::path& input, const std::string& extra_node,
-                          const std::string& binding) {
-  return capture_graph_text(input, extra_node, "tcp://127.0.0.1:*", binding);
-}
-
-std::string process_graph(const std::string& endpoint, const std::string& binding) {
-  return process_graph_text(endpoint, binding);
-}
 
 void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_t end) {
   ASSERT_EQ(rows.size(), end - first);
@@ -40,18 +30,12 @@ void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_
 // a state file gets it all again from sample 0.
 TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   constexpr std::size_t kSamples = stream_samples(1000000);
-  const auto dir = scratch("restart");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"400000\" }\n"
-                           "  param { key: \"batch_size\" value: \"400\" }\n"
-                           "  param { key: \"realtime\" value: \"true\" }\n",
-                           "insecure: true replay_seconds: 10"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  const ScratchDir dir("restart");
+  Child sender =
+      start_capture(dir, kSamples, paced(400000, 400), "insecure: true replay_seconds: 10");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-  write_text(dir / "process.pbtxt", process_graph(endpoint, "insecure: true"));
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
 
   int mid_stream_kills = 0;
   for (int run = 0; run < 2; ++run) {
@@ -67,7 +51,7 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
   std::cout << "receiver killed mid-stream " << mid_stream_kills << " of 2 times\n";
-  expect_ramp(read_sink_csv(dir / "final" / "out.csv"), 0, kSamples);
+  expect_ramp(read_sink_samples(dir / "final" / "out.csv"), 0, kSamples);
   const std::string received = read_text(dir / "final" / "network.json");
   EXPECT_EQ(json_field(received, "samples"), kSamples);
   EXPECT_EQ(json_field(received, "gaps"), 0u);
@@ -80,20 +64,14 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
 // position: the final sink holds exactly the samples from that position on.
 TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
   constexpr std::size_t kSamples = 200000;
-  const auto dir = scratch("state");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"100000\" }\n"
-                           "  param { key: \"batch_size\" value: \"100\" }\n"
-                           "  param { key: \"realtime\" value: \"true\" }\n",
-                           "insecure: true replay_seconds: 10"));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  const ScratchDir dir("state");
+  Child sender =
+      start_capture(dir, kSamples, paced(100000, 100), "insecure: true replay_seconds: 10");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   const auto state = dir / "position.state";
   write_text(dir / "process.pbtxt",
-             process_graph(endpoint, "insecure: true state_file: \"" + state.string() + "\""));
+             process_graph_text(endpoint, "insecure: true state_file: \"" + state.string() + "\""));
   Child first = run_graph(dir / "process.pbtxt", dir / "run0", dir / "process0.log");
   ASSERT_TRUE(wait_for_file(state, &first)) << read_text(first.log);
   kill_hard(first);
@@ -112,7 +90,7 @@ TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
                       ", sample " + std::string(m[3])),
             std::string::npos)
       << read_text(second.log);
-  expect_ramp(read_sink_csv(dir / "run1" / "out.csv"), sample, kSamples);
+  expect_ramp(read_sink_samples(dir / "run1" / "out.csv"), sample, kSamples);
 }
 
 // drop_oldest with a buffer of 10 s at 100 Hz = 1000 samples and no
@@ -120,26 +98,23 @@ TEST(NetworkEndToEnd, RestartedReceiverResumesFromItsStateFile) {
 // and the receiver says exactly so.
 TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
   constexpr std::size_t kSamples = 10000;
-  const auto dir = scratch("overflow");
-  write_ramp_csv(dir / "in.csv", kSamples);
-  write_text(dir / "capture.pbtxt",
-             capture_graph(dir / "in.csv",
-                           "  param { key: \"sample_rate_hz\" value: \"100\" }\n"
-                           "  param { key: \"batch_size\" value: \"100\" }\n",
-                           "insecure: true replay_seconds: 10 backpressure: \"drop_oldest\""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  const ScratchDir dir("overflow");
+  Child sender = start_capture(dir, kSamples,
+                               "  param { key: \"sample_rate_hz\" value: \"100\" }\n"
+                               "  param { key: \"batch_size\" value: \"100\" }\n",
+                               "insecure: true replay_seconds: 10 backpressure: \"drop_oldest\"");
   const std::string endpoint = bound_endpoint(sender);
   ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
   ASSERT_FALSE(wait_for(sender.log, "9000 samples so far", &sender).empty())
       << read_text(sender.log);
-  write_text(dir / "process.pbtxt", process_graph(endpoint, "insecure: true"));
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
   Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
   ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
   ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
   EXPECT_NE(read_text(receiver.log).find("lost samples [0, 9000) = 9000 samples"),
             std::string::npos)
       << read_text(receiver.log);
-  expect_ramp(read_sink_csv(dir / "run" / "out.csv"), 9000, kSamples);
+  expect_ramp(read_sink_samples(dir / "run" / "out.csv"), 9000, kSamples);
   const std::string received = read_text(dir / "run" / "network.json");
   EXPECT_EQ(json_field(received, "gaps"), 1u);
   EXPECT_EQ(json_field(received, "lost_samples"), 9000u);
@@ -151,10 +126,8 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
 }
 
 TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
-  const auto dir = scratch("nokeys");
-  write_ramp_csv(dir / "in.csv", 10);
-  write_text(dir / "capture.pbtxt", capture_graph(dir / "in.csv", "", ""));
-  Child sender = run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
+  const ScratchDir dir("nokeys");
+  Child sender = start_capture(dir, 10, "", "");
   EXPECT_EQ(wait_exit(sender), 2) << "a graph problem, found before anything runs";
   EXPECT_NE(read_text(sender.log).find("tcp endpoint without keys"), std::string::npos)
       << read_text(sender.log);
