@@ -9,11 +9,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-# -O3 rather than CMake's -O2: GCC 12 vectorizes element-wise kernels
-# (widening f32, subtracting a mean, finiteness checks) only from -O3 on.
-# Element-wise vectorization changes no result; reductions stay in order.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG" CACHE STRING "" FORCE)
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "" FORCE)
+# GCC 12 at -O2 vectorizes only loops that need no remainder handling; the
+# element-wise kernels (widening f32, subtracting a mean, finiteness checks)
+# need the cost model -O3 uses. Element-wise vectorization changes no
+# result (reductions stay in order). Not -O3 itself: its inlining brings
+# GCC 12's bogus -Wrestrict reports on std::string.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -fvect-cost-model=dynamic -g -DNDEBUG" CACHE STRING "" FORCE)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -fvect-cost-model=dynamic -DNDEBUG" CACHE STRING "" FORCE)
 
 option(DRIFTFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DRIFTFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)

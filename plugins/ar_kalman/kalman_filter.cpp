@@ -149,6 +149,7 @@ class Filter final : public KalmanFilter {
     const double a = (1.0 - k) * phi;
     double power[kBlock];  // a^1 .. a^8
     power[0] = a;
+#pragma GCC unroll 8
     for (std::size_t j = 1; j < kBlock; ++j) power[j] = power[j - 1] * a;
     double x = x_(0);
     const double* zp = z.data() + offset;
@@ -159,8 +160,12 @@ class Filter final : public KalmanFilter {
       // a^(j+1) x + c_j are independent across j and vectorize.
       for (; i + kBlock <= n; i += kBlock) {
         double c[kBlock];
+        // Unrolled whole, so c and the powers stay in registers.
+#pragma GCC unroll 8
         for (std::size_t j = 0; j < kBlock; ++j) c[j] = k * zp[i + j];
+#pragma GCC unroll 8
         for (std::size_t j = 1; j < kBlock; ++j) c[j] += a * c[j - 1];
+#pragma GCC unroll 8
         for (std::size_t j = 0; j < kBlock; ++j) op[i + j] = power[j] * x + c[j];
         // The same expression as the last output: the state never waits
         // for a store to be read back.
@@ -170,7 +175,9 @@ class Filter final : public KalmanFilter {
       for (; i + kBlock <= n; i += kBlock) {
         double c[kBlock];
         c[0] = k * zp[i * stride];
+#pragma GCC unroll 8
         for (std::size_t j = 1; j < kBlock; ++j) c[j] = a * c[j - 1] + k * zp[(i + j) * stride];
+#pragma GCC unroll 8
         for (std::size_t j = 0; j + 1 < kBlock; ++j) op[(i + j) * stride] = power[j] * x + c[j];
         x = power[kBlock - 1] * x + c[kBlock - 1];
         op[(i + kBlock - 1) * stride] = x;
