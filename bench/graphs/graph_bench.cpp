@@ -1,9 +1,10 @@
-// Whole graphs in one process, through the real engine (threads, inproc
-// ZeroMQ links, protobuf envelopes), at batch sizes 1, 64 and 4096:
+// Whole graphs in one process, through the real engine (fused chains,
+// pooled batches), at batch sizes 1, 64 and 4096:
 //   BM_BenchChain   graphs/bench_chain.pbtxt as shipped (file_source f32 ->
 //                   centering fixed -> ar_kalman steady AR(1) -> null_sink)
 //   BM_SourceToSink file_source -> null_sink: the floor set by reading the
 //                   file and moving messages, without the two kernels
+//   BM_PassThroughStages the chain with 0 or 10 more centering stages
 //   BM_GraphStartup the chain on a one-sample file: validation, plugin
 //                   instances, threads and sockets, per run
 // One iteration runs a graph to the end; wall-clock time, since the work
@@ -93,6 +94,33 @@ ResolvedGraph chain(const fs::path& input, std::size_t batch) {
   return resolve_graph(g, registry());
 }
 
+// The chain with `stages` more pass-through nodes (centering fixed 0)
+// between centering and the Kalman filter: what one more stage costs.
+ResolvedGraph chain_with_stages(const fs::path& input, std::size_t stages) {
+  std::string text = R"(
+name: "chain_with_stages"
+node { name: "source" plugin: "file_source" output_stream: "s0"
+       param { key: "path" value: ")" +
+                     input.string() + R"(" }
+       param { key: "format" value: "f32" } param { key: "batch_size" value: "4096" } }
+)";
+  for (std::size_t i = 0; i <= stages; ++i) {
+    const std::string value = i == 0 ? "3.0" : "0";
+    text += "node { name: \"c" + std::to_string(i) + "\" plugin: \"centering\" input_stream: \"s" +
+            std::to_string(i) + "\" output_stream: \"s" + std::to_string(i + 1) +
+            "\" param { key: \"mode\" value: \"fixed\" } param { key: \"value\" value: \"" + value +
+            "\" } param { key: \"report_file\" value: \"\" } }\n";
+  }
+  text += "node { name: \"kalman\" plugin: \"ar_kalman\" input_stream: \"in:s" +
+          std::to_string(stages + 1) +
+          "\" output_stream: \"out:filtered\" param { key: \"gain\" value: \"steady\" } "
+          "param { key: \"phi\" value: \"0.95\" } param { key: \"q\" value: \"0.1\" } "
+          "param { key: \"r\" value: \"1.0\" } param { key: \"report_file\" value: \"\" } }\n"
+          "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"filtered\" "
+          "param { key: \"quiet\" value: \"true\" } }\n";
+  return resolve_graph(parse_graph_text(text, "chain_with_stages.pbtxt"), registry());
+}
+
 ResolvedGraph source_to_sink(const fs::path& input, std::size_t batch) {
   const std::string text = R"(
 name: "source_to_sink"
@@ -161,6 +189,28 @@ void BM_Graph(benchmark::State& state) {
 void BM_BenchChain(benchmark::State& state) { BM_Graph<chain>(state); }
 void BM_SourceToSink(benchmark::State& state) { BM_Graph<source_to_sink>(state); }
 
+// Extra pass-through stages (0 or 10) on the chain at batch 4096: the
+// difference per stage is what docs/benchmarks.md reports.
+void BM_PassThroughStages(benchmark::State& state) {
+  const auto stages = static_cast<std::size_t>(state.range(0));
+  const std::size_t n = samples_for(4096);
+  try {
+    const ResolvedGraph graph = chain_with_stages(scratch().input(n), stages);
+    double cpu_s = 0.0;
+    for (auto _ : state) {
+      const double t0 = process_cpu_seconds();
+      run(state, graph);
+      cpu_s += process_cpu_seconds() - t0;
+    }
+    per_sample(state, n, 4096, cpu_s);
+    state.counters["stages"] = static_cast<double>(stages);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    for (auto _ : state) {
+    }
+  }
+}
+
 void BM_GraphStartup(benchmark::State& state) {
   try {
     const ResolvedGraph graph = chain(scratch().input(1), 1);
@@ -184,6 +234,12 @@ BENCHMARK(BM_SourceToSink)
     ->Arg(1)
     ->Arg(64)
     ->Arg(4096)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PassThroughStages)
+    ->ArgName("extra_stages")
+    ->Arg(0)
+    ->Arg(10)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GraphStartup)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -4,6 +4,7 @@ driftflow_add_test(test_ar_kalman SOURCES scalar_filter_test.cpp optimality_test
 driftflow_add_test(test_ar_kalman_alloc SOURCES no_allocation_test.cpp LIBS ar_kalman_core)
 # End to end through the CLI: needs the executable and the graph's plugins built.
 driftflow_add_test(test_static_drift_graph SOURCES static_drift_graph_test.cpp
+  static_drift_regression_test.cpp
   LIBS ar_kalman_core nlohmann_json::nlohmann_json)
 add_dependencies(test_static_drift_graph driftflow_cli file_source centering ar_kalman
   allan_sink csv_sink mems_sim_source model_identifier)

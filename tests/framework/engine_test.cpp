@@ -36,6 +36,44 @@ node { name: "sink" plugin: "csv_sink" input_stream: "c" param { key: "report_fi
   EXPECT_EQ(first_column(dir / "c.csv"), counting(10007));
 }
 
+// A graph of 30 nodes needs no 30 threads: single-input nodes run on the
+// thread of their source, so a chain and a fan-out of 28 filters and
+// sinks use one thread, and a node that reads two streams one more.
+TEST(Engine, ThirtyNodesRunOnTheThreadsOfTheirSources) {
+  const testing::ScratchDir dir("thirty");
+  std::string chain = R"(
+node { name: "src" plugin: "test_counter" output_stream: "s0"
+       param { key: "samples" value: "20011" } param { key: "batch_size" value: "64" } }
+)";
+  for (int i = 0; i < 28; ++i) {
+    chain += "node { name: \"f" + std::to_string(i) +
+             "\" plugin: \"test_fault\" input_stream: \"s" + std::to_string(i) +
+             "\" output_stream: \"s" + std::to_string(i + 1) + "\" }\n";
+  }
+  chain += R"(node { name: "sink" plugin: "csv_sink" input_stream: "s28"
+       param { key: "report_file" value: "chain.csv" } })";
+  const auto linear = testing::run_text(chain, dir);
+  ASSERT_EQ(linear.exit_code, 0) << linear.error;
+  EXPECT_EQ(linear.threads, 1u);
+  EXPECT_EQ(first_column(dir / "chain.csv"), counting(20011));
+
+  std::string fan = R"(
+node { name: "src" plugin: "test_counter" output_stream: "a"
+       param { key: "samples" value: "5003" } param { key: "batch_size" value: "64" } }
+)";
+  for (int i = 0; i < 28; ++i) {
+    fan +=
+        "node { name: \"sink" + std::to_string(i) +
+        "\" plugin: \"null_sink\" input_stream: \"a\" param { key: \"quiet\" value: \"true\" } }\n";
+  }
+  fan += R"(node { name: "last" plugin: "csv_sink" input_stream: "a"
+       param { key: "report_file" value: "fan.csv" } })";
+  const auto wide = testing::run_text(fan, dir);
+  ASSERT_EQ(wide.exit_code, 0) << wide.error;
+  EXPECT_EQ(wide.threads, 1u);
+  EXPECT_EQ(first_column(dir / "fan.csv"), counting(5003));
+}
+
 TEST(Engine, FanOutGivesEveryConsumerEveryMessage) {
   const testing::ScratchDir dir("fanout");
   const auto result = testing::run_text(R"(

@@ -15,7 +15,7 @@ std::string bad(const std::string& name) {
 TEST(Registry, LoadsAGoodPluginAndItsDescription) {
   const auto plugin = LoadedPlugin::load(std::string(TEST_PLUGIN_DIR) + "/fault_filter.so");
   EXPECT_EQ(plugin->info().name, "test_fault");
-  EXPECT_EQ(plugin->info().role, NodeRole::kFilter);
+  EXPECT_EQ(plugin->info().role(), NodeRole::kFilter);
   ASSERT_EQ(plugin->info().ports.size(), 2u);
   EXPECT_EQ(plugin->info().ports[0].name, "in");
 }

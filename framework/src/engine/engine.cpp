@@ -132,6 +132,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
     }
   }
   for (auto& input : network_inputs) workers.emplace_back([&input] { input->run(); });
+  const std::size_t threads = workers.size();
   for (auto& worker : workers) worker.join();
   network->finish();
   // Nodes first (they may hold batches of any pool), then the runners and
@@ -140,7 +141,9 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
   runners.clear();
   network_inputs.clear();
   network.reset();
-  return shared.result();
+  RunResult result = shared.result();
+  result.threads = threads;
+  return result;
 }
 
 }  // namespace driftflow

@@ -4,6 +4,7 @@
 // network senders and receivers all report into it; it knows nothing of
 // either.
 #include <atomic>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -15,6 +16,7 @@ struct RunResult {
   int exit_code = 0;        // 0 ok, 1 a node failed, 128 + signal when stopped by a signal
   std::string failed_node;  // empty unless a node failed
   std::string error;        // "node 'x': what happened"
+  std::size_t threads = 0;  // worker threads the run used (sources, joins, network inputs)
 };
 
 struct RunShared {
