@@ -1,28 +1,21 @@
 // gain: multiplies every sample by a constant. A complete driftflow plugin.
 #include <driftflow/plugin.hpp>
 
-namespace {
+using namespace driftflow;
+constexpr Input<Samples> kIn{"in"};
+constexpr Output<Samples> kOut{"out"};
 
-constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
-constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
-
-class Gain : public driftflow::Node {
- public:
-  explicit Gain(const driftflow::Params& p) : factor_(p.get<double>("factor")) {}
-
-  void on_batch(driftflow::PortIndex, const driftflow::Batch& in,
-                driftflow::Context& ctx) override {
+struct Gain : Node {
+  explicit Gain(const Params& p) : factor(p.get<double>("factor")) {}
+  void on_batch(PortIndex, const Batch& in, Context& ctx) override {
     auto out = ctx.modify(kOut, in);  // in place when this node is the only reader
-    for (double& v : out.values()) v *= factor_;
+    for (double& v : out.values()) v *= factor;
     ctx.emit(kOut, std::move(out));
   }
-
- private:
-  double factor_;
+  const double factor;
 };
 
-driftflow::PluginInfo describe() {
-  using namespace driftflow;
+PluginInfo describe() {
   PluginInfo info;
   info.name = "gain";
   info.version = "2.0.0";
@@ -32,6 +25,4 @@ driftflow::PluginInfo describe() {
   return info;
 }
 
-}  // namespace
-
-DRIFTFLOW_PLUGIN(describe, [](const driftflow::Params& p) { return std::make_unique<Gain>(p); })
+DRIFTFLOW_PLUGIN(describe, [](const Params& p) { return std::make_unique<Gain>(p); })
