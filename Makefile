@@ -45,7 +45,7 @@ test-sanitize: setup
 
 # Debian's libzmq is not instrumented: tests/tsan_suppressions.txt says
 # what that hides and why; the hand-over of message buffers is annotated
-# (framework/src/core/tsan_handoff.hpp).
+# (framework/src/runtime/tsan_handoff.hpp).
 test-tsan: setup
 	@cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFTFLOW_TSAN=ON \
 	  -DDRIFTFLOW_BUILD_BENCH=OFF -DDRIFTFLOW_ONLY='$(TSAN_ONLY)' $(CMAKE_FLAGS) >/dev/null
