@@ -298,31 +298,30 @@ bool NodeRunner::stop_requested() const { return shared_.stopping(); }
 
 void NodeRunner::log(const std::string& line) { shared_.log("[" + name_ + "] " + line); }
 
+QueuedMessage QueueLink::message(QueuedMessage::Kind kind, std::uint64_t sequence) const {
+  QueuedMessage m;
+  m.kind = kind;
+  m.port = port_;
+  m.sequence = sequence;
+  return m;
+}
+
 void QueueLink::push_batch(BatchPtr&& batch, std::uint64_t sequence) {
-  QueuedMessage message;
-  message.kind = QueuedMessage::Kind::kBatch;
-  message.port = port_;
-  message.sequence = sequence;
-  message.batch = std::move(batch);
-  queues_.push(std::move(message));
+  QueuedMessage m = message(QueuedMessage::Kind::kBatch, sequence);
+  m.batch = std::move(batch);
+  queues_.push(std::move(m));
 }
 
 void QueueLink::push_model(const ModelPtr& model, std::uint64_t sequence) {
-  QueuedMessage message;
-  message.kind = QueuedMessage::Kind::kModel;
-  message.port = port_;
-  message.sequence = sequence;
-  message.model = model;
-  queues_.push(std::move(message));
+  QueuedMessage m = message(QueuedMessage::Kind::kModel, sequence);
+  m.model = model;
+  queues_.push(std::move(m));
 }
 
 void QueueLink::push_end(std::uint64_t samples, std::uint64_t sequence) {
-  QueuedMessage message;
-  message.kind = QueuedMessage::Kind::kEnd;
-  message.port = port_;
-  message.sequence = sequence;
-  message.samples = samples;
-  queues_.push(std::move(message));
+  QueuedMessage m = message(QueuedMessage::Kind::kEnd, sequence);
+  m.samples = samples;
+  queues_.push(std::move(m));
 }
 
 }  // namespace driftflow

@@ -153,6 +153,7 @@ class QueueLink final : public Link {
   void push_end(std::uint64_t samples, std::uint64_t sequence) override;
 
  private:
+  QueuedMessage message(QueuedMessage::Kind kind, std::uint64_t sequence) const;
   InputQueues& queues_;
   PortIndex port_;
 };
