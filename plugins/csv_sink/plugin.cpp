@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +15,8 @@
 namespace {
 
 using namespace driftflow;
+
+constexpr Input<Samples> kIn{"in"};
 
 void append_number(std::string& out, double value) {
   char buffer[32];
@@ -31,10 +32,10 @@ void append_index(std::string& out, std::uint64_t index) {
 
 class CsvSink : public Node {
  public:
-  explicit CsvSink(const Params& p) : file_name_(p.get_string("report_file")) {
+  explicit CsvSink(const Params& p) : file_name_(p.get<std::string>("report_file")) {
     if (file_name_.empty()) file_name_ = p.node_name() + ".csv";
-    header_ = p.get_bool("header");
-    index_and_time_ = p.get_bool("index_and_time");
+    header_ = p.get<bool>("header");
+    index_and_time_ = p.get<bool>("index_and_time");
   }
 
   ~CsvSink() override {
@@ -47,16 +48,14 @@ class CsvSink : public Node {
     }
   }
 
-  void on_batch(const std::string&, const msg::Batch& batch, Context& ctx) override {
-    if (!out_.is_open()) open(batch, ctx);
-    if (batch.channels() != channels_) {
-      throw std::runtime_error("stream changed from " + std::to_string(channels_) + " to " +
-                               std::to_string(batch.channels()) + " channels");
-    }
-    const auto values = driftflow::values(batch);
+  void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
+    // The engine keeps channels fixed for the stream, so the header of the
+    // first batch fits every row.
+    if (!out_.is_open()) open(batch.channels(), batch.label(), ctx);
+    const auto values = batch.values();
     const double rate = batch.sample_rate_hz();
     const double t0 = static_cast<double>(batch.first_timestamp_ns()) * 1e-9;
-    const std::size_t samples = sample_count(batch);
+    const std::size_t samples = batch.samples();
     for (std::size_t i = 0; i < samples; ++i) {
       if (index_and_time_) {
         append_index(pending_, batch.first_index() + i);
@@ -76,9 +75,7 @@ class CsvSink : public Node {
   void finish(Context& ctx) override {
     if (!out_.is_open()) {
       // No batch arrived: an empty stream still gives a header, of one column.
-      msg::Batch none;
-      none.set_channels(1);
-      open(none, ctx);
+      open(1, "", ctx);
     }
     flush();
     out_.close();
@@ -90,20 +87,26 @@ class CsvSink : public Node {
   }
 
  private:
-  void open(const msg::Batch& first, Context& ctx) {
+  void open(std::uint32_t channels, const std::string& label, Context& ctx) {
     final_ = std::filesystem::path(file_name_).is_absolute() ? std::filesystem::path(file_name_)
                                                              : ctx.output_dir() / file_name_;
     if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
     temp_ = final_.string() + ".tmp";
     out_.open(temp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot open " + temp_.string() + " for writing");
-    channels_ = first.channels();
+    channels_ = channels;
     if (header_) {
       if (index_and_time_) pending_ += "index,time_s";
-      const std::string base = first.label().empty() ? "value" : first.label();
+      const std::string base = label.empty() ? "value" : label;
       for (std::size_t c = 0; c < channels_; ++c) {
         if (index_and_time_ || c > 0) pending_ += ',';
-        pending_ += base + (channels_ > 1 ? "_" + std::to_string(c + 1) : "");
+        pending_ += base;
+        // Appended piecewise, not `"_" + std::string&&`: at -O3 GCC 12 reports a
+        // false -Wrestrict overlap in that operator+, a known GCC 12 bug.
+        if (channels_ > 1) {
+          pending_ += '_';
+          pending_ += std::to_string(c + 1);
+        }
       }
       pending_ += '\n';
     }
@@ -129,10 +132,9 @@ class CsvSink : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "csv_sink";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Writes a stream as CSV: index, time_s, one column per channel";
-  info.role = NodeRole::kSink;
-  info.ports = {input("in", MessageKind::kBatch, "stream to write")};
+  info.ports = {port(kIn, "stream to write")};
   info.params = {
       param("report_file", ParamType::kString, "",
             "output file, relative to the output folder (default <node name>.csv)"),
