@@ -157,10 +157,12 @@ std::string report_csv(const std::vector<StreamResult>& results) {
   std::string out = "label,unit,tau_s,m,terms,adev,adev_lo,adev_hi,edf\n";
   for (const auto& r : results) {
     for (const auto& p : r.curve.points) {
-      const std::string line = "," + shortest(p.tau) + "," + std::to_string(p.m) + "," +
-                               std::to_string(p.terms) + "," + shortest(p.adev) + "," +
-                               shortest(p.adev_lo) + "," + shortest(p.adev_hi) + "," +
-                               shortest(p.edf) + "\n";
+      // Built from a string, not `"," + std::string&&`: at -O3 GCC 12 reports
+      // a false -Wrestrict overlap in that operator+, a known GCC 12 bug.
+      std::string line = ",";
+      line += shortest(p.tau) + "," + std::to_string(p.m) + "," + std::to_string(p.terms) + "," +
+              shortest(p.adev) + "," + shortest(p.adev_lo) + "," + shortest(p.adev_hi) + "," +
+              shortest(p.edf) + "\n";
       // Labels and units are free text: quote them as RFC 4180 asks.
       auto quote = [](const std::string& s) {
         if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -1,16 +1,18 @@
 // allan_sink: buffers each labelled input stream to its end, then writes the
 // overlapping Allan deviation of every stream to allan.json, allan.csv and
 // allan.svg in the run's output folder. Thin adapter over allan_sink_core.
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "allan_curve.hpp"
@@ -20,71 +22,68 @@
 
 namespace {
 
-constexpr const char* kPorts[] = {"raw", "filtered", "in"};
+constexpr driftflow::Input<driftflow::Samples> kRaw{"raw", 0, driftflow::kOptional};
+constexpr driftflow::Input<driftflow::Samples> kFiltered{"filtered", 1, driftflow::kOptional};
+constexpr driftflow::Input<driftflow::Samples> kIn{"in", 2, driftflow::kOptional};
+// Input names by index; results and files list the streams in this order.
+constexpr std::array<std::string_view, 3> kPorts = {kRaw.name, kFiltered.name, kIn.name};
 
-// Everything one input port has received.
+// Everything one input port has received. Channels, rate and unit are those
+// of the first batch: the engine keeps them fixed for the whole stream.
 struct Stream {
   std::string label;
   std::string unit;
   double rate = 0.0;
-  unsigned channels = 0;
+  unsigned channels = 1;
   std::vector<double> values;  // interleaved, as the batches carry them
 };
 
 class AllanSink : public driftflow::Node {
  public:
   explicit AllanSink(const driftflow::Params& p)
-      : g_(p.get_double("g")),
-        title_(p.get_string("title")),
-        json_file_(p.get_string("report_file")) {
+      : g_(p.get<double>("g")),
+        title_(p.get<std::string>("title")),
+        json_file_(p.get<std::string>("report_file")) {
     if (json_file_.empty()) throw std::runtime_error("parameter report_file: give a file name");
-    options_.grid.kind = allan::parse_grid_kind(p.get_string("tau"));
+    const auto tau = p.get<std::string>("tau");
+    options_.grid.kind = allan::parse_grid_kind(tau);
     if (options_.grid.kind == allan::GridKind::kExplicitSeconds) {
-      if (!p.has("taus")) {
+      const auto taus = p.optional<std::vector<double>>("taus");
+      if (!taus) {
         throw std::runtime_error("parameter taus: tau=list needs a list of taus, e.g. 0.1,1,10");
       }
-      options_.grid.values = p.get_double_list("taus");
-      if (p.get_string("taus_in") == "tau0")
+      options_.grid.values = *taus;
+      if (p.get<std::string>("taus_in") == "tau0")
         options_.grid.kind = allan::GridKind::kExplicitMultiples;
     } else if (p.given("taus")) {
-      throw std::runtime_error("parameter taus is only used with tau=list (tau is '" +
-                               p.get_string("tau") + "')");
+      throw std::runtime_error("parameter taus is only used with tau=list (tau is '" + tau + "')");
     }
-    options_.ci = allan::parse_ci_method(p.get_string("ci"));
-    options_.edf_noise = allan::parse_noise_type(p.get_string("edf_noise"));
-    options_.confidence = p.get_double("confidence");
-    if (p.has("sample_rate_hz")) rate_override_ = p.get_double("sample_rate_hz");
-    if (p.has("reference_bias_mg")) reference_mg_ = p.get_double_list("reference_bias_mg");
-    reference_source_ = p.get_string("reference_source");
+    options_.ci = allan::parse_ci_method(p.get<std::string>("ci"));
+    options_.edf_noise = allan::parse_noise_type(p.get<std::string>("edf_noise"));
+    options_.confidence = p.get<double>("confidence");
+    rate_override_ = p.optional<double>("sample_rate_hz");
+    reference_mg_ = p.get<std::vector<double>>("reference_bias_mg");  // empty: none given
+    reference_source_ = p.get<std::string>("reference_source");
   }
 
-  void on_batch(const std::string& port, const driftflow::msg::Batch& batch,
+  void on_batch(driftflow::PortIndex port, const driftflow::Batch& batch,
                 driftflow::Context&) override {
-    Stream& s = streams_[port];
-    const unsigned channels = batch.channels();
-    const double rate = rate_override_ > 0.0 ? rate_override_ : batch.sample_rate_hz();
-    if (s.channels == 0) {
-      s.label = batch.label().empty() ? port : batch.label();
+    std::optional<Stream>& stream = streams_.at(port);
+    if (!stream) {
+      Stream& s = stream.emplace();
+      s.label = batch.label().empty() ? std::string(kPorts[port]) : batch.label();
       s.unit = batch.unit();
-      s.rate = rate;
-      s.channels = channels;
-    } else if (channels != s.channels || rate != s.rate || batch.unit() != s.unit) {
-      throw std::runtime_error("input " + port +
-                               ": the stream changed its channels, rate or "
-                               "unit at sample " +
-                               std::to_string(batch.first_index()) +
-                               " (Allan deviation needs one uniform series)");
+      s.rate = rate_override_.value_or(batch.sample_rate_hz());
+      s.channels = batch.channels();
     }
-    const auto v = driftflow::values(batch);
-    s.values.insert(s.values.end(), v.begin(), v.end());
+    const auto v = batch.values();
+    stream->values.insert(stream->values.end(), v.begin(), v.end());
   }
 
   void finish(driftflow::Context& ctx) override {
     std::vector<allan::StreamResult> results;
-    for (const char* port : kPorts) {
-      const auto it = streams_.find(port);
-      if (it == streams_.end()) continue;
-      add_results(port, it->second, results);
+    for (std::size_t port = 0; port < kPorts.size(); ++port) {
+      if (streams_[port]) add_results(std::string(kPorts[port]), *streams_[port], results);
     }
     if (results.empty()) {
       throw std::runtime_error(
@@ -172,24 +171,23 @@ class AllanSink : public driftflow::Node {
   std::string title_;
   std::string json_file_;
   allan::CurveOptions options_;
-  double rate_override_ = 0.0;
+  std::optional<double> rate_override_;
   std::vector<double> reference_mg_;
   std::string reference_source_;
-  std::map<std::string, Stream> streams_;
-  std::vector<std::string> ports_;  // port of each result, in order
+  std::array<std::optional<Stream>, kPorts.size()> streams_;  // by input index
+  std::vector<std::string> ports_;                            // port of each result, in order
 };
 
 driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "allan_sink";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Overlapping Allan deviation of labelled streams -> allan.json, .csv, .svg";
-  info.role = NodeRole::kSink;
   info.ports = {
-      input("raw", MessageKind::kBatch, "stream to analyse, e.g. the centered record", true),
-      input("filtered", MessageKind::kBatch, "stream to analyse, e.g. the Kalman output", true),
-      input("in", MessageKind::kBatch, "stream to analyse (single-stream graphs)", true),
+      port(kRaw, "stream to analyse, e.g. the centered record"),
+      port(kFiltered, "stream to analyse, e.g. the Kalman output"),
+      port(kIn, "stream to analyse (single-stream graphs)"),
   };
   info.params = {
       param("tau", ParamType::kString, "octave",
