@@ -4,11 +4,12 @@
 // interpolated onto the grid. The Batch carries one start time and a
 // nominal rate, so uneven time stamps must be resolved here, before any
 // node that trusts first_index / sample_rate_hz.
+#include <algorithm>
 #include <cmath>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <optional>
 #include <sstream>
+#include <string>
 
 #include "held_resampler.hpp"
 
@@ -16,16 +17,21 @@ namespace {
 
 using namespace driftflow;
 
+constexpr Input<Samples> kIn{"in"};
+constexpr Output<Samples> kOut{"out"};
+
+enum class OnGap { kError, kWarn };  // in the order of the on_gap choices
+
 class Resample : public Node {
  public:
   explicit Resample(const Params& p)
-      : rate_(p.get_double("sample_rate_hz")),
-        drop_held_(p.get_bool("drop_held")),
-        max_gap_s_(p.get_double("max_gap_s")),
-        gap_is_error_(p.get_string("on_gap") == "error"),
-        label_(p.get_string("label")) {}
+      : rate_(p.get<double>("sample_rate_hz")),
+        drop_held_(p.get<bool>("drop_held")),
+        max_gap_s_(p.get<double>("max_gap_s")),
+        gap_is_error_(p.get_enum<OnGap>("on_gap") == OnGap::kError),
+        label_(p.get<std::string>("label")) {}
 
-  void on_batch(const std::string&, const msg::Batch& batch, Context& ctx) override {
+  void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
     if (batch.channels() < 2) {
       throw std::runtime_error(
           "input 'in' has " + std::to_string(batch.channels()) +
@@ -40,25 +46,30 @@ class Resample : public Node {
       o.max_gap_s = max_gap_s_;
       o.gap_is_error = gap_is_error_;
       resampler_.emplace(o);
-      meta_ = batch_like(batch);
-      meta_.set_channels(batch.channels() - 1);
-      meta_.set_sample_rate_hz(rate_);
-      if (!label_.empty()) meta_.set_label(label_);
+      // Unit and label are fixed for the stream: the first batch's serve all.
+      unit_ = batch.unit();
+      if (label_.empty()) label_ = batch.label();
     }
     out_.clear();
     const std::uint64_t first_out = resampler_->samples_out();
     try {
-      resampler_->push(values(batch), batch.first_index(), out_);
+      resampler_->push(batch.values(), batch.first_index(), out_);
     } catch (const resample::ResampleError& e) {
       throw std::runtime_error(std::string("input 'in' ") + e.what());
     }
     if (out_.empty()) return;
-    msg::Batch b = meta_;
+    // The resampler decides how many grid points a batch yields, so it
+    // fills a reused scratch vector that is copied into the pooled batch.
+    const std::uint32_t channels = batch.channels() - 1;
+    auto b = ctx.allocate(kOut, out_.size() / channels, channels);
+    b.set_sample_rate_hz(rate_);
+    b.set_unit(unit_);
+    b.set_label(label_);
     b.set_first_index(first_out);
     b.set_first_timestamp_ns(static_cast<std::int64_t>(
         std::llround((resampler_->first_time() + static_cast<double>(first_out) / rate_) * 1e9)));
-    b.mutable_values()->Add(out_.begin(), out_.end());
-    ctx.emit("out", b);
+    std::copy(out_.begin(), out_.end(), b.values().begin());
+    ctx.emit(kOut, std::move(b));
   }
 
   void finish(Context& ctx) override {
@@ -82,19 +93,18 @@ class Resample : public Node {
   bool gap_is_error_;
   std::string label_;
   std::optional<resample::HeldResampler> resampler_;
-  msg::Batch meta_;
+  std::string unit_;
   std::vector<double> out_;
 };
 
 PluginInfo describe() {
   PluginInfo info;
   info.name = "resample";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Time-stamped record with held repeats -> uniform stream (linear interpolation)";
-  info.role = NodeRole::kFilter;
   info.ports = {
-      input("in", MessageKind::kBatch, "channel 0: time in seconds; channels 1..: values"),
-      output("out", MessageKind::kBatch, "the value channels on a uniform grid"),
+      port(kIn, "channel 0: time in seconds; channels 1..: values"),
+      port(kOut, "the value channels on a uniform grid"),
   };
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "25", "output rate (grid t0 + k / rate)")
