@@ -2,10 +2,11 @@
 // streams, e.g. a filtered residual plus the model it was taken from. The
 // side that runs ahead is buffered; streams that differ in rate, channels,
 // first index or length stop the graph with a message naming both.
+#include <algorithm>
 #include <cmath>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <optional>
+#include <string>
 
 #include "paired_streams.hpp"
 
@@ -13,25 +14,44 @@ namespace {
 
 using namespace driftflow;
 
-int side_of(const std::string& port) { return port == "a" ? 0 : 1; }
+constexpr Input<Samples> kA{"a", 0};
+constexpr Input<Samples> kB{"b", 1};
+constexpr Output<Samples> kOut{"out"};
+
+int side_of(PortIndex port) { return port == kA ? 0 : 1; }
+
+// The stream metadata of the first batch that arrived (either side): the
+// output inherits it, and its time stamps count from it.
+struct Meta {
+  std::string unit;
+  std::string label;
+  double sample_rate_hz = 0;
+  std::uint64_t first_index = 0;
+  std::int64_t first_timestamp_ns = 0;
+  std::uint32_t channels = 1;
+};
 
 class Combine : public Node {
  public:
   explicit Combine(const Params& p)
-      : pairs_(p.get_string("mode") == "sum" ? combine::Mode::kSum : combine::Mode::kDifference),
-        label_(p.get_string("label")) {}
+      // The choices are listed in the order of combine::Mode.
+      : pairs_(p.get_enum<combine::Mode>("mode")), label_(p.get<std::string>("label")) {}
 
-  void on_batch(const std::string& port, const msg::Batch& batch, Context& ctx) override {
+  void on_batch(PortIndex port, const Batch& batch, Context& ctx) override {
     if (!meta_) {
-      meta_ = batch_like(batch);
-      if (!label_.empty()) meta_->set_label(label_);
+      meta_ = Meta{batch.unit(),
+                   label_.empty() ? batch.label() : label_,
+                   batch.sample_rate_hz(),
+                   batch.first_index(),
+                   batch.first_timestamp_ns(),
+                   batch.channels()};
     }
     pairs_.push(side_of(port), batch.first_index(), batch.sample_rate_hz(), batch.channels(),
-                values(batch));
+                batch.values());
     flush(ctx);
   }
 
-  void on_input_end(const std::string& port, Context& ctx) override {
+  void on_input_end(PortIndex port, Context& ctx) override {
     pairs_.end(side_of(port));
     flush(ctx);
   }
@@ -45,34 +65,38 @@ class Combine : public Node {
   void flush(Context& ctx) {
     const std::uint64_t first = pairs_.take(combined_);
     if (combined_.empty()) return;
-    msg::Batch out = *meta_;
-    const double rate = meta_->sample_rate_hz();
-    const auto offset = static_cast<double>(first - meta_->first_index());
+    // PairedStreams checked both sides share the channel count, so the
+    // combined values are whole samples of meta_->channels.
+    auto out = ctx.allocate(kOut, combined_.size() / meta_->channels, meta_->channels);
+    const double rate = meta_->sample_rate_hz;
+    const auto offset = static_cast<double>(first - meta_->first_index);
+    out.set_sample_rate_hz(rate);
+    out.set_unit(meta_->unit);
+    out.set_label(meta_->label);
     out.set_first_index(first);
-    if (rate > 0) {
-      out.set_first_timestamp_ns(meta_->first_timestamp_ns() +
-                                 static_cast<std::int64_t>(std::llround(offset / rate * 1e9)));
-    }
-    out.mutable_values()->Add(combined_.begin(), combined_.end());
-    ctx.emit("out", out);
+    out.set_first_timestamp_ns(
+        rate > 0 ? meta_->first_timestamp_ns +
+                       static_cast<std::int64_t>(std::llround(offset / rate * 1e9))
+                 : meta_->first_timestamp_ns);
+    std::copy(combined_.begin(), combined_.end(), out.values().begin());
+    ctx.emit(kOut, std::move(out));
   }
 
   combine::PairedStreams pairs_;
   std::string label_;
-  std::optional<msg::Batch> meta_;
+  std::optional<Meta> meta_;
   std::vector<double> combined_;
 };
 
 PluginInfo describe() {
   PluginInfo info;
   info.name = "combine";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Sum or difference of two sample-aligned streams";
-  info.role = NodeRole::kFilter;
   info.ports = {
-      input("a", MessageKind::kBatch, "first operand"),
-      input("b", MessageKind::kBatch, "second operand, same rate, first index, length"),
-      output("out", MessageKind::kBatch, "a + b (sum) or a - b (difference)"),
+      port(kA, "first operand"),
+      port(kB, "second operand, same rate, first index, length"),
+      port(kOut, "a + b (sum) or a - b (difference)"),
   };
   info.params = {
       param("mode", ParamType::kString, "sum", "sum: a + b; difference: a - b")
