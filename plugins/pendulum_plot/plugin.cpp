@@ -2,19 +2,31 @@
 // writes pendulum.svg (raw, model, filtered over time; residual before and
 // after filtering). Given the true motion (simulation), it also writes the
 // RMS error of the raw and the filtered signal against it.
+#include <array>
 #include <cmath>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
 
 #include "pendulum_figure.hpp"
 
 namespace {
 
 using namespace driftflow;
+
+constexpr Input<Samples> kRaw{"raw", 0};
+constexpr Input<Samples> kModel{"model", 1, kOptional};
+constexpr Input<Samples> kFiltered{"filtered", 2, kOptional};
+constexpr Input<Samples> kResidual{"residual", 3, kOptional};
+constexpr Input<Samples> kResidualFiltered{"residual_filtered", 4, kOptional};
+constexpr Input<Samples> kTruth{"truth", 5, kOptional};
+// Input names by index, for messages and to find the traces by name.
+constexpr std::array<std::string_view, 6> kInputNames = {
+    kRaw.name, kModel.name, kFiltered.name, kResidual.name, kResidualFiltered.name, kTruth.name};
 
 struct Trace {
   std::uint64_t first_index = 0;
@@ -24,11 +36,12 @@ struct Trace {
 class PendulumPlot : public Node {
  public:
   explicit PendulumPlot(const Params& p)
-      : file_(p.get_string("report_file")),
-        errors_file_(p.get_string("errors_file")),
-        title_(p.get_string("title")) {}
+      : file_(p.get<std::string>("report_file")),
+        errors_file_(p.get<std::string>("errors_file")),
+        title_(p.get<std::string>("title")) {}
 
-  void on_batch(const std::string& port, const msg::Batch& batch, Context&) override {
+  void on_batch(PortIndex index, const Batch& batch, Context&) override {
+    const std::string port(kInputNames.at(index));
     if (batch.channels() > 1) {
       throw std::runtime_error("input '" + port + "' has " + std::to_string(batch.channels()) +
                                " channels; pendulum_plot draws one");
@@ -51,7 +64,7 @@ class PendulumPlot : public Node {
       throw std::runtime_error("input '" + port + "' is not contiguous at sample " +
                                std::to_string(batch.first_index()));
     }
-    const auto v = values(batch);
+    const auto v = batch.values();
     t.values.insert(t.values.end(), v.begin(), v.end());
   }
 
@@ -116,17 +129,15 @@ class PendulumPlot : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "pendulum_plot";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "pendulum.svg: raw, model, filtered; residual before/after filtering";
-  info.role = NodeRole::kSink;
   info.ports = {
-      input("raw", MessageKind::kBatch, "the measurement"),
-      input("model", MessageKind::kBatch, "the fitted model", true),
-      input("filtered", MessageKind::kBatch, "model + filtered residual", true),
-      input("residual", MessageKind::kBatch, "measurement - model", true),
-      input("residual_filtered", MessageKind::kBatch, "the Kalman-filtered residual", true),
-      input("truth", MessageKind::kBatch,
-            "the true noise-free motion (simulation): enables the error report", true),
+      port(kRaw, "the measurement"),
+      port(kModel, "the fitted model"),
+      port(kFiltered, "model + filtered residual"),
+      port(kResidual, "measurement - model"),
+      port(kResidualFiltered, "the Kalman-filtered residual"),
+      port(kTruth, "the true noise-free motion (simulation): enables the error report"),
   };
   info.params = {
       param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder"),
