@@ -39,14 +39,14 @@ TEST(Params, ChecksRangesAndChoices) {
 TEST(Params, DefaultsGivenValuesAndRequired) {
   Params p("node", {param("a", ParamType::kInt, "3", ""), param("b", ParamType::kDouble, "", "")},
            {{"b", "2.5"}});
-  EXPECT_EQ(p.get_int("a"), 3);
+  EXPECT_EQ(p.get<std::int64_t>("a"), 3);
   EXPECT_FALSE(p.given("a"));
   EXPECT_TRUE(p.has("a"));
-  EXPECT_DOUBLE_EQ(p.get_double("b"), 2.5);
+  EXPECT_DOUBLE_EQ(p.get<double>("b"), 2.5);
   Params missing("node", {param("b", ParamType::kDouble, "", "")}, {});
   EXPECT_FALSE(missing.has("b"));
-  EXPECT_THROW(missing.get_double("b"), std::runtime_error);
-  EXPECT_THROW(p.get_double("a"), std::logic_error) << "type mismatch is a plugin bug";
+  EXPECT_THROW(missing.get<double>("b"), std::runtime_error);
+  EXPECT_THROW(p.get<double>("a"), std::logic_error) << "type mismatch is a plugin bug";
 }
 
 }  // namespace

@@ -93,21 +93,36 @@ TEST(Registry, NodeKeepsItsLibraryLoadedAfterRegistryAndPluginAreGone) {
   ASSERT_TRUE(instance.node);
   EXPECT_EQ(instance.library.use_count(), 1) << "the instance is the last owner";
   struct NullContext : Context {
-    void emit(const std::string&, const msg::Batch&) override { ++batches; }
-    void emit(const std::string&, const msg::ModelUpdate&) override {}
-    bool connected(const std::string&) const override { return true; }
+    OutputBatch allocate(const Output<Samples>&, std::size_t samples,
+                         std::uint32_t channels) override {
+      return pool.allocate(samples, channels);
+    }
+    OutputBatch modify(const Output<Samples>&, const Batch& in) override {
+      return pool.copy_of(in);
+    }
+    OutputBatch allocate_like(const Output<Samples>&, const Batch& in) override {
+      return pool.shaped_like(in);
+    }
+    void emit(const Output<Samples>&, OutputBatch) override { ++batches; }
+    void forward(const Output<Samples>&, const Batch&) override { ++batches; }
+    void emit(const Output<Model>&, const msg::ModelUpdate&) override {}
+    bool connected(const Input<Samples>&) const override { return true; }
+    bool connected(const Input<Model>&) const override { return true; }
+    bool connected(const Output<Samples>&) const override { return true; }
+    bool connected(const Output<Model>&) const override { return true; }
     const std::filesystem::path& output_dir() override { return dir; }
     bool stop_requested() const override { return false; }
     void log(const std::string&) override {}
     const std::string& node_name() const override { return name; }
+    BatchPool pool;
     std::filesystem::path dir;
     std::string name = "n";
     int batches = 0;
   } ctx;
-  msg::Batch batch;
-  batch.set_channels(1);
-  batch.add_values(1.0);
-  instance.node->on_batch("in", batch, ctx);  // virtual call into the library
+  OutputBatch filled = ctx.pool.allocate(1, 1);
+  filled.values()[0] = 1.0;
+  const BatchPtr batch = filled.release();
+  instance.node->on_batch(0, *batch, ctx);  // virtual call into the library
   EXPECT_EQ(ctx.batches, 1);
   instance = NodeInstance();  // destroys the node, then unloads the library
   EXPECT_FALSE(instance.node);

@@ -136,11 +136,18 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
   for (auto& worker : workers) worker.join();
   network->finish();
   // Nodes first (they may hold batches of any pool), then the runners and
-  // network inputs with their pools, then the sockets, then the context.
-  for (auto& runner : runners) runner->destroy_node();
+  // network inputs, then the sockets, the pools last of all, then the
+  // context.
+  std::vector<std::unique_ptr<BatchPool>> pools;
+  for (auto& runner : runners) {
+    runner->destroy_node();
+    runner->release_pools(pools);
+  }
+  for (auto& input : network_inputs) pools.push_back(input->release_pool());
   runners.clear();
   network_inputs.clear();
   network.reset();
+  pools.clear();
   RunResult result = shared.result();
   result.threads = threads;
   return result;

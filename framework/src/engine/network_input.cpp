@@ -70,7 +70,7 @@ void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
         refuse("malformed batch of " + std::to_string(wire.values_size()) + " values and " +
                std::to_string(wire.channels()) + " channels");
       }
-      OutputBatch batch = pool_.allocate(
+      OutputBatch batch = pool_->allocate(
           static_cast<std::size_t>(wire.values_size()) / wire.channels(), wire.channels());
       if (wire.values_size() > 0) {
         std::memcpy(batch.values().data(), wire.values().data(),

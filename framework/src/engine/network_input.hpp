@@ -22,6 +22,7 @@ class NetworkInput {
   void add_link(std::unique_ptr<Link> link, const std::string& node, const std::string& port);
   // The worker body; never throws (errors go to RunShared::fail).
   void run();
+  std::unique_ptr<BatchPool> release_pool() { return std::move(pool_); }
 
  private:
   [[noreturn]] void refuse(const std::string& what) const;
@@ -30,7 +31,7 @@ class NetworkInput {
   zmq::socket_t socket_;
   RunShared& shared_;
   std::vector<std::unique_ptr<Link>> links_;
-  BatchPool pool_;
+  std::unique_ptr<BatchPool> pool_ = std::make_unique<BatchPool>();
   msg::Envelope scratch_;  // reused so decoding allocates nothing in steady state
   std::uint64_t expected_sequence_ = 0;
   std::string blame_node_;

@@ -166,9 +166,14 @@ void NodeRunner::deliver_batch(PortIndex port, BatchPtr&& batch, std::uint64_t s
   if (in.kind != MessageKind::kBatch) throw NodeFailure{name_, where(in) + ": unexpected Batch"};
   check_stream_constants(in, *batch);
   current_ = std::move(batch);
+  // Let go of the batch however the call ends: a node that throws must not
+  // keep its producer's buffer past the run.
+  struct Release {
+    BatchPtr& held;
+    ~Release() { held.reset(); }
+  } release{current_};
   const Batch& view = *current_;
   guarded([&] { instance_.node->on_batch(port, view, *this); });
-  current_.reset();
 }
 
 void NodeRunner::deliver_model(PortIndex port, const ModelPtr& model, std::uint64_t sequence) {

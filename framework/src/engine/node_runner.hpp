@@ -52,9 +52,18 @@ class NodeRunner final : public Context {
   void deliver_model(PortIndex port, const ModelPtr& model, std::uint64_t sequence);
   void deliver_end(PortIndex port, std::uint64_t sequence);
 
-  // Nodes go first at the end of a run: they may hold batches of other
-  // runners' pools.
-  void destroy_node() { instance_ = NodeInstance(); }
+  // Nodes, and the batches queued for them, go first at the end of a run:
+  // they may hold batches of other runners' pools.
+  void destroy_node() {
+    instance_ = NodeInstance();
+    current_.reset();
+    queues_.reset();
+  }
+  // The pools leave with the caller, who destroys them after every runner,
+  // so no batch ever returns to a pool that is gone.
+  void release_pools(std::vector<std::unique_ptr<BatchPool>>& into) {
+    for (auto& out : outputs_) into.push_back(std::move(out.pool));
+  }
 
   // Context
   OutputBatch allocate(const Output<Samples>& port, std::size_t samples,
