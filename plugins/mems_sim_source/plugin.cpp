@@ -1,6 +1,6 @@
 // mems_sim_source: the MEMS accelerometer simulator as a graph source. The
 // model and its parameters are documented in docs/noise_model.md; this file
-// only maps parameters to mems_sim::SimConfig and samples to Batch messages.
+// only maps parameters to mems_sim::SimConfig and samples to batches.
 #include <chrono>
 #include <cmath>
 #include <driftflow/plugin.hpp>
@@ -15,36 +15,41 @@ namespace {
 
 using driftflow::Params;
 
+constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
+
 mems_sim::SimConfig config_from(const Params& p) {
   mems_sim::SimConfig c;
-  c.sample_rate_hz = p.get_double("sample_rate_hz");
-  if (p.given("samples") && p.given("duration_s")) {
+  c.sample_rate_hz = p.get<double>("sample_rate_hz");
+  // duration_s has a default, so only an explicit one conflicts with samples.
+  const auto samples = p.optional<std::int64_t>("samples");
+  if (samples && p.given("duration_s")) {
     throw std::runtime_error("give either 'samples' or 'duration_s', not both");
   }
-  if (p.given("samples")) {
-    c.samples = static_cast<std::uint64_t>(p.get_int("samples"));
+  if (samples) {
+    c.samples = static_cast<std::uint64_t>(*samples);
   } else {
     c.samples =
-        static_cast<std::uint64_t>(std::llround(p.get_double("duration_s") * c.sample_rate_hz));
+        static_cast<std::uint64_t>(std::llround(p.get<double>("duration_s") * c.sample_rate_hz));
   }
-  c.channels = static_cast<unsigned>(p.get_int("channels"));
-  c.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-  c.bias = p.get_double("bias");
-  c.white_density = p.get_double("white_density");
+  c.channels = static_cast<unsigned>(p.get<std::int64_t>("channels"));
+  c.seed = static_cast<std::uint64_t>(p.get<std::int64_t>("seed"));
+  c.bias = p.get<double>("bias");
+  c.white_density = p.get<double>("white_density");
 
-  if (p.given("ar_phi") && p.given("ar_tau_s")) {
+  const auto ar_tau_s = p.optional<double>("ar_tau_s");
+  if (p.given("ar_phi") && ar_tau_s) {
     throw std::runtime_error("give either 'ar_phi' or 'ar_tau_s', not both");
   }
-  c.ar_drift.sigma = p.get_double("ar_sigma");
-  if (p.given("ar_tau_s")) {
-    c.ar_drift.phi =
-        mems_sim::phi_from_correlation_time(p.get_double("ar_tau_s"), c.sample_rate_hz);
+  c.ar_drift.sigma = p.get<double>("ar_sigma");
+  if (ar_tau_s) {
+    c.ar_drift.phi = mems_sim::phi_from_correlation_time(*ar_tau_s, c.sample_rate_hz);
   } else {
-    c.ar_drift.phi = p.get_double("ar_phi");
+    c.ar_drift.phi = p.get<double>("ar_phi");
   }
 
-  const auto taus = p.has("bi_tau_s") ? p.get_double_list("bi_tau_s") : std::vector<double>{};
-  const auto sigmas = p.has("bi_sigma") ? p.get_double_list("bi_sigma") : std::vector<double>{};
+  // Lists without a default read as empty.
+  const auto taus = p.get<std::vector<double>>("bi_tau_s");
+  const auto sigmas = p.get<std::vector<double>>("bi_sigma");
   if (taus.size() != sigmas.size()) {
     throw std::runtime_error("'bi_tau_s' has " + std::to_string(taus.size()) +
                              " values but 'bi_sigma' has " + std::to_string(sigmas.size()) +
@@ -57,10 +62,10 @@ mems_sim::SimConfig config_from(const Params& p) {
     c.bias_instability.push_back(
         {mems_sim::phi_from_correlation_time(taus[j], c.sample_rate_hz), sigmas[j]});
   }
-  c.rate_random_walk = p.get_double("rate_random_walk");
-  c.quantization_step = p.get_double("quantization_step");
-  c.pendulum = {p.get_double("pendulum_x0"), p.get_double("pendulum_alpha"),
-                p.get_double("pendulum_omega"), p.get_double("pendulum_phase")};
+  c.rate_random_walk = p.get<double>("rate_random_walk");
+  c.quantization_step = p.get<double>("quantization_step");
+  c.pendulum = {p.get<double>("pendulum_x0"), p.get<double>("pendulum_alpha"),
+                p.get<double>("pendulum_omega"), p.get<double>("pendulum_phase")};
   try {
     mems_sim::validate(c);
   } catch (const std::invalid_argument& e) {
@@ -78,10 +83,10 @@ class MemsSimSource : public driftflow::Node {
  public:
   explicit MemsSimSource(const Params& p)
       : sim_(config_from(p)),
-        batch_size_(static_cast<std::size_t>(p.get_int("batch_size"))),
-        unit_(p.get_string("unit")),
-        label_(p.get_string("label")),
-        realtime_(p.get_bool("realtime")) {}
+        batch_size_(static_cast<std::size_t>(p.get<std::int64_t>("batch_size"))),
+        unit_(p.get<std::string>("unit")),
+        label_(p.get<std::string>("label")),
+        realtime_(p.get<bool>("realtime")) {}
 
   bool produce(driftflow::Context& ctx) override {
     if (ctx.stop_requested() || sim_.remaining() == 0) return false;
@@ -104,16 +109,15 @@ class MemsSimSource : public driftflow::Node {
       first_ns +=
           std::chrono::duration_cast<std::chrono::nanoseconds>(start_->time_since_epoch()).count();
     }
-    driftflow::msg::Batch batch;
-    batch.set_channels(c.channels);
+    driftflow::OutputBatch batch = ctx.allocate(kOut, n, c.channels);
     batch.set_sample_rate_hz(c.sample_rate_hz);
     batch.set_first_index(sim_.produced());
     batch.set_first_timestamp_ns(first_ns);
     batch.set_unit(unit_);
     batch.set_label(label_);
-    batch.mutable_values()->Resize(static_cast<int>(n * c.channels), 0.0);
-    sim_.generate({batch.mutable_values()->mutable_data(), n * c.channels}, n);
-    ctx.emit("out", batch);
+    // The simulator writes every value of the pooled buffer, so it needs no clearing.
+    sim_.generate(batch.values(), n);
+    ctx.emit(kOut, std::move(batch));
     return sim_.remaining() > 0;
   }
 
@@ -130,12 +134,11 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "mems_sim_source";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary =
       "Seedable MEMS accelerometer simulator (white, AR(1), Gauss-Markov, RRW, "
       "quantization, optional damped pendulum)";
-  info.role = NodeRole::kSource;
-  info.ports = {output("out", MessageKind::kBatch, "simulated samples, interleaved by channel")};
+  info.ports = {port(kOut, "simulated samples, interleaved by channel")};
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "100", "sample rate fs, Hz").range(1e-6, 1e9),
       param("duration_s", ParamType::kDouble, "120",
