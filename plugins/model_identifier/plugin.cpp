@@ -9,7 +9,6 @@
 // ar_kalman receives the model before the samples it was fitted on. In
 // whole-record mode the record is buffered and forwarded after the model.
 #include <deque>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <optional>
@@ -24,23 +23,25 @@ namespace {
 
 using namespace model_identifier;
 
+constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
+constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
+constexpr driftflow::Output<driftflow::Model> kModel{"model", 1, driftflow::kOptional};
+
+// In the order of window_mode's choices.
+enum class WindowMode { kTumbling, kSliding };
+
+// Criterion, AdfAutolag and PacfMethod list their values in the order of
+// the parameters' choices, so get_enum maps the strings directly.
 model_identifier::IdentifyOptions options_from(const driftflow::Params& p) {
   IdentifyOptions o;
-  o.max_p = static_cast<int>(p.get_int("max_p"));
-  o.max_q = static_cast<int>(p.get_int("max_q"));
-  o.criterion = p.get_string("criterion") == "bic" ? Criterion::kBic : Criterion::kAic;
-  o.center = p.get_bool("center");
-  const std::string& autolag = p.get_string("adf_autolag");
-  o.adf_autolag = autolag == "bic"      ? AdfAutolag::kBic
-                  : autolag == "t-stat" ? AdfAutolag::kTStat
-                  : autolag == "none"   ? AdfAutolag::kNone
-                                        : AdfAutolag::kAic;
-  o.adf_maxlag = static_cast<int>(p.get_int("adf_maxlag"));
-  o.acf_lags = static_cast<int>(p.get_int("acf_lags"));
-  const std::string& pm = p.get_string("pacf_method");
-  o.pacf_method = pm == "ols"   ? PacfMethod::kOls
-                  : pm == "ywm" ? PacfMethod::kYuleWalkerMle
-                                : PacfMethod::kYuleWalker;
+  o.max_p = static_cast<int>(p.get<std::int64_t>("max_p"));
+  o.max_q = static_cast<int>(p.get<std::int64_t>("max_q"));
+  o.criterion = p.get_enum<Criterion>("criterion");
+  o.center = p.get<bool>("center");
+  o.adf_autolag = p.get_enum<AdfAutolag>("adf_autolag");
+  o.adf_maxlag = static_cast<int>(p.get<std::int64_t>("adf_maxlag"));
+  o.acf_lags = static_cast<int>(p.get<std::int64_t>("acf_lags"));
+  o.pacf_method = p.get_enum<PacfMethod>("pacf_method");
   return o;
 }
 
@@ -48,13 +49,13 @@ class ModelIdentifier : public driftflow::Node {
  public:
   explicit ModelIdentifier(const driftflow::Params& p)
       : options_(options_from(p)),
-        window_(static_cast<std::size_t>(p.get_int("window"))),
-        sliding_(p.get_string("window_mode") == "sliding"),
-        hop_(static_cast<std::size_t>(p.get_int("hop"))),
-        channel_(static_cast<std::uint32_t>(p.get_int("channel"))),
-        file_(p.get_string("report_file")),
-        reference_source_(p.get_string("reference_source")) {
-    if (p.has("reference_ar1")) reference_ar1_ = p.get_double("reference_ar1");
+        window_(static_cast<std::size_t>(p.get<std::int64_t>("window"))),
+        sliding_(p.get_enum<WindowMode>("window_mode") == WindowMode::kSliding),
+        hop_(static_cast<std::size_t>(p.get<std::int64_t>("hop"))),
+        channel_(static_cast<std::uint32_t>(p.get<std::int64_t>("channel"))),
+        file_(p.get<std::string>("report_file")),
+        reference_ar1_(p.optional<double>("reference_ar1")),
+        reference_source_(p.get<std::string>("reference_source")) {
     if (window_ != 0 && window_ < minimum_samples(options_.max_p, options_.max_q)) {
       throw std::runtime_error("parameter window: " + std::to_string(window_) +
                                " samples is fewer than ARMA(" + std::to_string(options_.max_p) +
@@ -65,18 +66,19 @@ class ModelIdentifier : public driftflow::Node {
     if (hop_ == 0) hop_ = window_ / 2 == 0 ? 1 : window_ / 2;
   }
 
-  void on_batch(const std::string&, const driftflow::msg::Batch& batch,
+  void on_batch(driftflow::PortIndex, const driftflow::Batch& batch,
                 driftflow::Context& ctx) override {
     const std::uint32_t channels = batch.channels();
     if (channel_ >= channels) {
       throw std::runtime_error("parameter channel: " + std::to_string(channel_) +
                                " but the stream has " + std::to_string(channels) + " channel(s)");
     }
-    const auto v = driftflow::values(batch);
+    const auto v = batch.values();
     if (samples_seen_ == 0) first_index_ = batch.first_index();
     for (std::size_t i = channel_; i < v.size(); i += channels) series_.push_back(v[i]);
-    samples_seen_ += driftflow::sample_count(batch);
-    held_.push_back(batch);
+    samples_seen_ += batch.samples();
+    // Held by reference until released, then forwarded as is: no copy.
+    held_.emplace_back(&batch);
     if (window_ == 0) return;  // whole record: everything happens in finish()
     // Identify every complete window (tumbling: disjoint; sliding: every hop).
     while (next_window_end_() <= samples_seen_) {
@@ -133,7 +135,7 @@ class ModelIdentifier : public driftflow::Node {
     j["window"] = {{"first_index", first_index_ + begin}, {"samples", count}};
     results_.push_back(std::move(j));
     const ArmaFit& best = id.candidates[id.best];
-    if (ctx.connected("model")) {
+    if (ctx.connected(kModel)) {
       driftflow::msg::ModelUpdate m;
       for (double a : best.ar) m.add_ar(a);
       for (double t : best.ma) m.add_ma(t);
@@ -150,7 +152,7 @@ class ModelIdentifier : public driftflow::Node {
       m.set_bic(best.bic);
       m.set_window_first_index(first_index_ + begin);
       m.set_window_samples(count);
-      ctx.emit("model", m);
+      ctx.emit(kModel, m);
     }
     char line[200];
     std::snprintf(line, sizeof line, "window %zu samples: best ARMA(%d,%d) trend %s, AIC %.3f",
@@ -166,10 +168,10 @@ class ModelIdentifier : public driftflow::Node {
 
   void forward_released(driftflow::Context& ctx) {
     while (!held_.empty()) {
-      const auto& b = held_.front();
-      const std::size_t end = forwarded_ + driftflow::sample_count(b);
+      const driftflow::Batch& b = *held_.front();
+      const std::size_t end = forwarded_ + b.samples();
       if (end > released_) break;
-      if (ctx.connected("out")) ctx.emit("out", b);
+      if (ctx.connected(kOut)) ctx.forward(kOut, b);
       forwarded_ = end;
       held_.pop_front();
     }
@@ -185,7 +187,7 @@ class ModelIdentifier : public driftflow::Node {
   std::string reference_source_;
   std::vector<double> series_;  // channel values from sample `dropped_` on
   std::size_t dropped_ = 0;
-  std::deque<driftflow::msg::Batch> held_;
+  std::deque<driftflow::BatchPtr> held_;
   std::size_t samples_seen_ = 0, released_ = 0, forwarded_ = 0, windows_done_ = 0;
   std::uint64_t first_index_ = 0;
   std::vector<nlohmann::json> results_;
@@ -195,13 +197,12 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "model_identifier";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary =
       "ADF (n/c/ct), ACF/PACF and ARMA(p,q) order selection by exact MLE, as statsmodels";
-  info.role = NodeRole::kFilter;
-  info.ports = {input("in", MessageKind::kBatch, "samples to identify"),
-                output("out", MessageKind::kBatch, "the input samples, unchanged, after the model"),
-                output("model", MessageKind::kModel, "identified model per window", true)};
+  info.ports = {port(kIn, "samples to identify"),
+                port(kOut, "the input samples, unchanged, after the model"),
+                port(kModel, "identified model per window")};
   info.params = {
       param("max_p", ParamType::kInt, "3", "largest AR order tried").range(0, 8),
       param("max_q", ParamType::kInt, "3", "largest MA order tried").range(0, 8),
