@@ -6,7 +6,6 @@
 // batches pass straight through. With all five parameters fixed nothing is
 // buffered. pendulum.json reports the fit (or why it was refused).
 #include <cmath>
-#include <driftflow/batch_util.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <optional>
@@ -21,6 +20,15 @@ using namespace driftflow;
 using pendulum::kParamCount;
 using pendulum::kParamNames;
 
+constexpr Input<Samples> kIn{"in"};
+constexpr Output<Samples> kResidual{"residual", 0, kOptional};
+constexpr Output<Samples> kModel{"model", 1, kOptional};
+
+// In the order of the parameters' choices.
+enum class BeforeWindow { kModel, kOffset };
+enum class OnClipping { kError, kWarn };
+
+// A buffered input batch; its values are in samples_.
 struct Held {
   std::uint64_t first_index;
   std::int64_t first_timestamp_ns;
@@ -30,17 +38,17 @@ struct Held {
 class PendulumSubtractor : public Node {
  public:
   explicit PendulumSubtractor(const Params& p)
-      : window_s_(p.get_double("window_s")),
-        start_s_(p.get_double("start_s")),
-        offset_before_window_(p.get_string("before_window") == "offset"),
-        report_name_(p.get_string("report_file")) {
-    options_.clipping_is_error = p.get_string("on_clipping") == "error";
-    options_.min_r_squared = p.get_double("min_r_squared");
+      : window_s_(p.get<double>("window_s")),
+        start_s_(p.get<double>("start_s")),
+        offset_before_window_(p.get_enum<BeforeWindow>("before_window") == BeforeWindow::kOffset),
+        report_name_(p.get<std::string>("report_file")) {
+    options_.clipping_is_error = p.get_enum<OnClipping>("on_clipping") == OnClipping::kError;
+    options_.min_r_squared = p.get<double>("min_r_squared");
     bool all_fixed = true;
     for (int i = 0; i < kParamCount; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      if (p.has(kParamNames[u])) {
-        options_.fixed[u] = p.get_double(kParamNames[u]);
+      options_.fixed[u] = p.optional<double>(kParamNames[u]);
+      if (options_.fixed[u]) {
         params_[u] = *options_.fixed[u];
       } else {
         all_fixed = false;
@@ -49,7 +57,7 @@ class PendulumSubtractor : public Node {
     fitted_ = all_fixed;
   }
 
-  void on_batch(const std::string&, const msg::Batch& batch, Context& ctx) override {
+  void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
     if (batch.channels() > 1) {
       throw std::runtime_error("input 'in' has " + std::to_string(batch.channels()) +
                                " channels; pendulum_subtractor fits one channel (select it "
@@ -60,8 +68,10 @@ class PendulumSubtractor : public Node {
           "input 'in' has no sample rate; the model's time base is "
           "first_index / sample_rate_hz");
     }
-    if (!meta_) {
-      meta_ = batch_like(batch);
+    if (!started_) {
+      started_ = true;
+      sample_rate_hz_ = batch.sample_rate_hz();
+      unit_ = batch.unit();
       next_index_ = batch.first_index();
       window_first_ =
           static_cast<std::uint64_t>(std::ceil(start_s_ * batch.sample_rate_hz() - 1e-9));
@@ -69,20 +79,24 @@ class PendulumSubtractor : public Node {
                                                           window_s_ * batch.sample_rate_hz()))
                                     : UINT64_MAX;
     }
-    if (batch.sample_rate_hz() != meta_->sample_rate_hz()) {
-      throw std::runtime_error("sample rate changed from " +
-                               std::to_string(meta_->sample_rate_hz()) + " to " +
-                               std::to_string(batch.sample_rate_hz()) + " Hz");
-    }
     if (batch.first_index() != next_index_) {
       throw std::runtime_error("input 'in' is not contiguous: expected sample " +
                                std::to_string(next_index_) + ", got " +
                                std::to_string(batch.first_index()));
     }
-    const auto v = values(batch);
+    const auto v = batch.values();
     next_index_ += v.size();
     if (fitted_) {
-      emit_outputs(batch.first_index(), batch.first_timestamp_ns(), v, ctx);
+      // The residual overwrites the measurements where they are; the model
+      // needs a buffer of its own, also when nobody reads it.
+      OutputBatch model = ctx.allocate_like(kModel, batch);
+      if (ctx.connected(kResidual)) {
+        OutputBatch residual = ctx.modify(kResidual, batch);
+        const std::span<const double> x = residual.values();
+        emit_outputs(x, std::move(model), std::move(residual), ctx);
+      } else {
+        emit_outputs(v, std::move(model), OutputBatch(), ctx);
+      }
       return;
     }
     samples_.insert(samples_.end(), v.begin(), v.end());
@@ -100,7 +114,7 @@ class PendulumSubtractor : public Node {
       write_report({{"status", "fixed"}, {"parameters", params}}, ctx);
     }
     if (!fitted_) {
-      if (!meta_) throw std::runtime_error("input 'in' ended without samples; nothing to fit");
+      if (!started_) throw std::runtime_error("input 'in' ended without samples; nothing to fit");
       if (window_end_ != UINT64_MAX) {
         extra_warning_ = "the record ended before the fit window of " + std::to_string(window_s_) +
                          " s was complete; fitted what there was";
@@ -120,8 +134,8 @@ class PendulumSubtractor : public Node {
                                " samples)");
     }
     const std::span<const double> window(samples_.data() + (first - stream_first), end - first);
-    options_.sample_rate_hz = meta_->sample_rate_hz();
-    options_.start_time_s = static_cast<double>(first) / meta_->sample_rate_hz();
+    options_.sample_rate_hz = sample_rate_hz_;
+    options_.start_time_s = static_cast<double>(first) / sample_rate_hz_;
     pendulum::FitResult fit;
     try {
       fit = pendulum::fit_pendulum(window, options_);
@@ -147,32 +161,46 @@ class PendulumSubtractor : public Node {
 
     std::size_t offset = 0;
     for (const Held& h : held_) {
-      emit_outputs(h.first_index, h.first_timestamp_ns, {samples_.data() + offset, h.count}, ctx);
+      OutputBatch model = held_like(kModel, h, ctx);
+      OutputBatch residual =
+          ctx.connected(kResidual) ? held_like(kResidual, h, ctx) : OutputBatch();
+      emit_outputs({samples_.data() + offset, h.count}, std::move(model), std::move(residual), ctx);
       offset += h.count;
     }
     samples_ = {};
     held_ = {};
   }
 
-  void emit_outputs(std::uint64_t first_index, std::int64_t timestamp_ns, std::span<const double> x,
+  // An output batch with the stream's metadata for the buffered batch `h`.
+  OutputBatch held_like(const Output<Samples>& port, const Held& h, Context& ctx) const {
+    OutputBatch out = ctx.allocate(port, h.count, 1);
+    out.set_sample_rate_hz(sample_rate_hz_);
+    out.set_unit(unit_);
+    out.set_first_index(h.first_index);
+    out.set_first_timestamp_ns(h.first_timestamp_ns);
+    return out;
+  }
+
+  // Fills `model` (shaped like the measurements `x`) and, unless it is empty
+  // (nobody reads the residual), `residual` with x - model; `x` may be the
+  // residual's own memory, as each x[i] is read before r[i] is written.
+  void emit_outputs(std::span<const double> x, OutputBatch model, OutputBatch residual,
                     Context& ctx) {
-    msg::Batch model = *meta_;
-    model.set_first_index(first_index);
-    model.set_first_timestamp_ns(timestamp_ns);
-    model.mutable_values()->Resize(static_cast<int>(x.size()), 0.0);
-    std::span<double> m(model.mutable_values()->mutable_data(), x.size());
-    pendulum::evaluate_model(params_, meta_->sample_rate_hz(), first_index, m);
+    const std::uint64_t first_index = model.view().first_index();
+    const std::span<double> m = model.values();
+    pendulum::evaluate_model(params_, sample_rate_hz_, first_index, m);
     if (offset_before_window_) {
       for (std::size_t i = 0; i < x.size() && first_index + i < window_first_; ++i)
         m[i] = params_[pendulum::kOffset];
     }
-    msg::Batch residual = model;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      residual.set_values(static_cast<int>(i), x[i] - m[i]);
-    residual.set_label("residual");
+    if (residual) {
+      const std::span<double> r = residual.values();
+      for (std::size_t i = 0; i < x.size(); ++i) r[i] = x[i] - m[i];
+      residual.set_label("residual");
+      ctx.emit(kResidual, std::move(residual));
+    }
     model.set_label("model");
-    if (ctx.connected("residual")) ctx.emit("residual", residual);
-    if (ctx.connected("model")) ctx.emit("model", model);
+    if (ctx.connected(kModel)) ctx.emit(kModel, std::move(model));
   }
 
   void write_report(const nlohmann::json& report, Context& ctx) {
@@ -188,7 +216,9 @@ class PendulumSubtractor : public Node {
   pendulum::FitOptions options_;
   pendulum::ParamArray params_{};
   bool fitted_ = false;
-  std::optional<msg::Batch> meta_;
+  bool started_ = false;
+  double sample_rate_hz_ = 0;  // the stream's (the engine keeps it constant)
+  std::string unit_;
   std::uint64_t next_index_ = 0;
   std::uint64_t window_first_ = 0;
   std::uint64_t window_end_ = UINT64_MAX;
@@ -201,13 +231,12 @@ class PendulumSubtractor : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "pendulum_subtractor";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary = "Fits x0 e^{-alpha t} cos(omega t + phase) + offset; emits model and residual";
-  info.role = NodeRole::kFilter;
   info.ports = {
-      input("in", MessageKind::kBatch, "one channel with a damped oscillation"),
-      output("residual", MessageKind::kBatch, "measurement minus model, sample-aligned", true),
-      output("model", MessageKind::kBatch, "the fitted model at every input sample", true),
+      port(kIn, "one channel with a damped oscillation"),
+      port(kResidual, "measurement minus model, sample-aligned"),
+      port(kModel, "the fitted model at every input sample"),
   };
   auto fixed = [](const char* name, const char* what) {
     return param(name, ParamType::kDouble, "",
