@@ -2,7 +2,8 @@
 // exclusive) or from a file / FIFO, in text or binary framing, and emits
 // batches of the selected channels. The work is in the core
 // (serial_capture.hpp and the framers); this file maps parameters and
-// messages.
+// batches.
+#include <algorithm>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "binary_framer.hpp"
 #include "capture_report.hpp"
+#include "plugin_ports.hpp"
 #include "serial_capture.hpp"
 #include "source_config.hpp"
 #include "text_framer.hpp"
@@ -23,15 +25,18 @@ class BatchEmitter final : public serial::BatchHandler {
   void bind(driftflow::Context& ctx) { ctx_ = &ctx; }
 
   void on_batch(const serial::BatchView& view) override {
-    driftflow::msg::Batch batch;
-    batch.set_channels(static_cast<std::uint32_t>(view.channels));
+    const auto channels = static_cast<std::uint32_t>(view.channels);
+    driftflow::OutputBatch batch =
+        ctx_->allocate(serial::kOut, view.values.size() / view.channels, channels);
     batch.set_sample_rate_hz(rate_);
     batch.set_first_index(view.first_index);
     batch.set_first_timestamp_ns(view.first_timestamp_ns);
     batch.set_unit(unit_);
     batch.set_label(label_);
-    batch.mutable_values()->Add(view.values.begin(), view.values.end());
-    ctx_->emit("out", batch);
+    // The assembler reuses its buffer for the next batch, so the values are
+    // copied once, into the pooled batch.
+    std::copy(view.values.begin(), view.values.end(), batch.values().begin());
+    ctx_->emit(serial::kOut, std::move(batch));
   }
   void on_gap(const serial::Gap& gap) override {
     if (++gaps_logged_ > kMaxGapLines) {

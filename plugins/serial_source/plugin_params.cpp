@@ -4,19 +4,27 @@
 #include <driftflow/params.hpp>
 #include <stdexcept>
 
+#include "plugin_ports.hpp"
 #include "source_config.hpp"
 
 namespace serial {
+namespace {
+
+// Choices without a core enum, in the order the parameters list them.
+enum class Delimiter { kComma, kSemicolon, kTab, kSpace };
+constexpr char kDelimiterChars[] = {',', ';', '\t', ' '};
+enum class Endian { kLittle, kBig };
+
+}  // namespace
 
 driftflow::PluginInfo describe_serial_source() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "serial_source";
-  info.version = "1.0.0";
+  info.version = "2.0.0";
   info.summary =
       "Reads a sensor stream from a serial port, pty, FIFO or file (text or binary frames)";
-  info.role = NodeRole::kSource;
-  info.ports = {output("out", MessageKind::kBatch, "samples of the selected channels")};
+  info.ports = {port(kOut, "samples of the selected channels")};
   info.params = {
       param("device", ParamType::kString, "", "serial device, pty, FIFO or file, e.g. /dev/ttyUSB0")
           .require(),
@@ -96,79 +104,75 @@ driftflow::PluginInfo describe_serial_source() {
   return info;
 }
 
+// Parity, FlowControl, Framing, ChecksumKind and TimestampMode list their
+// values in the order of the parameters' choices, so get_enum maps them.
 SourceConfig source_config_from(const driftflow::Params& p) {
+  using std::int64_t;
   SourceConfig c;
   auto& dev = c.capture.device;
-  dev.path = p.get_string("device");
-  dev.baud = static_cast<unsigned>(p.get_int("baud"));
-  dev.data_bits = static_cast<unsigned>(p.get_int("data_bits"));
-  const auto& parity = p.get_string("parity");
-  dev.parity = parity == "even" ? Parity::kEven : parity == "odd" ? Parity::kOdd : Parity::kNone;
-  dev.stop_bits = static_cast<unsigned>(p.get_int("stop_bits"));
-  const auto& flow = p.get_string("flow_control");
-  dev.flow = flow == "rtscts"    ? FlowControl::kRtsCts
-             : flow == "xonxoff" ? FlowControl::kXonXoff
-                                 : FlowControl::kNone;
-  dev.exclusive = p.get_bool("exclusive");
-  dev.flush_on_open = p.get_bool("flush_on_open");
+  dev.path = p.get<std::string>("device");
+  dev.baud = static_cast<unsigned>(p.get<int64_t>("baud"));
+  dev.data_bits = static_cast<unsigned>(p.get<int64_t>("data_bits"));
+  dev.parity = p.get_enum<Parity>("parity");
+  dev.stop_bits = static_cast<unsigned>(p.get<int64_t>("stop_bits"));
+  dev.flow = p.get_enum<FlowControl>("flow_control");
+  dev.exclusive = p.get<bool>("exclusive");
+  dev.flush_on_open = p.get<bool>("flush_on_open");
   if (!baud_constant(dev.baud)) {
     throw std::runtime_error("param baud: " + std::to_string(dev.baud) +
                              " is not a supported rate; use one of " + supported_baud_rates());
   }
-  c.capture.reconnect = p.get_bool("reconnect");
-  c.capture.reconnect_initial_ms = static_cast<int>(p.get_int("reconnect_initial_ms"));
-  c.capture.reconnect_max_ms = static_cast<int>(p.get_int("reconnect_max_ms"));
+  c.capture.reconnect = p.get<bool>("reconnect");
+  c.capture.reconnect_initial_ms = static_cast<int>(p.get<int64_t>("reconnect_initial_ms"));
+  c.capture.reconnect_max_ms = static_cast<int>(p.get<int64_t>("reconnect_max_ms"));
   if (c.capture.reconnect_max_ms < c.capture.reconnect_initial_ms) {
     throw std::runtime_error("param reconnect_max_ms must be >= reconnect_initial_ms");
   }
-  c.capture.read_timeout_ms = static_cast<int>(p.get_int("read_timeout_ms"));
-  c.capture.max_bad_fraction = p.get_double("max_bad_fraction");
-  c.capture.bad_window_bytes = static_cast<std::size_t>(p.get_int("bad_window_bytes"));
+  c.capture.read_timeout_ms = static_cast<int>(p.get<int64_t>("read_timeout_ms"));
+  c.capture.max_bad_fraction = p.get<double>("max_bad_fraction");
+  c.capture.bad_window_bytes = static_cast<std::size_t>(p.get<int64_t>("bad_window_bytes"));
 
-  const auto scale = p.get_double_list("scale");
+  const auto scale = p.get<std::vector<double>>("scale");
+  // Empty columns is not a sentinel but the framing's own default.
+  const auto cols = p.get<std::string>("columns");
   try {
-    if (p.get_string("framing") == "text") {
-      c.framing = Framing::kText;
+    c.framing = p.get_enum<Framing>("framing");
+    if (c.framing == Framing::kText) {
       auto& t = c.text;
-      const auto& d = p.get_string("delimiter");
-      t.delimiter = d == "semicolon" ? ';' : d == "tab" ? '\t' : d == "space" ? ' ' : ',';
-      const auto& cols = p.get_string("columns");
+      t.delimiter = kDelimiterChars[static_cast<std::size_t>(p.get_enum<Delimiter>("delimiter"))];
       t.columns = cols.empty() ? std::vector<std::size_t>{0} : parse_columns(cols, "param columns");
       t.scale = scale;
-      t.header = p.get_bool("header");
-      if (const auto cc = p.get_int("counter_column"); cc > 0) {
+      t.header = p.get<bool>("header");
+      if (const auto cc = p.get<int64_t>("counter_column"); cc > 0) {
         t.counter_column = static_cast<std::size_t>(cc - 1);
       }
-      t.counter_bits = static_cast<unsigned>(p.get_int("counter_bits"));
-      t.max_line_length = static_cast<std::size_t>(p.get_int("max_line_length"));
+      t.counter_bits = static_cast<unsigned>(p.get<int64_t>("counter_bits"));
+      t.max_line_length = static_cast<std::size_t>(p.get<int64_t>("max_line_length"));
       validate(t);
     } else {
-      c.framing = Framing::kBinary;
       auto& b = c.binary;
-      b.sync = parse_hex_bytes(p.get_string("sync"), "param sync");
-      b.fields = parse_fields(p.get_string("fields"), "param fields");
-      const auto& cols = p.get_string("columns");
+      b.sync = parse_hex_bytes(p.get<std::string>("sync"), "param sync");
+      b.fields = parse_fields(p.get<std::string>("fields"), "param fields");
       if (!cols.empty()) b.columns = parse_columns(cols, "param columns");
       b.scale = scale;
-      b.big_endian = p.get_string("endian") == "big";
-      b.counter_bytes = static_cast<std::size_t>(p.get_int("counter_bytes"));
-      b.checksum = *parse_checksum_kind(p.get_string("checksum"));
-      b.checksum_begin = static_cast<long>(p.get_int("checksum_begin"));
-      b.checksum_end = static_cast<long>(p.get_int("checksum_end"));
+      b.big_endian = p.get_enum<Endian>("endian") == Endian::kBig;
+      b.counter_bytes = static_cast<std::size_t>(p.get<int64_t>("counter_bytes"));
+      b.checksum = p.get_enum<ChecksumKind>("checksum");
+      b.checksum_begin = static_cast<long>(p.get<int64_t>("checksum_begin"));
+      b.checksum_end = static_cast<long>(p.get<int64_t>("checksum_end"));
       validate(b);
     }
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
-  c.assembler.sample_rate_hz = p.get_double("sample_rate_hz");
-  c.assembler.batch_size = static_cast<std::size_t>(p.get_int("batch_size"));
-  c.assembler.max_latency_ns = p.get_int("max_latency_ms") * 1'000'000;
-  c.assembler.timestamps =
-      p.get_string("timestamps") == "counter" ? TimestampMode::kCounter : TimestampMode::kHost;
-  c.unit = p.get_string("unit");
-  c.label = p.get_string("label");
-  c.report_file = p.get_string("report_file");
-  c.poll_ms = static_cast<int>(p.get_int("poll_ms"));
+  c.assembler.sample_rate_hz = p.get<double>("sample_rate_hz");
+  c.assembler.batch_size = static_cast<std::size_t>(p.get<int64_t>("batch_size"));
+  c.assembler.max_latency_ns = p.get<int64_t>("max_latency_ms") * 1'000'000;
+  c.assembler.timestamps = p.get_enum<TimestampMode>("timestamps");
+  c.unit = p.get<std::string>("unit");
+  c.label = p.get<std::string>("label");
+  c.report_file = p.get<std::string>("report_file");
+  c.poll_ms = static_cast<int>(p.get<int64_t>("poll_ms"));
   return c;
 }
 
