@@ -107,7 +107,7 @@ BENCHMARK_CAPTURE(BM_ArKalman, adaptive, ar_kalman::Gain::kAdaptive)
     ->Arg(6);
 BENCHMARK_CAPTURE(BM_ArKalman, steady, ar_kalman::Gain::kSteady)->Arg(1)->Arg(2)->Arg(3)->Arg(6);
 
-// The limit the issue of a scalar recurrence sets: one multiply and one add
+// The latency limit of a scalar recurrence: one multiply and one add
 // per sample, each waiting for the previous sample's result (x = a x + u).
 // BM_ArKalman/steady/1 divided by this is its fraction of the limit.
 void BM_DependentMultiplyAdd(benchmark::State& state) {
