@@ -35,15 +35,16 @@ class Context {
   // A writable batch equal to `in` (metadata and values), for a kernel
   // that rewrites samples where they are: `in`'s own storage when this
   // node holds the only reference to it (then `in` and the result share
-  // memory: read in[i] before writing out[i], never later samples), a
-  // pooled copy otherwise.
+  // memory: read in[i] before writing out[i], never later samples, and
+  // do not read `in` once the result is emitted), a pooled copy otherwise.
   virtual OutputBatch modify(const Output<Samples>& port, const Batch& in) = 0;
   // A batch with `in`'s metadata and sample count, values not initialized
   // (never shares `in`'s memory).
   virtual OutputBatch allocate_like(const Output<Samples>& port, const Batch& in) = 0;
 
   virtual void emit(const Output<Samples>& port, OutputBatch batch) = 0;
-  // Sends a batch this node received (or holds) unchanged, without a copy.
+  // Sends a batch this node received (or holds) unchanged, without a copy;
+  // the node may go on reading it.
   virtual void forward(const Output<Samples>& port, const Batch& batch) = 0;
   virtual void emit(const Output<Model>& port, const msg::ModelUpdate& model) = 0;
 

@@ -255,10 +255,10 @@ void NodeRunner::emit(const Output<Samples>& port, OutputBatch batch) {
 void NodeRunner::forward(const Output<Samples>& port, const Batch& batch) {
   auto& out = output(port.index, MessageKind::kBatch);
   if (out.links.empty()) return;
-  // The delivered batch itself when that is what is forwarded, so the
-  // reference moves on with it.
-  BatchPtr ref = current_.get() == &batch ? std::move(current_) : BatchPtr(&batch);
-  send(out, std::move(ref));
+  // A new reference, never the delivered one: the node may still read the
+  // batch, or forward it again, after this call, so no consumer may take
+  // it over to write in place.
+  send(out, BatchPtr(&batch));
 }
 
 void NodeRunner::emit(const Output<Model>& port, const msg::ModelUpdate& model) {
