@@ -14,8 +14,11 @@ endif()
 # need the cost model -O3 uses. Element-wise vectorization changes no
 # result (reductions stay in order). Not -O3 itself: its inlining brings
 # GCC 12's bogus -Wrestrict reports on std::string.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -fvect-cost-model=dynamic -g -DNDEBUG" CACHE STRING "" FORCE)
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -fvect-cost-model=dynamic -DNDEBUG" CACHE STRING "" FORCE)
+# (Clang, used for the fuzz targets, vectorizes these at -O2 already.)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -fvect-cost-model=dynamic -g -DNDEBUG" CACHE STRING "" FORCE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -fvect-cost-model=dynamic -DNDEBUG" CACHE STRING "" FORCE)
+endif()
 
 option(DRIFTFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DRIFTFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)
