@@ -84,7 +84,6 @@ void NodeRunner::run_source() {
       guarded([&] { more = node.produce(*this); });
     }
     guarded([&] { node.finish(*this); });
-    finished_ = true;
     end_outputs();
   } catch (const Aborted&) {
     // Another node failed; its error is the one reported.
@@ -199,7 +198,6 @@ void NodeRunner::input_ended(InputState& in, PortIndex port) {
   guarded([&] { node.on_input_end(port, *this); });
   if (open_inputs_ == 0) {
     guarded([&] { node.finish(*this); });
-    finished_ = true;
     end_outputs();
   }
 }

@@ -131,7 +131,6 @@ class NodeRunner final : public Context {
   BatchPtr current_;
   std::filesystem::path output_dir_;
   bool output_dir_ready_ = false;
-  bool finished_ = false;
 };
 
 // The consumer runs on the producer's thread.
