@@ -166,12 +166,11 @@ void per_sample(benchmark::State& state, std::size_t n, std::size_t batch, doubl
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-template <ResolvedGraph (*Make)(const fs::path&, std::size_t)>
-void BM_Graph(benchmark::State& state) {
-  const auto batch = static_cast<std::size_t>(state.range(0));
-  const std::size_t n = samples_for(batch);
+// Runs `make()` to the end once per iteration, wall and CPU time per sample.
+template <class MakeGraph>
+void time_graph(benchmark::State& state, std::size_t n, std::size_t batch, MakeGraph make) {
   try {
-    const ResolvedGraph graph = Make(scratch().input(n), batch);
+    const ResolvedGraph graph = make();
     double cpu_s = 0.0;
     for (auto _ : state) {
       const double t0 = process_cpu_seconds();
@@ -186,6 +185,13 @@ void BM_Graph(benchmark::State& state) {
   }
 }
 
+template <ResolvedGraph (*Make)(const fs::path&, std::size_t)>
+void BM_Graph(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const std::size_t n = samples_for(batch);
+  time_graph(state, n, batch, [&] { return Make(scratch().input(n), batch); });
+}
+
 void BM_BenchChain(benchmark::State& state) { BM_Graph<chain>(state); }
 void BM_SourceToSink(benchmark::State& state) { BM_Graph<source_to_sink>(state); }
 
@@ -194,21 +200,8 @@ void BM_SourceToSink(benchmark::State& state) { BM_Graph<source_to_sink>(state);
 void BM_PassThroughStages(benchmark::State& state) {
   const auto stages = static_cast<std::size_t>(state.range(0));
   const std::size_t n = samples_for(4096);
-  try {
-    const ResolvedGraph graph = chain_with_stages(scratch().input(n), stages);
-    double cpu_s = 0.0;
-    for (auto _ : state) {
-      const double t0 = process_cpu_seconds();
-      run(state, graph);
-      cpu_s += process_cpu_seconds() - t0;
-    }
-    per_sample(state, n, 4096, cpu_s);
-    state.counters["stages"] = static_cast<double>(stages);
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    for (auto _ : state) {
-    }
-  }
+  time_graph(state, n, 4096, [&] { return chain_with_stages(scratch().input(n), stages); });
+  state.counters["stages"] = static_cast<double>(stages);
 }
 
 void BM_GraphStartup(benchmark::State& state) {

@@ -7,6 +7,7 @@
 //   NetworkLink  the stream leaves the process: serialized once, here
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "driftflow/batch.hpp"
 #include "driftflow/messages.pb.h"
@@ -26,5 +27,16 @@ class Link {
   // `samples`: how many the stream carried in all.
   virtual void push_end(std::uint64_t samples, std::uint64_t sequence) = 0;
 };
+
+// Hands one batch to every link of a stream: all but the last share it,
+// the last takes `batch`'s reference, so a sole consumer may write in place.
+inline void push_to_all(const std::vector<std::unique_ptr<Link>>& links, BatchPtr&& batch,
+                        std::uint64_t sequence) {
+  for (std::size_t i = 0; i + 1 < links.size(); ++i) {
+    BatchPtr shared = batch;
+    links[i]->push_batch(std::move(shared), sequence);
+  }
+  links.back()->push_batch(std::move(batch), sequence);
+}
 
 }  // namespace driftflow

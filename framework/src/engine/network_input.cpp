@@ -81,12 +81,7 @@ void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
       batch.set_label(wire.label());
       batch.set_first_index(wire.first_index());
       batch.set_first_timestamp_ns(wire.first_timestamp_ns());
-      BatchPtr shared = batch.release();
-      for (std::size_t i = 0; i + 1 < links_.size(); ++i) {
-        BatchPtr copy = shared;
-        links_[i]->push_batch(std::move(copy), sequence);
-      }
-      links_.back()->push_batch(std::move(shared), sequence);
+      push_to_all(links_, batch.release(), sequence);
       break;
     }
     case msg::Envelope::kModel: {

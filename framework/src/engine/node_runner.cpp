@@ -234,13 +234,7 @@ OutputBatch NodeRunner::allocate_like(const Output<Samples>& port, const Batch& 
 void NodeRunner::send(OutputState& out, BatchPtr&& batch) {
   const std::uint64_t sequence = out.sequence++;
   out.samples += batch->samples();
-  // Every link but the last shares the batch; the last takes this
-  // reference, so a sole consumer may write in place.
-  for (std::size_t i = 0; i + 1 < out.links.size(); ++i) {
-    BatchPtr shared = batch;
-    out.links[i]->push_batch(std::move(shared), sequence);
-  }
-  out.links.back()->push_batch(std::move(batch), sequence);
+  push_to_all(out.links, std::move(batch), sequence);
 }
 
 void NodeRunner::emit(const Output<Samples>& port, OutputBatch batch) {
