@@ -1,5 +1,7 @@
 #include "link_helpers.hpp"
 
+#include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -115,6 +117,17 @@ std::vector<Range> json_gap_ranges(const std::string& json) {
     out.push_back({g.at("first").get<std::uint64_t>(), g.at("end").get<std::uint64_t>()});
   }
   return out;
+}
+
+void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_t end) {
+  ASSERT_EQ(rows.size(), end - first);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::uint64_t want = first + i;
+    if (rows[i].index != want || rows[i].value != static_cast<double>(want) * 0.25) {
+      FAIL() << "row " << i << ": index " << rows[i].index << " value " << rows[i].value
+             << ", expected index " << want << " value " << want * 0.25;
+    }
+  }
 }
 
 }  // namespace nettest

@@ -33,6 +33,9 @@ Child run_graph(const std::filesystem::path& graph, const std::filesystem::path&
 void write_ramp_csv(const std::filesystem::path& path, std::size_t samples);
 
 using Row = SinkSample;
+// A gtest failure unless `rows` are the ramp's samples [first, end): index
+// i, value i * 0.25.
+void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_t end);
 
 // file_source (the ramp in `input`, plus `extra_params`) -> stream "raw"
 // bound at `endpoint` with the binding fields `binding`.

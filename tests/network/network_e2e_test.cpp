@@ -14,17 +14,6 @@ namespace {
 
 using namespace nettest;
 
-void expect_ramp(const std::vector<Row>& rows, std::uint64_t first, std::uint64_t end) {
-  ASSERT_EQ(rows.size(), end - first);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const std::uint64_t want = first + i;
-    if (rows[i].index != want || rows[i].value != static_cast<double>(want) * 0.25) {
-      FAIL() << "row " << i << ": index " << rows[i].index << " value " << rows[i].value
-             << ", expected index " << want << " value " << want * 0.25;
-    }
-  }
-}
-
 // 10^6 samples, paced at 400 kHz so the receiver can be killed mid-stream;
 // the whole stream fits the replay buffer, so a receiver restarted without
 // a state file gets it all again from sample 0.

@@ -205,10 +205,10 @@ TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
   sender.data(1, 100, 100, cut);
   EXPECT_EQ(wait_exit(rx), 1) << read_text(rx.log);
   const std::string log = read_text(rx.log);
-  // Sequence 0 is not on the wire (proto3); the receiver puts its own
-  // sequence (tag + varint(1), 2 bytes) in front: the sink sees 2 more.
+  // The receiver passes the bytes on as they arrived: the sink's input
+  // names their exact size.
   EXPECT_NE(log.find("failed: node 'sink': input 'in' (stream 'raw'): undecodable message of " +
-                     std::to_string(cut.size() + 2) + " bytes"),
+                     std::to_string(cut.size()) + " bytes"),
             std::string::npos)
       << log;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv"));

@@ -9,6 +9,7 @@
 #include "engine/network_link.hpp"
 #include "engine/network_links.hpp"
 #include "engine/node_runner.hpp"
+#include "runtime/malloc_policy.hpp"
 
 namespace driftflow {
 namespace {
@@ -73,6 +74,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
     // start is the memory barrier ZeroMQ asks for when a socket changes
     // threads).
     network = std::make_unique<NetworkLinks>(context, shared, graph, options.high_water_mark);
+    if (!network->empty()) keep_freed_memory_for_reuse();
     for (const auto& [name, stream] : graph.streams) {
       NetworkInput* from_network = nullptr;
       if (!stream.producer && stream.network_binding) {
@@ -109,7 +111,9 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
         const PortIndex port = port_index(producer, stream.producer->port, PortDirection::kOutput);
         if (stream.network_binding) {
           runners[stream.producer->node]->add_link(
-              port, name, std::make_unique<NetworkLink>(network->producer_link(name), shared));
+              port, name,
+              std::make_unique<NetworkLink>(network->producer_link(name), shared, name,
+                                            network->sends_float32(name)));
         }
         runners[stream.producer->node]->declare_output(port, name);
       }

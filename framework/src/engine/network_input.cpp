@@ -53,36 +53,29 @@ void NetworkInput::run() {
 }
 
 void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
+  if (const auto view = view_batch_envelope(message)) {
+    const BatchView& wire = *view;
+    OutputBatch batch = pool_->allocate(wire.samples(), wire.channels);
+    wire.copy_values(batch.values().data());
+    batch.set_sample_rate_hz(wire.sample_rate_hz);
+    batch.set_unit(std::string(wire.unit));
+    batch.set_label(std::string(wire.label));
+    batch.set_first_index(wire.first_index);
+    batch.set_first_timestamp_ns(wire.first_timestamp_ns);
+    push_to_all(links_, batch.release(), next_sequence_++);
+    return;
+  }
+  // Models, the end, and whatever the view leaves: protobuf decides.
   if (!decode_envelope(message, scratch_)) {
     refuse("undecodable message of " + std::to_string(message.size()) + " bytes");
   }
-  const std::uint64_t sequence = scratch_.sequence();
-  if (sequence != expected_sequence_) {
-    refuse("message gap: expected sequence " + std::to_string(expected_sequence_) + ", got " +
-           std::to_string(sequence));
-  }
-  ++expected_sequence_;
+  const std::uint64_t sequence = next_sequence_++;
   switch (scratch_.body_case()) {
     case msg::Envelope::kBatch: {
       const auto& wire = scratch_.batch();
-      // The same shape a node's emit could have produced, and nothing else.
-      if (wire.channels() == 0 || wire.values_size() % static_cast<int>(wire.channels()) != 0) {
-        refuse("malformed batch of " + std::to_string(wire.values_size()) + " values and " +
-               std::to_string(wire.channels()) + " channels");
-      }
-      OutputBatch batch = pool_->allocate(
-          static_cast<std::size_t>(wire.values_size()) / wire.channels(), wire.channels());
-      if (wire.values_size() > 0) {
-        std::memcpy(batch.values().data(), wire.values().data(),
-                    static_cast<std::size_t>(wire.values_size()) * sizeof(double));
-      }
-      batch.set_sample_rate_hz(wire.sample_rate_hz());
-      batch.set_unit(wire.unit());
-      batch.set_label(wire.label());
-      batch.set_first_index(wire.first_index());
-      batch.set_first_timestamp_ns(wire.first_timestamp_ns());
-      push_to_all(links_, batch.release(), sequence);
-      break;
+      refuse("malformed batch of " + std::to_string(wire.values_size()) + " values, " +
+             std::to_string(wire.values_f32_size()) + " float32 values and " +
+             std::to_string(wire.channels()) + " channels");
     }
     case msg::Envelope::kModel: {
       const auto model = std::make_shared<const msg::ModelUpdate>(scratch_.model());

@@ -1,9 +1,10 @@
 #pragma once
 // Where a stream enters the process: the network receiver's thread
-// (net/receiver.hpp) forwards the Envelopes it accepted, renumbered, into
-// an inproc socket; this worker decodes each one into a pooled Batch (or a
-// ModelUpdate) and hands it to the stream's consumers, which run on this
-// thread when they read nothing else.
+// (net/receiver.hpp) forwards the Envelopes it accepted, as they arrived,
+// into an inproc socket; this worker copies each batch's values straight
+// from those bytes into a pooled Batch (a ModelUpdate is parsed), numbers
+// the messages in the order they come, and hands them to the stream's
+// consumers, which run on this thread when they read nothing else.
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +34,7 @@ class NetworkInput {
   std::vector<std::unique_ptr<Link>> links_;
   std::unique_ptr<BatchPool> pool_ = std::make_unique<BatchPool>();
   msg::Envelope scratch_;  // reused so decoding allocates nothing in steady state
-  std::uint64_t expected_sequence_ = 0;
+  std::uint64_t next_sequence_ = 0;
   std::string blame_node_;
   std::string where_;
 };

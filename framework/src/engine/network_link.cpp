@@ -1,5 +1,8 @@
 #include "engine/network_link.hpp"
 
+#include <sstream>
+#include <stdexcept>
+
 #include "engine/input_queues.hpp"
 #include "runtime/envelope_codec.hpp"
 #include "runtime/tsan_handoff.hpp"
@@ -15,7 +18,20 @@ void NetworkLink::send(zmq::message_t& envelope) {
 }
 
 void NetworkLink::push_batch(BatchPtr&& batch, std::uint64_t sequence) {
-  zmq::message_t envelope = encode_envelope(sequence, *batch);
+  std::size_t bad = 0;
+  if (float32_ && !fits_float32(batch->values(), bad)) {
+    const std::size_t channels = batch->channels();
+    std::ostringstream value;
+    value.precision(17);
+    value << batch->values()[bad];
+    throw std::runtime_error(
+        "stream '" + stream_ + "' is sent as float32 (network sample_format: FLOAT32), but " +
+        "sample " + std::to_string(batch->first_index() + bad / channels) +
+        (channels > 1 ? " channel " + std::to_string(bad % channels) : std::string()) + " is " +
+        value.str() + ", which float32 cannot hold exactly; send it as FLOAT64, or send the " +
+        "stream a float32 source produces");
+  }
+  zmq::message_t envelope = encode_envelope(sequence, *batch, float32_, buffers_.get());
   batch.reset();  // back to its pool before the send may block
   send(envelope);
 }

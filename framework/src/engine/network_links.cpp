@@ -45,6 +45,13 @@ zmq::socket_t NetworkLinks::producer_link(const std::string& stream) {
   throw std::logic_error("no network sender for stream '" + stream + "'");
 }
 
+bool NetworkLinks::sends_float32(const std::string& stream) const {
+  for (const auto& s : senders_) {
+    if (s->config().stream == stream) return s->config().float32;
+  }
+  return false;
+}
+
 void NetworkLinks::add_consumer(const std::string& stream, const std::string& endpoint) {
   for (auto& r : receivers_) {
     if (r->config().stream == stream) return r->add_consumer(endpoint, high_water_mark_);

@@ -29,6 +29,8 @@ class NetworkLinks {
   bool empty() const;
   // Stream with a producer and a binding: the extra output link of the producer.
   zmq::socket_t producer_link(const std::string& stream);
+  // The stream is sent as float32 (its binding's sample_format).
+  bool sends_float32(const std::string& stream) const;
   // Stream without a producer: one more local consumer (inproc endpoint bound).
   void add_consumer(const std::string& stream, const std::string& endpoint);
 

@@ -15,7 +15,9 @@ namespace driftflow::net {
 // A peer with another major version is refused at connect time; minor
 // versions only add fields, which protobuf lets older readers skip.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 1;  // 1.1: BYE
+inline constexpr std::uint32_t kProtocolMinor = 2;  // 1.1: BYE; 1.2: float32 samples
+// The first minor version that reads Batch.values_f32.
+inline constexpr std::uint32_t kFloat32Minor = 2;
 
 // Frames. A header is one frame; DATA is followed by the Envelope frame.
 zmq::message_t header_frame(const wire::WireHeader& header);

@@ -247,8 +247,9 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   }
   ++stats_.messages;
   stats_.samples += h.samples();
-  zmq::message_t local = renumber_envelope(in.payload, local_sequence_++);
-  forward(local);
+  // Passed on as it arrived (no copy): the local side numbers what it
+  // reads, in the order this thread forwards it.
+  forward(in.payload);
 }
 
 void NetworkReceiver::forward(zmq::message_t& envelope) {
@@ -265,11 +266,9 @@ void NetworkReceiver::forward(zmq::message_t& envelope) {
 }
 
 void NetworkReceiver::forward_end() {
-  msg::Envelope end;
-  end.set_sequence(local_sequence_++);
-  end.mutable_end()->set_samples(stats_.samples);
-  std::string bytes = end.SerializeAsString();
-  zmq::message_t message(bytes.data(), bytes.size());
+  msg::EndOfStream end;
+  end.set_samples(stats_.samples);
+  zmq::message_t message = encode_envelope(0, end);
   forward(message);
 }
 

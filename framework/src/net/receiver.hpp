@@ -80,7 +80,6 @@ class NetworkReceiver {
   // drain_timeout_ms passed, so a lost final ACK does not leave a sender
   // waiting for a receiver that is gone.
   std::optional<std::chrono::steady_clock::time_point> closing_deadline_;
-  std::uint64_t local_sequence_ = 0;
   bool state_dirty_ = false;
   LinkStats stats_;
 };

@@ -14,6 +14,14 @@ constexpr int kTakePerRound = 64;  // messages taken from the producer per loop 
 constexpr auto kIdlePoll = std::chrono::milliseconds(20);
 constexpr auto kByeInterval = std::chrono::milliseconds(5);
 constexpr auto kByeWait = std::chrono::milliseconds(2000);
+// replay_seconds is what a receiver may miss and still get back; the
+// buffer also holds what is in flight, and a stream replayed faster than
+// real time has more in flight than a few seconds of it (a 100 Hz file
+// read at 10^8 samples/s: 60 s of stream is 6000 samples, one batch, and
+// the sender waited for an acknowledgement after every message). So under
+// `block` the seconds bound applies only above this many bytes (chosen by
+// measurement, docs/network.md); replay_bytes still bounds everything.
+constexpr std::uint64_t kInFlightBytes = 8ull << 20;
 
 std::uint64_t random_session() {
   std::random_device device;
@@ -84,8 +92,13 @@ void NetworkSender::run() {
 }
 
 bool NetworkSender::over_limit() const {
-  return buffer_bytes_ > config_.replay_bytes ||
-         (max_samples_ > 0 && buffer_samples_ > max_samples_);
+  if (buffer_bytes_ > config_.replay_bytes) return true;
+  if (max_samples_ == 0 || buffer_samples_ <= max_samples_) return false;
+  // Under drop_oldest the bound is exactly what was asked for: it says how
+  // much to keep before losing the oldest. Under block nothing is lost by
+  // holding more, so what is in flight is not limited below kInFlightBytes.
+  return config_.backpressure == Backpressure::kDropOldest ||
+         buffer_bytes_ > std::min<std::uint64_t>(kInFlightBytes, config_.replay_bytes);
 }
 
 // The lowest `field` over the receivers that ever attached (0 with none).
@@ -216,6 +229,16 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
         if (!config_.bind)
           throw std::runtime_error("the peer at " + config_.endpoint + " reads stream '" +
                                    h.stream() + "'");
+        return;
+      }
+      if (config_.float32 && h.protocol_minor() < kFloat32Minor) {
+        // It would read float32 batches as empty ones: refuse, never lose.
+        const std::string reason =
+            "stream '" + config_.stream + "' is sent as float32 (protocol 1." +
+            std::to_string(kFloat32Minor) + "); the receiver speaks 1." +
+            std::to_string(h.protocol_minor()) + ": upgrade it, or send the stream as FLOAT64";
+        refuse(reason);
+        if (!config_.bind) throw std::runtime_error(reason);
         return;
       }
       auto [it, fresh] = sessions_.try_emplace(h.producer_id());

@@ -107,6 +107,11 @@ StreamConfig resolve_binding(const graph::StreamBinding& binding, bool is_output
     c.trusted_key_files.push_back(expand_environment(file, where + " trusted_key_file"));
   }
   c.insecure = binding.insecure();
+  c.float32 = binding.sample_format() == graph::StreamBinding::FLOAT32;
+  if (c.float32 && !is_output) {
+    throw std::runtime_error(where + ": sample_format is chosen by the sending graph (a receiver " +
+                             "reads either); remove it here");
+  }
   if (c.insecure && c.secure()) {
     throw std::runtime_error(where + ": says insecure: true and names a secret_key_file; pick one");
   }

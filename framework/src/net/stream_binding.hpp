@@ -31,6 +31,7 @@ struct StreamConfig {
   std::string secret_key_file;
   std::vector<std::string> trusted_key_files;
   bool insecure = false;
+  bool float32 = false;  // samples sent as float32 (sample_format FLOAT32, protocol 1.2)
   bool secure() const { return !secret_key_file.empty(); }
 };
 

@@ -2,9 +2,14 @@
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/stubs/common.h>
 #include <google/protobuf/wire_format_lite.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace driftflow {
@@ -72,6 +77,18 @@ bool summarize_batch(io::CodedInputStream& in, EnvelopeSummary& out) {
         if (!in.Skip(sizeof(double))) return false;
         ++values;
         break;
+      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED): {
+        std::uint32_t length = 0;
+        if (!in.ReadVarint32(&length) || length % sizeof(float) != 0 || !in.Skip(length)) {
+          return false;
+        }
+        values += length / sizeof(float);
+        break;
+      }
+      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_FIXED32):
+        if (!in.Skip(sizeof(float))) return false;
+        ++values;
+        break;
       default:
         if (!Wire::SkipField(&in, t)) return false;
     }
@@ -116,9 +133,16 @@ zmq::message_t encode_envelope(std::uint64_t sequence, const msg::EndOfStream& e
 // omits fields at their default), with the values copied once, straight
 // from the batch into the ZeroMQ buffer.
 zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch) {
+  return encode_envelope(sequence, batch, false);
+}
+
+zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch, bool float32,
+                               WireBuffers* buffers) {
   using Out = io::CodedOutputStream;
   const auto values = batch.values();
-  const std::size_t values_bytes = values.size_bytes();
+  const std::size_t values_bytes = values.size() * (float32 ? sizeof(float) : sizeof(double));
+  const int values_field =
+      float32 ? msg::Batch::kValuesF32FieldNumber : msg::Batch::kValuesFieldNumber;
   const auto ts = static_cast<std::uint64_t>(batch.first_timestamp_ns());
   std::size_t body = 0;
   body += 1 + Out::VarintSize32(batch.channels());
@@ -135,7 +159,7 @@ zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch) {
       tag(msg::Envelope::kBatchFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED);
   const std::size_t size = Out::VarintSize32(kSequenceTag) + Out::VarintSize64(sequence) +
                            Out::VarintSize32(body_tag) + Out::VarintSize64(body) + body;
-  zmq::message_t message(size);
+  zmq::message_t message = buffers != nullptr ? buffers->message(size) : zmq::message_t(size);
   auto* at = static_cast<std::uint8_t*>(message.data());
   at = Out::WriteVarint32ToArray(kSequenceTag, at);
   at = Out::WriteVarint64ToArray(sequence, at);
@@ -156,39 +180,23 @@ zmq::message_t encode_envelope(std::uint64_t sequence, const Batch& batch) {
     at = Wire::WriteStringToArray(msg::Batch::kUnitFieldNumber, batch.unit(), at);
   }
   if (values_bytes != 0) {
-    at = Out::WriteVarint32ToArray(
-        tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED), at);
+    at = Out::WriteVarint32ToArray(tag(values_field, Wire::WIRETYPE_LENGTH_DELIMITED), at);
     at = Out::WriteVarint64ToArray(values_bytes, at);
-    // Little-endian doubles, as protobuf's packed fixed64 on this platform.
-    std::memcpy(at, values.data(), values_bytes);
+    // Little-endian, as protobuf's packed fixed64 / fixed32 on this platform.
+    if (float32) {
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const float f = static_cast<float>(values[i]);
+        std::memcpy(at + i * sizeof f, &f, sizeof f);  // no alignment assumed
+      }
+    } else {
+      std::memcpy(at, values.data(), values_bytes);
+    }
     at += values_bytes;
   }
   if (!batch.label().empty()) {
     at = Wire::WriteStringToArray(msg::Batch::kLabelFieldNumber, batch.label(), at);
   }
   return message;
-}
-
-zmq::message_t renumber_envelope(const zmq::message_t& envelope, std::uint64_t sequence) {
-  const auto* data = static_cast<const std::uint8_t*>(envelope.data());
-  const int size = static_cast<int>(envelope.size());
-  io::CodedInputStream in(data, size);
-  std::size_t skip = 0;
-  // encode() writes the sequence first; proto3 omits a zero one when
-  // another writer made the envelope, so its absence is accepted too.
-  if (size > 0 && data[0] == kSequenceTag) {
-    in.Skip(1);
-    std::uint64_t old = 0;
-    if (!in.ReadVarint64(&old)) throw std::runtime_error("undecodable envelope sequence");
-    skip = static_cast<std::size_t>(in.CurrentPosition());
-  }
-  const std::size_t head = 1 + io::CodedOutputStream::VarintSize64(sequence);
-  zmq::message_t out(head + envelope.size() - skip);
-  auto* target = static_cast<std::uint8_t*>(out.data());
-  target[0] = static_cast<std::uint8_t>(kSequenceTag);
-  io::CodedOutputStream::WriteVarint64ToArray(sequence, target + 1);
-  std::memcpy(target + head, data + skip, envelope.size() - skip);
-  return out;
 }
 
 bool decode_envelope(const zmq::message_t& envelope, msg::Envelope& out) {
@@ -208,7 +216,12 @@ std::optional<EnvelopeSummary> summarize_envelope(const zmq::message_t& envelope
                              field == msg::Envelope::kModelFieldNumber ||
                              field == msg::Envelope::kEndFieldNumber)) {
       std::uint32_t length = 0;
-      if (!in.ReadVarint32(&length)) return std::nullopt;
+      // A body longer than what is left is cut short, not a message (the
+      // stream would read the end of the buffer as the end of the body).
+      if (!in.ReadVarint32(&length) ||
+          length > envelope.size() - static_cast<std::size_t>(in.CurrentPosition())) {
+        return std::nullopt;
+      }
       const auto limit = in.PushLimit(static_cast<int>(length));
       out.body = static_cast<msg::Envelope::BodyCase>(field);
       bool ok = true;
@@ -219,14 +232,180 @@ std::optional<EnvelopeSummary> summarize_envelope(const zmq::message_t& envelope
       } else {
         ok = skip_fields(in);
       }
-      if (!ok || !in.ConsumedEntireMessage()) return std::nullopt;
+      // ReadTag() also ends on a malformed tag: only the limit is an end.
+      if (!ok || !in.ConsumedEntireMessage() || in.BytesUntilLimit() != 0) return std::nullopt;
       in.PopLimit(limit);
     } else if (!Wire::SkipField(&in, t)) {
       return std::nullopt;
     }
   }
-  if (!in.ConsumedEntireMessage()) return std::nullopt;
+  if (!in.ConsumedEntireMessage() ||
+      static_cast<std::size_t>(in.CurrentPosition()) != envelope.size()) {
+    return std::nullopt;
+  }
   return out;
+}
+
+namespace {
+
+// The view takes only what encoders write and leaves anything else (other
+// fields, a tag written in more bytes than protobuf's parser accepts) to
+// protobuf, so the two never disagree on what a message says.
+std::uint32_t read_tag(io::CodedInputStream& in) {
+  const int before = in.CurrentPosition();
+  const std::uint32_t t = in.ReadTag();
+  return in.CurrentPosition() - before > 2 ? 0 : t;  // our tags take one or two bytes
+}
+
+// Reads the Batch fields and the places of its values, as summarize_batch
+// reads them, without copying anything.
+bool view_batch(io::CodedInputStream& in, const std::uint8_t* base, BatchView& out) {
+  bool float64 = false;
+  auto add_run = [&](bool is_float32, std::size_t count, std::size_t width) {
+    const auto at = static_cast<std::size_t>(in.CurrentPosition());
+    if (!in.Skip(static_cast<int>(count * width))) return false;
+    (is_float32 ? out.float32 : float64) = true;
+    if (out.float32 && float64) return false;  // one format per batch
+    out.runs.push_back({base + at, count});
+    out.values += count;
+    return true;
+  };
+  while (const std::uint32_t t = read_tag(in)) {
+    switch (t) {
+      case tag(msg::Batch::kChannelsFieldNumber, Wire::WIRETYPE_VARINT): {
+        std::uint64_t channels = 0;
+        if (!in.ReadVarint64(&channels) || channels > UINT32_MAX) return false;
+        out.channels = static_cast<std::uint32_t>(channels);
+        break;
+      }
+      case tag(msg::Batch::kSampleRateHzFieldNumber, Wire::WIRETYPE_FIXED64): {
+        std::uint64_t bits = 0;
+        if (!in.ReadLittleEndian64(&bits)) return false;
+        out.sample_rate_hz = std::bit_cast<double>(bits);
+        break;
+      }
+      case tag(msg::Batch::kFirstIndexFieldNumber, Wire::WIRETYPE_VARINT):
+        if (!in.ReadVarint64(&out.first_index)) return false;
+        break;
+      case tag(msg::Batch::kFirstTimestampNsFieldNumber, Wire::WIRETYPE_VARINT): {
+        std::uint64_t bits = 0;
+        if (!in.ReadVarint64(&bits)) return false;
+        out.first_timestamp_ns = static_cast<std::int64_t>(bits);
+        break;
+      }
+      case tag(msg::Batch::kUnitFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED):
+      case tag(msg::Batch::kLabelFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED): {
+        std::uint32_t length = 0;
+        if (!in.ReadVarint32(&length)) return false;
+        const auto at = static_cast<std::size_t>(in.CurrentPosition());
+        if (!in.Skip(static_cast<int>(length))) return false;
+        const std::string_view text(reinterpret_cast<const char*>(base + at), length);
+        // As protobuf's parser does for a proto3 string.
+        if (!google::protobuf::internal::IsStructurallyValidUTF8(text.data(),
+                                                                 static_cast<int>(length))) {
+          return false;
+        }
+        (Wire::GetTagFieldNumber(t) == msg::Batch::kUnitFieldNumber ? out.unit : out.label) = text;
+        break;
+      }
+      case tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED):
+      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED): {
+        const bool f32 = Wire::GetTagFieldNumber(t) == msg::Batch::kValuesF32FieldNumber;
+        const std::size_t width = f32 ? sizeof(float) : sizeof(double);
+        std::uint32_t length = 0;
+        if (!in.ReadVarint32(&length) || length % width != 0) return false;
+        if (!add_run(f32, length / width, width)) return false;
+        break;
+      }
+      case tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_FIXED64):
+        if (!add_run(false, 1, sizeof(double))) return false;
+        break;
+      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_FIXED32):
+        if (!add_run(true, 1, sizeof(float))) return false;
+        break;
+      default:
+        return false;  // not written by encoders: protobuf decides
+    }
+  }
+  return out.channels != 0 && out.values % out.channels == 0;
+}
+
+}  // namespace
+
+void BatchView::copy_values(double* out) const {
+  for (const Run& run : runs) {
+    if (float32) {
+      for (std::size_t i = 0; i < run.count; ++i) {
+        float f = 0;
+        std::memcpy(&f, run.bytes + i * sizeof f, sizeof f);
+        out[i] = f;
+      }
+    } else {
+      std::memcpy(out, run.bytes, run.count * sizeof(double));
+    }
+    out += run.count;
+  }
+}
+
+std::optional<BatchView> view_batch_envelope(const zmq::message_t& envelope) {
+  const auto* base = static_cast<const std::uint8_t*>(envelope.data());
+  io::CodedInputStream in(base, static_cast<int>(envelope.size()));
+  BatchView out;
+  bool body = false;
+  while (const std::uint32_t t = read_tag(in)) {
+    if (t == kSequenceTag) {
+      if (!in.ReadVarint64(&out.sequence)) return std::nullopt;
+      continue;
+    }
+    // One batch body, as encoders write it; anything else (another body, a
+    // repeated one that protobuf would merge): protobuf decides.
+    if (body || t != tag(msg::Envelope::kBatchFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED)) {
+      return std::nullopt;
+    }
+    body = true;
+    std::uint32_t length = 0;
+    // A body longer than what is left is cut short, not a message (the
+    // stream would read the end of the buffer as the end of the body).
+    if (!in.ReadVarint32(&length) ||
+        length > envelope.size() - static_cast<std::size_t>(in.CurrentPosition())) {
+      return std::nullopt;
+    }
+    const auto limit = in.PushLimit(static_cast<int>(length));
+    // ReadTag() also ends on a malformed tag: only the limit is an end.
+    if (!view_batch(in, base, out) || !in.ConsumedEntireMessage() || in.BytesUntilLimit() != 0) {
+      return std::nullopt;
+    }
+    in.PopLimit(limit);
+  }
+  if (!body || !in.ConsumedEntireMessage() ||
+      static_cast<std::size_t>(in.CurrentPosition()) != envelope.size()) {
+    return std::nullopt;
+  }
+  return out;
+}
+
+namespace {
+
+// NaN and the infinities are float32 values; a finite double beyond
+// float32's range is not (and converting it would be undefined).
+bool fits(double v) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  const bool in_range = std::fabs(v) <= kMax;
+  const double clamped = in_range ? v : 0.0;
+  return (in_range & (static_cast<double>(static_cast<float>(clamped)) == v)) |
+         !(std::fabs(v) < std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+
+bool fits_float32(std::span<const double> values, std::size_t& first_bad) {
+  // Branch-free over the whole span (vectorized); the index only on failure.
+  bool all = true;
+  for (const double v : values) all &= fits(v);
+  if (all) return true;
+  first_bad = static_cast<std::size_t>(std::find_if_not(values.begin(), values.end(), fits) -
+                                       values.begin());
+  return false;
 }
 
 }  // namespace driftflow

@@ -1,0 +1,86 @@
+#include "runtime/wire_buffers.hpp"
+
+#include <sys/mman.h>
+
+#include <bit>
+#include <cstdlib>
+#include <new>
+
+namespace driftflow {
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kSlabBytes = std::size_t{8} << 20;
+
+// Each buffer starts with its size class, so release() knows its list.
+constexpr std::size_t kHeader = 64;  // keeps the payload cache-line aligned
+
+std::size_t size_class(std::size_t bytes) { return std::bit_width(bytes - 1); }
+
+}  // namespace
+
+WireBuffers::~WireBuffers() {
+  for (auto& [slab, bytes] : slabs_) std::free(slab);
+}
+
+void WireBuffers::destroy(WireBuffers* pool) { pool->unref(); }
+
+void WireBuffers::unref() {
+  if (refs_.fetch_sub(1, std::memory_order_acq_rel) == 1) delete this;
+}
+
+std::size_t WireBuffers::slab_bytes() const {
+  std::lock_guard lock(mutex_);
+  std::size_t total = 0;
+  for (const auto& slab : slabs_) total += slab.second;
+  return total;
+}
+
+std::byte* WireBuffers::take(std::size_t cls) {
+  std::lock_guard lock(mutex_);
+  if (!free_[cls].empty()) {
+    std::byte* block = free_[cls].back();
+    free_[cls].pop_back();
+    return block;
+  }
+  const std::size_t block_bytes = std::size_t{1} << cls;
+  if (bump_left_ < block_bytes) {
+    // The rest of the old slab is left unused: rare, since a stream's
+    // batches are mostly of one size.
+    const std::size_t bytes =
+        std::max(kSlabBytes, (block_bytes + kHugePage - 1) / kHugePage * kHugePage);
+    void* slab = std::aligned_alloc(kHugePage, bytes);
+    if (slab == nullptr) throw std::bad_alloc();
+    madvise(slab, bytes, MADV_HUGEPAGE);  // a hint: without huge pages it still works
+    slabs_.emplace_back(static_cast<std::byte*>(slab), bytes);
+    bump_ = static_cast<std::byte*>(slab);
+    bump_left_ = bytes;
+  }
+  std::byte* block = bump_;
+  bump_ += block_bytes;
+  bump_left_ -= block_bytes;
+  return block;
+}
+
+zmq::message_t WireBuffers::message(std::size_t size) {
+  if (size < kMinPooled) return zmq::message_t(size);
+  const std::size_t cls = size_class(size + kHeader);
+  if (cls >= kClasses) return zmq::message_t(size);
+  std::byte* block = take(cls);
+  *reinterpret_cast<std::size_t*>(block) = cls;
+  refs_.fetch_add(1, std::memory_order_relaxed);
+  return zmq::message_t(block + kHeader, size, &WireBuffers::release, this);
+}
+
+void WireBuffers::release(void* data, void* hint) {
+  auto* pool = static_cast<WireBuffers*>(hint);
+  std::byte* block = static_cast<std::byte*>(data) - kHeader;
+  const std::size_t cls = *reinterpret_cast<const std::size_t*>(block);
+  {
+    std::lock_guard lock(pool->mutex_);
+    pool->free_[cls].push_back(block);
+  }
+  pool->unref();
+}
+
+}  // namespace driftflow
