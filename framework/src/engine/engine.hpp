@@ -18,8 +18,12 @@ struct RunOptions {
   std::filesystem::path output_dir;               // sinks write their results here
   const std::atomic<int>* stop_signal = nullptr;  // non-zero: sources stop, graph drains
   std::function<void(const std::string&)> log;    // one line per call; default stderr
-  // Messages queued on a ZeroMQ link to or from the network threads.
-  int high_water_mark = 1000;
+  // Messages queued on each side of the ZeroMQ link between a graph thread
+  // and a network stream's thread. Small: the network thread's own window
+  // (bytes in flight) is the bound that matters, and at 1000 a fast
+  // producer queued 2000 batches here (128 MiB of 4096-sample batches, all
+  // fresh memory) ahead of it.
+  int high_water_mark = 32;
   // Bytes of samples queued per input of a node that has a thread of its
   // own, before its producer waits: a few batches, so they are still in
   // cache when read.

@@ -34,13 +34,14 @@ void NetworkInput::refuse(const std::string& what) const {
 void NetworkInput::run() {
   try {
     bool ended = false;
+    // A blocking receive with a timeout, not a poll and then a receive:
+    // while messages are queued it returns them without a system call,
+    // where each poll costs ZeroMQ two (its command mailbox, getpid).
+    socket_.set(zmq::sockopt::rcvtimeo, static_cast<int>(kPollInterval.count()));
+    zmq::message_t message;
     while (!ended) {
       if (shared_.abort) throw Aborted{};
-      zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-      zmq::poll(&item, 1, kPollInterval);
-      if ((item.revents & ZMQ_POLLIN) == 0) continue;
-      zmq::message_t message;
-      if (!socket_.recv(message, zmq::recv_flags::dontwait)) continue;
+      if (!socket_.recv(message, zmq::recv_flags::none)) continue;  // timed out
       handoff_acquire(message);
       handle(message, ended);
     }

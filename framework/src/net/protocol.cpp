@@ -29,7 +29,11 @@ void set_common_options(zmq::socket_t& socket, const StreamConfig& config) {
   socket.set(zmq::sockopt::heartbeat_ivl, config.heartbeat_ms);
   socket.set(zmq::sockopt::heartbeat_timeout, 3 * config.heartbeat_ms);
   socket.set(zmq::sockopt::heartbeat_ttl, 3 * config.heartbeat_ms);
-  socket.set(zmq::sockopt::reconnect_ivl, 100);
+  // A connecting side retries after 10 ms, doubling up to 1 s: a receiver
+  // started before its sender is connected within ~10 ms of the bind (at
+  // 100 ms it waited 50 ms on average), and a host that is away is not
+  // called more than once a second.
+  socket.set(zmq::sockopt::reconnect_ivl, 10);
   socket.set(zmq::sockopt::reconnect_ivl_max, 1000);
   socket.set(zmq::sockopt::sndhwm, 1000);
   socket.set(zmq::sockopt::rcvhwm, 1000);

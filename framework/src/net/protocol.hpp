@@ -16,8 +16,10 @@ namespace driftflow::net {
 // versions only add fields, which protobuf lets older readers skip.
 inline constexpr std::uint32_t kProtocolMajor = 1;
 inline constexpr std::uint32_t kProtocolMinor = 2;  // 1.1: BYE; 1.2: float32 samples
-// The first minor version that reads Batch.values_f32.
+// The first minor version that reads Batch.values_f32, and DATA messages
+// of several envelopes (WireHeader.messages).
 inline constexpr std::uint32_t kFloat32Minor = 2;
+inline constexpr std::uint32_t kCoalesceMinor = 2;
 
 // Frames. A header is one frame; DATA is followed by the Envelope frame.
 zmq::message_t header_frame(const wire::WireHeader& header);

@@ -1,11 +1,13 @@
 #include "net/receiver.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <sstream>
 
 #include "driftflow/messages.pb.h"
 #include "driftflow/result_file.hpp"
+#include "net/envelope_frames.hpp"
 #include "runtime/envelope_codec.hpp"
 #include "runtime/tsan_handoff.hpp"
 
@@ -203,42 +205,65 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
   }
 }
 
+// Where a DATA message's envelopes stand against what this receiver holds.
+// `seq` is the envelope's sequence; true when it is the next one and is to
+// be taken (a marked gap before it is recorded), false to skip it.
+bool NetworkReceiver::admit(Producer& p, const wire::WireHeader& h, std::uint64_t seq,
+                            bool first_of_message, bool& resume) {
+  if (p.has_position && seq < p.next_sequence) {
+    ++stats_.duplicates;
+    ++p.unacked;  // acknowledging again lets the sender move on
+    return false;
+  }
+  const std::uint64_t expected = p.has_position ? p.next_sequence : 0;
+  if (seq == expected) return true;
+  if (!first_of_message || !h.gap()) {
+    // Lost in transit (a connection died with messages in it): ask the
+    // sender to go back rather than accept a hole.
+    resume = true;
+    return false;
+  }
+  const std::uint64_t from = p.has_position ? p.next_sample : h.stream_first_sample();
+  const std::uint64_t to = h.first_sample();
+  ++stats_.gaps;
+  stats_.lost_samples += to > from ? to - from : 0;
+  if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
+    stats_.gap_ranges.push_back({p.id, from, std::max(from, to)});
+  }
+  log("gap: producer '" + p.id + "' lost samples [" + std::to_string(from) + ", " +
+      std::to_string(to) + ") = " + std::to_string(to > from ? to - from : 0) +
+      " samples, sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
+      ": they left the sender's replay buffer before this receiver had them");
+  return true;
+}
+
+// The position moves past an envelope taken; a model (no samples) leaves
+// the sample position where it is.
+void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample,
+                              std::uint64_t samples) {
+  p.has_position = true;
+  p.next_sequence = seq + 1;
+  if (samples > 0) p.next_sample = first_sample + samples;
+  ++p.unacked;
+  state_dirty_ = true;
+}
+
 void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   const auto& h = in.header;
   ++stats_.wire_messages;
   stats_.wire_bytes += in.bytes;
-  const std::uint64_t seq = h.sequence();
-  if (p.has_position && seq < p.next_sequence) {
-    ++stats_.duplicates;
-    ++p.unacked;  // acknowledging again lets the sender move on
+  if (!in.has_payload) throw std::runtime_error("data message without payload from '" + p.id + "'");
+  if (h.messages() > 1) {
+    on_joined_data(p, in);
     return;
   }
-  const std::uint64_t expected = p.has_position ? p.next_sequence : 0;
-  if (seq != expected) {
-    if (!h.gap()) {
-      // Lost in transit (a connection died with messages in it): ask the
-      // sender to go back rather than accept a hole.
-      if (std::chrono::steady_clock::now() - p.last_resume > kResumeRetry) send_resume(p);
-      return;
-    }
-    const std::uint64_t from = p.has_position ? p.next_sample : h.stream_first_sample();
-    const std::uint64_t to = h.first_sample();
-    ++stats_.gaps;
-    stats_.lost_samples += to > from ? to - from : 0;
-    if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
-      stats_.gap_ranges.push_back({p.id, from, std::max(from, to)});
-    }
-    log("gap: producer '" + p.id + "' lost samples [" + std::to_string(from) + ", " +
-        std::to_string(to) + ") = " + std::to_string(to > from ? to - from : 0) +
-        " samples, sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
-        ": they left the sender's replay buffer before this receiver had them");
+  const std::uint64_t seq = h.sequence();
+  bool resume = false;
+  if (!admit(p, h, seq, true, resume)) {
+    if (resume && std::chrono::steady_clock::now() - p.last_resume > kResumeRetry) send_resume(p);
+    return;
   }
-  if (!in.has_payload) throw std::runtime_error("data message without payload from '" + p.id + "'");
-  p.has_position = true;
-  p.next_sequence = seq + 1;
-  p.next_sample = h.first_sample() + h.samples();
-  ++p.unacked;
-  state_dirty_ = true;
+  advance(p, seq, h.first_sample(), h.samples());
   if (h.end()) {
     p.ended = true;
     ++ended_;
@@ -250,6 +275,54 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   // Passed on as it arrived (no copy): the local side numbers what it
   // reads, in the order this thread forwards it.
   forward(in.payload);
+}
+
+namespace {
+
+// One received payload of several envelopes, shared by the messages that
+// hand each envelope on, so none is copied; the last one frees it.
+struct JoinedPayload {
+  zmq::message_t bytes;
+  std::atomic<std::size_t> refs{1};
+  void unref() {
+    if (refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete this;
+  }
+  static void release(void*, void* hint) { static_cast<JoinedPayload*>(hint)->unref(); }
+};
+
+}  // namespace
+
+void NetworkReceiver::on_joined_data(Producer& p, PeerSocket::Incoming& in) {
+  const auto& h = in.header;
+  const auto parts = split_envelopes(
+      {static_cast<const std::uint8_t*>(in.payload.data()), in.payload.size()}, h.messages());
+  if (parts.empty()) {
+    throw std::runtime_error("malformed data message from '" + p.id + "': not " +
+                             std::to_string(h.messages()) + " envelopes in " +
+                             std::to_string(in.payload.size()) + " bytes");
+  }
+  auto* joined = new JoinedPayload{std::move(in.payload)};
+  bool resume = false;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::uint64_t seq = h.sequence() + i;
+    if (!admit(p, h, seq, i == 0, resume)) {
+      if (resume) break;
+      continue;
+    }
+    zmq::message_t part(const_cast<std::uint8_t*>(parts[i].data()), parts[i].size(),
+                        &JoinedPayload::release, joined);
+    joined->refs.fetch_add(1, std::memory_order_relaxed);
+    const auto summary = summarize_envelope(part);
+    // An envelope the summary cannot read still goes on: the graph's input
+    // refuses it with its size, as it does a single one.
+    const std::uint64_t samples = summary ? summary->samples : 0;
+    advance(p, seq, summary ? summary->first_index : 0, samples);
+    ++stats_.messages;
+    stats_.samples += samples;
+    forward(part);
+  }
+  joined->unref();
+  if (resume && std::chrono::steady_clock::now() - p.last_resume > kResumeRetry) send_resume(p);
 }
 
 void NetworkReceiver::forward(zmq::message_t& envelope) {

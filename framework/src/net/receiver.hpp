@@ -53,6 +53,10 @@ class NetworkReceiver {
   void handle(PeerSocket::Incoming& in);
   void attach(Producer& p, const std::string& route, std::uint64_t session);
   void on_data(Producer& p, PeerSocket::Incoming& in);
+  void on_joined_data(Producer& p, PeerSocket::Incoming& in);
+  bool admit(Producer& p, const wire::WireHeader& h, std::uint64_t seq, bool first_of_message,
+             bool& resume);
+  void advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample, std::uint64_t samples);
   void send_resume(Producer& p);
   void acknowledge(bool force);
   bool acknowledgement_due(const Producer& p, std::chrono::steady_clock::time_point now,

@@ -16,6 +16,7 @@
 #include "net/protocol.hpp"
 #include "net/socket.hpp"
 #include "runtime/run_state.hpp"
+#include "runtime/wire_buffers.hpp"
 
 namespace driftflow::net {
 
@@ -40,6 +41,7 @@ class NetworkSender {
     std::uint64_t samples = 0;
     bool end = false;
     std::size_t bytes = 0;
+    std::uint64_t offset = 0;  // bytes of the stream's messages before this one
     zmq::message_t payload;
   };
   struct Session {
@@ -54,6 +56,10 @@ class NetworkSender {
     std::uint64_t expected = 0;  // what the receiver expects next from us
     std::uint64_t acked = 0;     // every sequence below is held by the receiver
     std::uint64_t high_sent = 0;
+    // Where the send window starts: the cursor at RESUME, then each
+    // acknowledgement (`acked` may be a restarted receiver's old one).
+    std::uint64_t window_start = 0;
+    std::uint32_t minor = 0;  // the receiver's protocol minor version
   };
 
   void run();
@@ -68,6 +74,13 @@ class NetworkSender {
   void send_byes();
   void on_events();
   void pump();
+  // Sends the buffered entries [cursor, cursor + count) to `s` as one wire
+  // message; false when the socket is busy or the receiver gone.
+  bool send_entries(Session& s, std::size_t first, std::size_t count);
+  std::size_t coalescable(const Session& s, std::size_t first) const;
+  // Bytes sent to `s` and not acknowledged (what ZeroMQ and TCP hold).
+  std::uint64_t in_flight(const Session& s) const;
+  zmq::message_t join_envelopes(std::size_t first, std::size_t count);
   bool done();
   void log(const std::string& line) const;
 
@@ -84,6 +97,7 @@ class NetworkSender {
   std::uint64_t buffer_samples_ = 0;
   std::uint64_t max_samples_ = 0;  // from replay_seconds once the rate is known
   std::uint64_t next_sequence_ = 0;
+  std::uint64_t stream_bytes_ = 0;  // of every message appended so far
   std::uint64_t next_sample_ = 0;
   std::uint64_t stream_first_sample_ = 0;
   bool have_first_sample_ = false;
@@ -99,6 +113,8 @@ class NetworkSender {
   std::optional<std::chrono::steady_clock::time_point> bye_deadline_;
   wire::WireHeader header_;
   LinkStats stats_;
+  // Buffers of coalesced messages (several envelopes in one payload).
+  std::unique_ptr<WireBuffers, WireBuffersDeleter> buffers_{new WireBuffers};
 };
 
 }  // namespace driftflow::net

@@ -2,7 +2,6 @@
 
 #include <sys/mman.h>
 
-#include <bit>
 #include <cstdlib>
 #include <new>
 
@@ -12,10 +11,13 @@ namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kSlabBytes = std::size_t{8} << 20;
 
-// Each buffer starts with its size class, so release() knows its list.
+// Each block starts with its size, so release() knows its list.
 constexpr std::size_t kHeader = 64;  // keeps the payload cache-line aligned
+constexpr std::size_t kPage = 4096;
 
-std::size_t size_class(std::size_t bytes) { return std::bit_width(bytes - 1); }
+std::size_t block_size(std::size_t payload) {
+  return (payload + kHeader + kPage - 1) / kPage * kPage;
+}
 
 }  // namespace
 
@@ -36,14 +38,14 @@ std::size_t WireBuffers::slab_bytes() const {
   return total;
 }
 
-std::byte* WireBuffers::take(std::size_t cls) {
+std::byte* WireBuffers::take(std::size_t block_bytes) {
   std::lock_guard lock(mutex_);
-  if (!free_[cls].empty()) {
-    std::byte* block = free_[cls].back();
-    free_[cls].pop_back();
+  auto& list = free_[block_bytes];
+  if (!list.empty()) {
+    std::byte* block = list.back();
+    list.pop_back();
     return block;
   }
-  const std::size_t block_bytes = std::size_t{1} << cls;
   if (bump_left_ < block_bytes) {
     // The rest of the old slab is left unused: rare, since a stream's
     // batches are mostly of one size.
@@ -64,10 +66,9 @@ std::byte* WireBuffers::take(std::size_t cls) {
 
 zmq::message_t WireBuffers::message(std::size_t size) {
   if (size < kMinPooled) return zmq::message_t(size);
-  const std::size_t cls = size_class(size + kHeader);
-  if (cls >= kClasses) return zmq::message_t(size);
-  std::byte* block = take(cls);
-  *reinterpret_cast<std::size_t*>(block) = cls;
+  const std::size_t bytes = block_size(size);
+  std::byte* block = take(bytes);
+  *reinterpret_cast<std::size_t*>(block) = bytes;
   refs_.fetch_add(1, std::memory_order_relaxed);
   return zmq::message_t(block + kHeader, size, &WireBuffers::release, this);
 }
@@ -75,10 +76,10 @@ zmq::message_t WireBuffers::message(std::size_t size) {
 void WireBuffers::release(void* data, void* hint) {
   auto* pool = static_cast<WireBuffers*>(hint);
   std::byte* block = static_cast<std::byte*>(data) - kHeader;
-  const std::size_t cls = *reinterpret_cast<const std::size_t*>(block);
+  const std::size_t bytes = *reinterpret_cast<const std::size_t*>(block);
   {
     std::lock_guard lock(pool->mutex_);
-    pool->free_[cls].push_back(block);
+    pool->free_[bytes].push_back(block);
   }
   pool->unref();
 }

@@ -6,10 +6,10 @@
 // more than the copy (docs/network.md, "Where the time went"). Buffers come
 // from slabs the kernel may back with huge pages and go back to a free list
 // when ZeroMQ releases the last reference, on whichever thread that is.
-#include <array>
 #include <atomic>
 #include <cstddef>
 #include <mutex>
+#include <unordered_map>
 #include <vector>
 #include <zmq.hpp>
 
@@ -34,13 +34,14 @@ class WireBuffers {
 
  private:
   ~WireBuffers();
-  static constexpr std::size_t kClasses = 40;  // power-of-two sizes
   static void release(void* data, void* hint);
   void unref();
-  std::byte* take(std::size_t size_class);
+  std::byte* take(std::size_t block_bytes);
 
   mutable std::mutex mutex_;
-  std::array<std::vector<std::byte*>, kClasses> free_;
+  // Free blocks by size (whole pages): a stream's messages are mostly of
+  // one size, so a freed block is taken again by the next message.
+  std::unordered_map<std::size_t, std::vector<std::byte*>> free_;
   std::vector<std::pair<std::byte*, std::size_t>> slabs_;
   std::byte* bump_ = nullptr;  // rest of the newest slab
   std::size_t bump_left_ = 0;
