@@ -7,6 +7,7 @@
 // holds i * 0.25.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -52,7 +53,10 @@ Child start_receiver_through(const TcpProxy& proxy, const std::filesystem::path&
 }
 
 TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
-  constexpr std::uint64_t kSamples = stream_samples(1000000);
+  // The first cut (at 2 N bytes) must come after the receiver holds data,
+  // i.e. after the first wire message, which may join envelopes up to
+  // 256 KiB (docs/network.md): at least 250000 samples, also under TSan.
+  constexpr std::uint64_t kSamples = std::max<std::uint64_t>(stream_samples(1000000), 250000);
   const ScratchDir dir("link_cut");
   // Unpaced: the sender's replay buffer (64 MiB) holds the whole stream,
   // so under `block` nothing may be lost however long the outage.

@@ -21,6 +21,14 @@ inline constexpr std::uint32_t kProtocolMinor = 2;  // 1.1: BYE; 1.2: float32 sa
 inline constexpr std::uint32_t kFloat32Minor = 2;
 inline constexpr std::uint32_t kCoalesceMinor = 2;
 
+// Bytes a sender has sent to one receiver and not had acknowledged: at
+// 1, 4 and 16 MiB the two-process chain moved 87-115, 84-90 and 65-82
+// M samples/s (docs/network.md); smaller keeps less in memory and cache.
+// A receiver acknowledges after a quarter of it, so a sender never waits
+// for the acknowledgement timer while data flows.
+inline constexpr std::uint64_t kSendWindowBytes = std::uint64_t{2} << 20;
+inline constexpr std::uint64_t kAckBytes = kSendWindowBytes / 4;
+
 // Frames. A header is one frame; DATA is followed by the Envelope frame.
 zmq::message_t header_frame(const wire::WireHeader& header);
 bool parse_header(const zmq::message_t& frame, wire::WireHeader& header);

@@ -14,8 +14,8 @@
 namespace driftflow::net {
 namespace {
 
-// Acknowledgements go out every kAckEvery messages under load and at most
-// kAckInterval after the last unacknowledged message otherwise: a sender
+// Acknowledgements go out every kAckEvery messages or kAckBytes under load
+// and at most kAckInterval after the last unacknowledged message otherwise: a sender
 // under `block` whose replay buffer is full waits no longer than that, and
 // a live stream's replay buffer holds only what is in flight.
 constexpr std::uint32_t kAckEvery = 32;  // messages
@@ -252,6 +252,7 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   const auto& h = in.header;
   ++stats_.wire_messages;
   stats_.wire_bytes += in.bytes;
+  p.unacked_bytes += in.bytes;
   if (!in.has_payload) throw std::runtime_error("data message without payload from '" + p.id + "'");
   if (h.messages() > 1) {
     on_joined_data(p, in);
@@ -349,7 +350,10 @@ bool NetworkReceiver::acknowledgement_due(const Producer& p,
                                           std::chrono::steady_clock::time_point now,
                                           bool force) const {
   if (!p.attached) return false;
-  if (p.unacked > 0) return force || p.unacked >= kAckEvery || now - p.last_ack >= kAckInterval;
+  if (p.unacked > 0) {
+    return force || p.unacked >= kAckEvery || p.unacked_bytes >= kAckBytes ||
+           now - p.last_ack >= kAckInterval;
+  }
   // After the end: say it again until the sender confirms it heard it.
   return closing_deadline_ && p.ended && !p.confirmed && now - p.last_ack >= kFinalAckRetry;
 }
@@ -369,6 +373,7 @@ void NetworkReceiver::acknowledge(bool force) {
     ack.set_next_sequence(p.next_sequence);
     if (peer_->send(p.route, ack, nullptr) == PeerSocket::SendResult::kGone) p.attached = false;
     p.unacked = 0;
+    p.unacked_bytes = 0;
     p.last_ack = now;
   }
 }

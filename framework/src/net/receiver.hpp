@@ -44,6 +44,7 @@ class NetworkReceiver {
     bool ended = false;
     bool confirmed = false;  // BYE: the sender has our acknowledgement of its end
     std::uint32_t unacked = 0;
+    std::uint64_t unacked_bytes = 0;
     std::chrono::steady_clock::time_point last_ack{};
     std::chrono::steady_clock::time_point last_resume{};
   };

@@ -17,8 +17,6 @@ constexpr int kTakePerRound = 64;  // messages taken from the producer per loop 
 // (chosen by measurement, docs/network.md).
 constexpr std::size_t kCoalesceMessages = 64;
 constexpr std::size_t kCoalesceBytes = std::size_t{256} << 10;
-// Sent and not yet acknowledged, per receiver (docs/network.md).
-constexpr std::uint64_t kSendWindowBytes = std::uint64_t{4} << 20;
 constexpr auto kIdlePoll = std::chrono::milliseconds(20);
 constexpr auto kByeInterval = std::chrono::milliseconds(5);
 constexpr auto kByeWait = std::chrono::milliseconds(2000);
