@@ -178,4 +178,38 @@ Estimate estimate_from_autocovariance(std::vector<double> phi, double q, double 
   return e;
 }
 
+Estimate estimate_white_state(double q, double r, std::span<const double> c, std::size_t n) {
+  Estimate e;
+  e.samples = n;
+  e.autocov.assign(c.begin(), c.end());
+  if (c.empty() || !(c[0] > 0.0)) {
+    throw std::runtime_error("the data are constant (variance 0); give q and r");
+  }
+  e.q_estimated = q < 0.0;
+  e.r_estimated = r < 0.0;
+  if (q < 0.0 && r < 0.0) {
+    q = c[0];
+    r = 0.0;
+    e.note = "AR(0) (white state): q + r = c(0) = " + fmt(c[0]) +
+             " is all white data say, q and r are not identifiable; assuming r = 0, so the "
+             "filter passes z through; give q and r to choose the gain q / (q + r)";
+  } else if (q < 0.0) {
+    q = c[0] - r;
+    if (q < 0.0) {
+      e.note = "estimated q = c(0) - r = " + fmt(q) + " < 0 (r is above the data variance " +
+               fmt(c[0]) + "); using q = 0: the filter output is 0";
+      q = 0.0;
+    }
+  } else if (r < 0.0) {
+    r = c[0] - q;
+    if (r < 0.0) {
+      e.note = "estimated r = c(0) - q = " + fmt(r) + " < 0 (q is above the data variance " +
+               fmt(c[0]) + "); using r = 0: the filter passes z through";
+      r = 0.0;
+    }
+  }
+  e.model = {{}, q, r};
+  return e;
+}
+
 }  // namespace ar_kalman

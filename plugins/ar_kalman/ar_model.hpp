@@ -13,6 +13,11 @@
 // so  q = sum_{h=1..p} c(h) g(h) / sum_{h=1..p} g(h)^2  (least squares over
 // lags 1..p; for p = 1 this is q = (1 - phi^2) c(1) / phi) and r = c(0) - q g(0).
 // When phi is not known either (p = 1 only): c(2) / c(1) = phi.
+//
+// p = 0 (AR(0), a white state: x_k = w_k) is a valid model, for instance
+// ARMA(0,0) from model_identifier on white data. Then z is white with
+// variance q + r = c(0), and nothing in the data separates q from r; see
+// estimate_white_state().
 #include <cstddef>
 #include <span>
 #include <string>
@@ -21,7 +26,7 @@
 namespace ar_kalman {
 
 struct ArModel {
-  std::vector<double> phi;  // phi_1 .. phi_p, p >= 1
+  std::vector<double> phi;  // phi_1 .. phi_p, p >= 0 (empty: AR(0), a white state)
   double q = 0.0;           // process (innovation) variance
   double r = 0.0;           // measurement variance
 };
@@ -66,5 +71,12 @@ Estimate estimate(std::vector<double> phi, double q, double r, std::span<const d
 // (c must reach lag p + 1), so a later model can reuse one pass over the data.
 Estimate estimate_from_autocovariance(std::vector<double> phi, double q, double r,
                                       std::vector<double> c, std::size_t n);
+
+// AR(0): completes q and r (< 0 = estimate) from c(0) of n samples.
+// Both unknown: q + r = c(0) is all the data say; r = 0 is assumed (the
+// filter passes z through, the choice that keeps the data) and said in
+// `note`. One unknown: the other is c(0) minus the known one, clamped at 0
+// (said in `note`). Throws std::runtime_error for constant data.
+Estimate estimate_white_state(double q, double r, std::span<const double> c, std::size_t n);
 
 }  // namespace ar_kalman

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "riccati.hpp"
+#include "white_state_filter.hpp"
 
 namespace ar_kalman {
 namespace {
@@ -80,8 +81,14 @@ class Filter final : public KalmanFilter {
   }
 
   void set_model(const ArModel& model) override {
-    const bool same_order = model.phi.size() == model_.phi.size();
-    install(model, !same_order);
+    // The state and matrices have the order's size (fixed for p <= 3): a
+    // model of another order needs a new filter (make_filter).
+    if (model.phi.size() != model_.phi.size()) {
+      throw std::invalid_argument("KalmanFilter::set_model: order " +
+                                  std::to_string(model.phi.size()) + " instead of " +
+                                  std::to_string(model_.phi.size()) + "; make a new filter");
+    }
+    install(model, /*reset_covariance=*/false);
   }
 
   const ArModel& model() const override { return model_; }
@@ -202,9 +209,9 @@ class Filter final : public KalmanFilter {
 };
 
 void check(const ArModel& m) {
-  if (m.phi.empty() || m.phi.size() > kMaxOrder) {
+  if (m.phi.size() > kMaxOrder) {
     throw std::invalid_argument("AR order p = " + std::to_string(m.phi.size()) +
-                                " not supported (1.." + std::to_string(kMaxOrder) + ")");
+                                " not supported (0.." + std::to_string(kMaxOrder) + ")");
   }
   for (double v : m.phi) {
     if (!std::isfinite(v)) throw std::invalid_argument("phi contains a non-finite value");
@@ -223,6 +230,8 @@ void check(const ArModel& m) {
 std::unique_ptr<KalmanFilter> make_filter(const ArModel& model, const FilterOptions& options) {
   check(model);
   switch (model.phi.size()) {
+    case 0:
+      return make_white_state_filter(model, options);
     case 1:
       return std::make_unique<Filter<1, 1>>(model, options);
     case 2:

@@ -51,8 +51,9 @@ class KalmanFilter {
   // innovations likewise when `innovation` is not empty.
   virtual void run(std::span<const double> z, std::span<double> out, std::span<double> innovation,
                    std::size_t n, std::size_t stride, std::size_t offset) = 0;
-  // Replaces the model; keeps the state estimate (and P, if the order is the
-  // same), recomputes the steady gain.
+  // Replaces the model by one of the same order (else std::invalid_argument:
+  // make a new filter); keeps the state estimate and P, recomputes the
+  // steady gain.
   virtual void set_model(const ArModel& model) = 0;
   virtual const ArModel& model() const = 0;
   // Current gain K (steady: the constant one) and prior variance P-(0,0).
@@ -61,8 +62,9 @@ class KalmanFilter {
   virtual double state() const = 0;
 };
 
-// Throws std::invalid_argument when p is 0 or > kMaxOrder, q < 0, r < 0,
-// q + r == 0, or the steady gain does not converge.
+// p = 0 (phi empty) is the white state of white_state_filter.hpp: the
+// constant gain q / (q + r). Throws std::invalid_argument when p > kMaxOrder,
+// q < 0, r < 0, q + r == 0, or the steady gain does not converge.
 std::unique_ptr<KalmanFilter> make_filter(const ArModel& model, const FilterOptions& options);
 
 }  // namespace ar_kalman

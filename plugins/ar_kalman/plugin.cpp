@@ -3,13 +3,18 @@
 //
 // Where the model comes from, for each of phi, q, r (first that applies):
 //   1. the latest ModelUpdate on the optional `model` input (q, r only if > 0),
+//      read as model_reading.hpp says: every ARMA(p, q) model_identifier can
+//      send is accepted (AR(0): a white state; MA terms: the AR part, noted),
 //   2. the parameter,
 //   3. an estimate from the data (ar_model.hpp: autocovariance method) over
-//      the first `estimate_samples` samples (0 = the whole stream).
+//      the first `estimate_samples` samples (0 = the whole stream); for an
+//      AR(0) model without q and r: q = the model's innovation variance,
+//      r = 0 (white data cannot separate them; said in the log and report).
 // Samples wait (are buffered) while a connected `model` input has not
 // delivered its first model, or while an estimate still needs data. Later
-// models update the running filters. Everything used is logged and written to
-// kalman.json.
+// models update the running filters (a new order makes new filters). A
+// white record never stops the graph: what cannot be identified is said.
+// Everything used is logged and written to kalman.json.
 #include <algorithm>
 #include <cstdio>
 #include <driftflow/plugin.hpp>
@@ -23,6 +28,7 @@
 
 #include "ar_model.hpp"
 #include "kalman_filter.hpp"
+#include "model_reading.hpp"
 
 namespace {
 
@@ -36,6 +42,11 @@ constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
 constexpr driftflow::Input<driftflow::Model> kModel{"model", 1, driftflow::kOptional};
 constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
 constexpr driftflow::Output<driftflow::Samples> kInnovation{"innovation", 1, driftflow::kOptional};
+
+constexpr const char* kWhiteStateNote =
+    "AR(0) (white state): q and r are not identifiable from white data (only q + r is); "
+    "using q = the model's innovation variance and r = 0, so the filter passes z through; "
+    "give q and r to choose the constant gain q / (q + r)";
 
 std::string fmt(double v) {
   char buf[32];
@@ -80,19 +91,37 @@ class ArKalmanNode : public driftflow::Node {
   }
 
   void on_model(driftflow::PortIndex, const ModelUpdate& model, Context& ctx) override {
-    if (model.ar_size() == 0) {
-      ctx.log("ignoring a ModelUpdate without AR coefficients");
-      return;
+    ak::SentModel sent;
+    sent.ar.assign(model.ar().begin(), model.ar().end());
+    sent.ma.assign(model.ma().begin(), model.ma().end());
+    sent.innovation_variance = model.innovation_variance();
+    sent.process_variance = model.process_variance();
+    sent.measurement_variance = model.measurement_variance();
+    try {
+      reading_ = ak::read_sent_model(sent);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("input 'model': ") + e.what());
     }
     model_ = model;
     ++models_received_;
-    ctx.log("model " + std::to_string(models_received_) + ": phi " +
-            fmt_list({model.ar().begin(), model.ar().end()}) + ", q " +
+    ctx.log("model " + std::to_string(models_received_) + ": " + reading_.form + ", phi " +
+            fmt_list(sent.ar) + (sent.ma.empty() ? "" : ", theta " + fmt_list(sent.ma)) +
+            ", sigma2 " + fmt(model.innovation_variance()) + ", q " +
             fmt(model.process_variance()) + ", r " + fmt(model.measurement_variance()) + ", mean " +
             fmt(model.mean()));
     if (!filters_.empty()) {
-      for (unsigned c = 0; c < channels_; ++c) filters_[c]->set_model(resolve(c));
+      notes_.clear();
+      for (unsigned c = 0; c < channels_; ++c) {
+        const ak::ArModel m = resolve(c);
+        if (m.phi.size() == filters_[c]->model().phi.size()) {
+          filters_[c]->set_model(m);
+        } else {
+          // Another order: a new filter, from the model's stationary prior.
+          filters_[c] = ak::make_filter(m, options_);
+        }
+      }
       log_models(ctx, "updated");
+      for (const auto& n : notes_) ctx.log(n);
     } else if (!pending_.empty()) {
       try_start(ctx, input_ended_);
     }
@@ -146,50 +175,97 @@ class ArKalmanNode : public driftflow::Node {
     }
   }
 
+  // phi, q, r from the model and the parameters, before any estimate;
+  // q, r < 0 where neither gives them.
+  struct Known {
+    bool phi_known = false;  // phi empty and known: AR(0)
+    std::vector<double> phi;
+    double q = -1.0, r = -1.0;
+    std::vector<std::string> source = {"parameter", "parameter", "parameter"};
+    std::string note;
+  };
+
+  Known known() const {
+    Known k;
+    k.phi = param_phi_;
+    k.phi_known = !param_phi_.empty();
+    k.q = param_q_.value_or(-1.0);
+    k.r = param_r_.value_or(-1.0);
+    if (model_) {
+      k.phi = reading_.phi;
+      k.phi_known = true;
+      k.source[0] = "model";
+      if (reading_.q > 0) k.q = reading_.q, k.source[1] = "model";
+      if (reading_.r > 0) k.r = reading_.r, k.source[2] = "model";
+      k.note = reading_.note;
+      // AR(0) and neither q nor r: white data say q + r = sigma2 and no more;
+      // r = 0 (pass z through) keeps the data. No estimate (no buffering).
+      const double sigma2 = model_->innovation_variance();
+      if (k.phi.empty() && k.q < 0 && k.r < 0 && sigma2 > 0) {
+        k.q = sigma2, k.source[1] = "model (innovation variance)";
+        k.r = 0.0, k.source[2] = "assumed (white state)";
+        k.note = (k.note.empty() ? "" : k.note + "; ") + kWhiteStateNote;
+      }
+    }
+    return k;
+  }
+
   bool need_estimate() const {
-    const bool phi_known = (model_ && model_->ar_size() > 0) || !param_phi_.empty();
-    const bool q_known = (model_ && model_->process_variance() > 0) || param_q_.has_value();
-    const bool r_known = (model_ && model_->measurement_variance() > 0) || param_r_.has_value();
-    return !(phi_known && q_known && r_known);
+    const Known k = known();
+    return !(k.phi_known && k.q >= 0 && k.r >= 0);
+  }
+
+  void add_note(unsigned c, const std::string& note) {
+    if (note.empty()) return;
+    notes_.push_back("channel " + std::to_string(c) + ": " + note);
   }
 
   // The model for channel c from the sources in priority order.
   ak::ArModel resolve(unsigned c) {
-    std::vector<double> phi = param_phi_;
-    // -1: not known yet (the estimate below fills it in).
-    double q = param_q_.value_or(-1.0), r = param_r_.value_or(-1.0);
-    source_ = {"parameter", "parameter", "parameter"};
-    if (model_) {
-      phi.assign(model_->ar().begin(), model_->ar().end());
-      source_[0] = "model";
-      if (model_->process_variance() > 0) q = model_->process_variance(), source_[1] = "model";
-      if (model_->measurement_variance() > 0) {
-        r = model_->measurement_variance(), source_[2] = "model";
-      }
-    }
-    if ((q < 0 || r < 0) && autocov_.empty() && c < filters_.size()) {
+    Known k = known();
+    source_ = k.source;
+    add_note(c, k.note);
+    if ((k.q < 0 || k.r < 0) && autocov_.empty() && c < filters_.size()) {
       // A later model without variances, and no data were kept for an
       // estimate: keep the variances in use.
-      if (q < 0) q = filters_[c]->model().q, source_[1] = "previous model";
-      if (r < 0) r = filters_[c]->model().r, source_[2] = "previous model";
+      if (k.q < 0) k.q = filters_[c]->model().q, source_[1] = "previous model";
+      if (k.r < 0) k.r = filters_[c]->model().r, source_[2] = "previous model";
     }
-    if (phi.empty() || q < 0 || r < 0) {
-      if (autocov_.empty()) throw std::logic_error("ar_kalman: estimate without data");
-      ak::Estimate e = ak::estimate_from_autocovariance(phi, q, r, autocov_[c], estimate_used_);
-      if (e.phi_estimated) source_[0] = "estimated";
-      if (e.q_estimated) source_[1] = "estimated";
-      if (e.r_estimated) source_[2] = "estimated";
-      if (!e.note.empty()) notes_.push_back("channel " + std::to_string(c) + ": " + e.note);
-      if (e.q_relative_se > 0.2) {
-        notes_.push_back("channel " + std::to_string(c) + ": q and r are poorly determined by " +
-                         std::to_string(e.samples) + " samples (relative standard error of q ~" +
-                         fmt(100 * e.q_relative_se) +
-                         " %): with phi this small, AR part and white noise look alike; give "
-                         "q and r if they are known");
+    if (k.phi_known && k.q >= 0 && k.r >= 0) return {k.phi, k.q, k.r};
+    if (autocov_.empty()) throw std::logic_error("ar_kalman: estimate without data");
+    ak::Estimate e;
+    if (k.phi_known && k.phi.empty()) {
+      e = ak::estimate_white_state(k.q, k.r, autocov_[c], estimate_used_);
+    } else {
+      try {
+        e = ak::estimate_from_autocovariance(k.phi_known ? k.phi : std::vector<double>{}, k.q, k.r,
+                                             autocov_[c], estimate_used_);
+      } catch (const std::runtime_error& err) {
+        // A model that came with its innovation variance can always be
+        // filtered: all of it process noise (r = 0) is the ARMA model's own
+        // reading, and passes z through. Only a model from the parameters
+        // stops the graph with the reason.
+        if (!model_ || !(model_->innovation_variance() > 0)) throw;
+        const ak::ArModel m{k.phi, k.q >= 0 ? k.q : model_->innovation_variance(),
+                            k.r >= 0 ? k.r : 0.0};
+        if (k.q < 0) source_[1] = "model (innovation variance)";
+        if (k.r < 0) source_[2] = "assumed (no estimate)";
+        add_note(c, std::string("q/r estimate failed (") + err.what() +
+                        "); using the model's innovation variance as q and r = 0");
+        return m;
       }
-      return e.model;
     }
-    return {phi, q, r};
+    if (e.phi_estimated) source_[0] = "estimated";
+    if (e.q_estimated) source_[1] = "estimated";
+    if (e.r_estimated) source_[2] = "estimated";
+    add_note(c, e.note);
+    if (e.q_relative_se > 0.2) {
+      add_note(c, "q and r are poorly determined by " + std::to_string(e.samples) +
+                      " samples (relative standard error of q ~" + fmt(100 * e.q_relative_se) +
+                      " %): with phi this small, AR part and white noise look alike; give "
+                      "q and r if they are known");
+    }
+    return e.model;
   }
 
   void try_start(Context& ctx, bool end_of_input) {
@@ -279,6 +355,17 @@ class ArKalmanNode : public driftflow::Node {
     }
   }
 
+  // What the filter does, in words, for the report.
+  std::string describe_filter(const ak::KalmanFilter& f) const {
+    const auto& m = f.model();
+    if (!m.phi.empty()) return "AR(" + std::to_string(m.phi.size()) + ") state space";
+    if (options_.covariance == ak::Covariance::kPaper) {
+      return "AR(0), white state, paper covariance P- = P + q: gain from that recursion";
+    }
+    if (m.r == 0.0) return "AR(0), white state, r = 0: K = 1, z passed through";
+    return "AR(0), white state: constant gain K = q / (q + r) = " + fmt(m.q / (m.q + m.r));
+  }
+
   void write_report(Context& ctx) {
     using nlohmann::json;
     json j;
@@ -290,6 +377,12 @@ class ArKalmanNode : public driftflow::Node {
     j["samples"] = samples_in_;
     j["models_received"] = models_received_;
     j["source"] = {{"phi", source_[0]}, {"q", source_[1]}, {"r", source_[2]}};
+    if (model_) {
+      j["model_received"] = {{"form", reading_.form},
+                             {"ar", std::vector<double>(model_->ar().begin(), model_->ar().end())},
+                             {"ma", std::vector<double>(model_->ma().begin(), model_->ma().end())},
+                             {"innovation_variance", model_->innovation_variance()}};
+    }
     json per = json::array();
     for (unsigned c = 0; c < channels_; ++c) {
       const auto& m = filters_[c]->model();
@@ -298,7 +391,8 @@ class ArKalmanNode : public driftflow::Node {
           {"q", m.q},
           {"r", m.r},
           {options_.gain == ak::Gain::kSteady ? "steady_gain" : "final_gain", filters_[c]->gain()},
-          {"prior_variance", filters_[c]->prior_variance()}};
+          {"prior_variance", filters_[c]->prior_variance()},
+          {"filter", describe_filter(*filters_[c])}};
       if (!autocov_.empty()) {
         ch["estimation"] = {
             {"method", "autocovariance (ar_model.hpp)"},
@@ -333,6 +427,7 @@ class ArKalmanNode : public driftflow::Node {
   bool model_ended_ = false;
   bool said_buffering_ = false;
   std::optional<ModelUpdate> model_;
+  ak::ModelReading reading_;  // of model_
   unsigned models_received_ = 0;
   std::vector<BatchPtr> pending_;
   std::size_t pending_samples_ = 0;
@@ -353,8 +448,9 @@ driftflow::PluginInfo describe() {
   info.ports = {
       port(kIn, "measurements z (centered), any channel count"),
       port(kModel,
-           "ModelUpdate: phi (ar), q (process_variance), r (measurement_variance); samples wait "
-           "for the first one, later ones update the filter"),
+           "ModelUpdate: phi (ar), q (process_variance), r (measurement_variance); any ARMA(p,q): "
+           "AR(0) is a white state, MA terms are left out with a note; samples wait for the "
+           "first one, later ones update the filter"),
       port(kOut, "filtered estimate of x"),
       port(kInnovation, "innovations z - x^- (optional)"),
   };
@@ -386,8 +482,12 @@ driftflow::PluginInfo describe() {
       "Estimation of missing q, r: autocovariances c(h) of z; with g(h) the AR autocovariance "
       "for unit innovation variance, q = sum_{h=1..p} c(h) g(h) / sum g(h)^2 and "
       "r = c(0) - q g(0) (for AR(1): q = (1 - phi^2) c(1) / phi). Data that cannot separate q "
-      "from r (white data, wrong sign) stop the graph with the reason. kalman.json holds phi, q, "
-      "r, where each came from, the gain and the prior variance, per channel.";
+      "from r (white data, wrong sign) stop the graph with the reason when phi is a parameter; "
+      "with a model on 'model' the filter falls back to q = its innovation variance, r = 0, and "
+      "says so. An AR(0) model (white noise, ARMA(0,0)) is a white state: constant gain "
+      "K = q / (q + r), z passed through when r = 0 (q and r are not identifiable from white "
+      "data; without them r = 0 is used and said). kalman.json holds phi, q, r, where each came "
+      "from, the model received, the gain, the prior variance and the filter form, per channel.";
   return info;
 }
 

@@ -162,7 +162,7 @@ TEST(ScalarFilter, BadModelsAreRejectedWithTheReason) {
     }
     return "accepted";
   };
-  EXPECT_NE(message({{}, 1, 1}).find("order"), std::string::npos);
+  EXPECT_EQ(message({{}, 1, 1}), "accepted");  // AR(0): white_state_test.cpp
   EXPECT_NE(message({std::vector<double>(17, 0.01), 1, 1}).find("order"), std::string::npos);
   EXPECT_NE(message({{0.5}, -1, 1}).find("q must"), std::string::npos);
   EXPECT_NE(message({{0.5}, 1, std::nan("")}).find("r must"), std::string::npos);
@@ -171,6 +171,9 @@ TEST(ScalarFilter, BadModelsAreRejectedWithTheReason) {
   auto f = make_filter({{0.5}, 1, 1}, {});
   std::vector<double> z(3), out(2);
   EXPECT_THROW(f->run(z, out, {}, 3, 1, 0), std::invalid_argument);
+  // Another order needs another filter (the state has the order's size).
+  EXPECT_THROW(f->set_model({{0.5, 0.1}, 1, 1}), std::invalid_argument);
+  EXPECT_THROW(f->set_model({{}, 1, 1}), std::invalid_argument);
 }
 
 }  // namespace

@@ -49,10 +49,9 @@ void expect_same(const nlohmann::json& now, const nlohmann::json& before, const 
 
 TEST(StaticDriftRegression, ResultsEqualThePreviousVersionsWithin1e12) {
   const driftflow::testing::ScratchDir dir("static_drift_regression");
-  const auto r = driftflow::testing::run_cli(
-      {"run", "graphs/static_drift.pbtxt", "--out", dir.string(), "--plugin-path",
-       DRIFTFLOW_PLUGIN_DIR},
-      {.cwd = DRIFTFLOW_SOURCE_DIR});
+  const auto r = driftflow::testing::run_cli({"run", "graphs/static_drift.pbtxt", "--out",
+                                              dir.string(), "--plugin-path", DRIFTFLOW_PLUGIN_DIR},
+                                             {.cwd = DRIFTFLOW_SOURCE_DIR});
   ASSERT_EQ(r.exit_code, 0) << r.out;
   for (const char* file : {"allan.json", "kalman.json", "identify.json", "centering.json"}) {
     SCOPED_TRACE(file);

@@ -31,6 +31,8 @@ source:   --source accel|ramp|csv   (accel: MXC4005XC at rest, 3 axes, seeded)
           --csv FILE --csv-columns 1,2,3 --csv-delimiter ';' --csv-skip N
           --rate HZ (100)  --speedup X (1; 0 = as fast as the reader takes it)
           --count N (0 = until Ctrl-C)  --seed S (1)  --link PATH (stable symlink)
+          --linger-ms M (0: after --count frames, keep the port open M ms, silent,
+                         as a sensor that stopped streaming but is still plugged in)
 text:     --framing text --delimiter comma|semicolon|tab|space --decimals D (6)
           --counter (first field = frame number) --line-end crlf|lf|cr
 binary:   --framing binary --sync AA55 --fields i16,i16,i16 --endian little|big
@@ -192,6 +194,17 @@ int run(const Options& o) {
       t0.tv_nsec = static_cast<long>(ns % 1'000'000'000);
     }
     send(encoder->encode(k, values));
+  }
+  // A reader that ends on silence (read_timeout_ms) sees the end of the
+  // stream instead of a vanished device.
+  const double linger_ms = o.num("linger-ms", 0);
+  if (linger_ms > 0 && !g_stop) {
+    timespec until{};
+    clock_gettime(CLOCK_MONOTONIC, &until);
+    const auto ns = static_cast<long long>(linger_ms * 1e6) + until.tv_nsec;
+    until.tv_sec += static_cast<time_t>(ns / 1'000'000'000);
+    until.tv_nsec = static_cast<long>(ns % 1'000'000'000);
+    sleep_until(until);
   }
   if (unsent > 0) {
     std::fprintf(stderr, "emulator: %llu frames could not be written (no reader)\n",

@@ -96,19 +96,20 @@ class CsvReplay final : public SampleGenerator {
         if (cut == std::string_view::npos) break;
         rest.remove_prefix(cut + 1);
       }
+      // `columns` are 0-based (serial::parse_columns); messages say them 1-based.
       for (auto col : columns) {
         double v = 0;
-        if (col == 0 || col > fields.size()) {
+        if (col >= fields.size()) {
           throw std::runtime_error(path + ":" + std::to_string(number) + ": no column " +
-                                   std::to_string(col));
+                                   std::to_string(col + 1));
         }
-        auto f = fields[col - 1];
+        auto f = fields[col];
         while (!f.empty() && (f.front() == ' ' || f.front() == '+')) f.remove_prefix(1);
         while (!f.empty() && (f.back() == ' ' || f.back() == '\r')) f.remove_suffix(1);
         const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
         if (r.ec != std::errc()) {
           throw std::runtime_error(path + ":" + std::to_string(number) + ": column " +
-                                   std::to_string(col) + " is not a number");
+                                   std::to_string(col + 1) + " is not a number");
         }
         values_.push_back(v);
       }
