@@ -2,9 +2,13 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "arma_likelihood.hpp"
 #include "arma_transform.hpp"
@@ -12,7 +16,6 @@
 #include "quasi_newton.hpp"
 
 namespace model_identifier {
-namespace {}  // namespace
 
 std::vector<double> ArmaFit::params() const {
   std::vector<double> out;
@@ -136,10 +139,46 @@ ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant) {
 
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends) {
-  std::vector<ArmaFit> fits;
+  struct Task {
+    bool constant;
+    int p, q;
+  };
+  std::vector<Task> tasks;
   for (bool constant : trends)
     for (int p = 0; p <= max_p; ++p)
-      for (int q = 0; q <= max_q; ++q) fits.push_back(fit_arma(y, p, q, constant));
+      for (int q = 0; q <= max_q; ++q) tasks.push_back({constant, p, q});
+  std::vector<ArmaFit> fits(tasks.size());
+  // The candidates are independent: workers take them from a shared
+  // counter, the largest orders (the slowest fits) first so that no worker
+  // is left with one long fit at the end; each result goes to its own slot,
+  // so the output does not depend on the number of workers.
+  std::vector<std::size_t> order(tasks.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return tasks[a].p + tasks[a].q > tasks[b].p + tasks[b].q;
+  });
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
+      const Task& t = tasks[order[i]];
+      try {
+        fits[order[i]] = fit_arma(y, t.p, t.q, t.constant);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t helpers = std::min<std::size_t>(cores, tasks.size()) - 1;
+  std::vector<std::thread> threads;
+  threads.reserve(helpers);
+  for (std::size_t i = 0; i < helpers; ++i) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   return fits;
 }
 

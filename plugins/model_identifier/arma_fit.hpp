@@ -40,7 +40,9 @@ void arma_start_values(std::span<const double> y, int p, int q, bool constant,
 ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant);
 
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
-// (false = "n", true = "c"), ordered trend-major, then p, then q.
+// (false = "n", true = "c"), ordered trend-major, then p, then q. The fits
+// run on every core (std::thread::hardware_concurrency); the result is the
+// same as one after the other.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends);
 

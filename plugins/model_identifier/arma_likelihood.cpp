@@ -2,10 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace model_identifier {
 namespace {
@@ -93,72 +95,109 @@ void steady_loop(const System& s, const double* gain, double inv_f, std::span<co
   sums.s11 += s11 * inv_f;
 }
 
-using SteadyFn = void (*)(const System&, const double*, double, std::span<const double>,
-                          std::size_t, double, bool, double*, double*, Sums&, double*);
-
-template <int... Rs>
-constexpr auto make_table(std::integer_sequence<int, Rs...>) {
-  return std::array<SteadyFn, sizeof...(Rs)>{&steady_loop<Rs + 1>...};
-}
-constexpr auto kSteady = make_table(std::make_integer_sequence<int, kMaxState>{});
+// Sum of log F_t: one log per step for the first steps (as before, so
+// models whose covariance converges fast give the same bits), then one log
+// per block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of
+// a block never underflows; it is flushed before it could overflow.
+struct LogSum {
+  static constexpr std::size_t kExactSteps = 64;
+  double sum = 0, product = 1;
+  int pending = 0;
+  void add(std::size_t t, double f) {
+    if (t < kExactSteps) {
+      sum += std::log(f);
+      return;
+    }
+    product *= f;
+    if (++pending == 16 || product > 1e150) flush();
+  }
+  void flush() {
+    if (pending > 0) sum += std::log(product);
+    product = 1, pending = 0;
+  }
+};
 
 // Runs the filter (sigma^2 = 1) on y - shift, and on a series of ones when
 // `ones` (for the GLS mean). Stores innovations and F_t when asked.
-Sums run_filter(const System& s, std::span<const double> y, double shift, bool ones, double* raw,
-                double* fvals) {
-  const int r = s.r;
-  Mat p = stationary_covariance(s);
-  double ay[kMaxState] = {}, a1[kMaxState] = {}, k[kMaxState], m[kMaxState];
+// R: the state dimension, fixed so the covariance step (the cost of the
+// transient, which on near-non-invertible models lasts the whole record)
+// is unrolled; the arithmetic is the same, in the same order, for every R.
+template <int R>
+Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, bool ones,
+                      double* raw, double* fvals) {
+  constexpr int r = R;
+  double p[R][R], w[R][R], tw[R][R];
+  {
+    const Mat p0 = stationary_covariance(s);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < r; ++j) p[i][j] = p0(i, j);
+  }
+  double phi[R], sel[R];
+  for (int i = 0; i < r; ++i) phi[i] = s.phi[i], sel[i] = s.sel[i];
+  double ay[kMaxState] = {}, a1[kMaxState] = {}, k[kMaxState], m[R];
   Sums sums;
+  LogSum logf;
   const std::size_t n = y.size();
   std::size_t t = 0;
   bool steady = false;
   while (t < n && !steady) {
-    const double f = p(0, 0);
-    for (int i = 0; i < r; ++i) m[i] = p(i, 0);
-    for (int i = 0; i < r; ++i) k[i] = (s.phi[i] * m[0] + (i + 1 < r ? m[i + 1] : 0.0)) / f;
+    const double f = p[0][0];
+    for (int i = 0; i < r; ++i) m[i] = p[i][0];
+    for (int i = 0; i < r; ++i) k[i] = (phi[i] * m[0] + (i + 1 < r ? m[i + 1] : 0.0)) / f;
     const double vy = y[t] - shift - ay[0];
     sums.syy += vy * vy / f;
-    sums.logf += std::log(f);
+    logf.add(t, f);
     if (raw) raw[t] = vy;
     if (fvals) fvals[t] = f;
     const double a0 = ay[0];
-    for (int i = 0; i < r; ++i) ay[i] = s.phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
+    for (int i = 0; i < r; ++i) ay[i] = phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
     if (ones) {
       const double v1 = 1.0 - a1[0];
       sums.sy1 += vy * v1 / f;
       sums.s11 += v1 * v1 / f;
       const double b0 = a1[0];
-      for (int i = 0; i < r; ++i) a1[i] = s.phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
+      for (int i = 0; i < r; ++i) a1[i] = phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
     }
     // P <- T (P - m m' / F) T' + R R'
-    Mat w = p;
     for (int j = 0; j < r; ++j)
-      for (int i = 0; i < r; ++i) w(i, j) -= m[i] * m[j] / f;
-    Mat tw(r, r);
+      for (int i = 0; i < r; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
     for (int j = 0; j < r; ++j)
-      for (int i = 0; i < r; ++i) tw(i, j) = s.phi[i] * w(0, j) + (i + 1 < r ? w(i + 1, j) : 0.0);
+      for (int i = 0; i < r; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < r ? w[i + 1][j] : 0.0);
     double change = 0, scale = 1.0;
     for (int j = 0; j < r; ++j) {
       for (int i = 0; i < r; ++i) {
-        const double v =
-            tw(i, 0) * s.phi[j] + (j + 1 < r ? tw(i, j + 1) : 0.0) + s.sel[i] * s.sel[j];
-        change = std::max(change, std::abs(v - p(i, j)));
+        const double v = tw[i][0] * phi[j] + (j + 1 < r ? tw[i][j + 1] : 0.0) + sel[i] * sel[j];
+        change = std::max(change, std::abs(v - p[i][j]));
         scale = std::max(scale, std::abs(v));
-        p(i, j) = v;
+        p[i][j] = v;
       }
     }
     ++t;
     steady = change <= 1e-15 * scale;
   }
+  logf.flush();
+  sums.logf = logf.sum;
   if (t < n) {
-    const double f = p(0, 0);
-    for (int i = 0; i < r; ++i) k[i] = (s.phi[i] * p(0, 0) + (i + 1 < r ? p(i + 1, 0) : 0.0)) / f;
+    const double f = p[0][0];
+    for (int i = 0; i < r; ++i) k[i] = (phi[i] * p[0][0] + (i + 1 < r ? p[i + 1][0] : 0.0)) / f;
     sums.logf += static_cast<double>(n - t) * std::log(f);
     if (fvals) std::fill(fvals + t, fvals + n, f);
-    kSteady[r - 1](s, k, 1.0 / f, y, t, shift, ones, ay, a1, sums, raw);
+    steady_loop<R>(s, k, 1.0 / f, y, t, shift, ones, ay, a1, sums, raw);
   }
   return sums;
+}
+
+using FilterFn = Sums (*)(const System&, std::span<const double>, double, bool, double*, double*);
+
+template <int... Rs>
+constexpr auto make_filter_table(std::integer_sequence<int, Rs...>) {
+  return std::array<FilterFn, sizeof...(Rs)>{&run_filter_fixed<Rs + 1>...};
+}
+constexpr auto kFilter = make_filter_table(std::make_integer_sequence<int, kMaxState>{});
+
+Sums run_filter(const System& s, std::span<const double> y, double shift, bool ones, double* raw,
+                double* fvals) {
+  return kFilter[s.r - 1](s, y, shift, ones, raw, fvals);
 }
 
 void check_orders(std::span<const double> phi, std::span<const double> theta, int p, int q) {
