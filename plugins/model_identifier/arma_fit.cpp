@@ -13,6 +13,7 @@
 #include "arma_likelihood.hpp"
 #include "arma_transform.hpp"
 #include "correlogram.hpp"
+#include "parallel_for.hpp"
 #include "quasi_newton.hpp"
 
 namespace model_identifier {
@@ -80,105 +81,210 @@ void arma_start_values(std::span<const double> y, int p, int q, bool constant,
   if (!is_stationary(neg)) std::fill(ma.begin(), ma.end(), 0.0);  // invertible theta
 }
 
+namespace {
+
+// The local searches of one candidate. The objective is -llf / n over the
+// unconstrained parameters (statsmodels' transform: AR directly, MA through
+// -theta), with the mean and sigma^2 concentrated out, so the same (phi,
+// theta) is a valid start for either trend.
+class CandidateSearch {
+ public:
+  CandidateSearch(std::span<const double> y, int p, int q, bool constant)
+      : likelihood_(y, p, q, constant),
+        n_(static_cast<double>(y.size())),
+        p_(p),
+        q_(q),
+        constant_(constant),
+        phi_(p),
+        theta_(q) {}
+
+  // The unconstrained point of (ar, ma); false when they are not
+  // stationary / invertible (then no start can be made from them).
+  bool unconstrained(std::span<const double> ar, std::span<const double> ma,
+                     std::vector<double>& x) const {
+    x.assign(p_ + q_, 0.0);
+    std::vector<double> neg_ma(ma.size());
+    for (std::size_t j = 0; j < ma.size(); ++j) neg_ma[j] = -ma[j];
+    return unconstrain_stationary(ar, std::span<double>(x.data(), p_)) &&
+           unconstrain_stationary(neg_ma, std::span<double>(x.data() + p_, q_));
+  }
+
+  double value(std::span<const double> x) {
+    unpack(x);
+    return -likelihood_.profile(phi_, theta_).llf / n_;
+  }
+
+  QuasiNewtonResult search(std::vector<double> x0) {
+    return minimize_bfgs([this](std::span<const double> x) { return value(x); }, std::move(x0));
+  }
+
+  ArmaFit result(const QuasiNewtonResult& opt) {
+    unpack(opt.x);
+    const ArmaLikelihood::Profile best = likelihood_.profile(phi_, theta_);
+    ArmaFit fit;
+    fit.p = p_;
+    fit.q = q_;
+    fit.constant = constant_;
+    fit.ar = phi_;
+    fit.ma = theta_;
+    fit.mean = best.mean;
+    fit.sigma2 = best.sigma2;
+    fit.llf = best.llf;
+    const double k = fit.parameter_count();
+    fit.aic = -2.0 * fit.llf + 2.0 * k;
+    fit.bic = -2.0 * fit.llf + std::log(n_) * k;
+    fit.converged = opt.converged;
+    fit.gradient_norm = opt.gradient_norm;
+    fit.iterations = opt.iterations;
+    return fit;
+  }
+
+  double n() const { return n_; }
+
+ private:
+  void unpack(std::span<const double> x) {
+    constrain_stationary(x.subspan(0, p_), phi_);
+    constrain_stationary(x.subspan(p_, q_), theta_);
+    for (double& v : theta_) v = -v;
+  }
+
+  ArmaLikelihood likelihood_;
+  double n_;
+  int p_, q_;
+  bool constant_;
+  std::vector<double> phi_, theta_;
+};
+
+}  // namespace
+
 ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant) {
   if (p + q > kMaxTransformOrder * 2 || p > kMaxArmaOrder || q > kMaxArmaOrder) {
     throw std::invalid_argument("fit_arma: orders above " + std::to_string(kMaxArmaOrder));
   }
-  const ArmaLikelihood likelihood(y, p, q, constant);
-  const double n = static_cast<double>(y.size());
+  CandidateSearch search(y, p, q, constant);
   std::vector<double> ar, ma;
   arma_start_values(y, p, q, constant, ar, ma);
-  // Unconstrained start: AR via the inverse transform; MA through -theta.
-  std::vector<double> x0(p + q, 0.0), neg_ma(q);
-  for (int j = 0; j < q; ++j) neg_ma[j] = -ma[j];
-  if (!unconstrain_stationary(ar, std::span<double>(x0.data(), p))) std::fill_n(x0.begin(), p, 0.0);
-  if (!unconstrain_stationary(neg_ma, std::span<double>(x0.data() + p, q)))
-    std::fill(x0.begin() + p, x0.end(), 0.0);
-
-  std::vector<double> phi(p), theta(q);
-  auto unpack = [&](std::span<const double> x) {
-    constrain_stationary(x.subspan(0, p), phi);
-    constrain_stationary(x.subspan(p, q), theta);
-    for (double& v : theta) v = -v;
-  };
-  const Objective objective = [&](std::span<const double> x) {
-    unpack(x);
-    return -likelihood.profile(phi, theta).llf / n;
-  };
+  // Unconstrained start; a part that cannot be inverted starts at zero.
+  std::vector<double> x0(p + q, 0.0), part;
+  if (search.unconstrained(ar, std::vector<double>(q, 0.0), part)) {
+    std::copy_n(part.begin(), p, x0.begin());
+  }
+  if (search.unconstrained(std::vector<double>(p, 0.0), ma, part)) {
+    std::copy(part.begin() + p, part.end(), x0.begin() + p);
+  }
   // Two local searches: from statsmodels' start (so that we usually land
   // where it does) and from white noise (all zeros); the likelihood of an
   // over-parameterized ARMA has several maxima and either start can miss
-  // the better one. The higher maximum wins.
-  QuasiNewtonResult opt = minimize_bfgs(objective, x0);
+  // the better one. The higher maximum wins. fit_arma_grid adds warm starts.
+  QuasiNewtonResult opt = search.search(x0);
   int evaluations = opt.evaluations;
+  int starts = 1;
+  const char* won = "statsmodels start";
   if (p + q > 0) {
-    const QuasiNewtonResult from_zero = minimize_bfgs(objective, std::vector<double>(p + q, 0.0));
+    const QuasiNewtonResult from_zero = search.search(std::vector<double>(p + q, 0.0));
     evaluations += from_zero.evaluations;
-    if (from_zero.value < opt.value - 1e-12) opt = from_zero;
+    ++starts;
+    if (from_zero.value < opt.value - 1e-12) opt = from_zero, won = "zeros";
   }
-  unpack(opt.x);
-  const ArmaLikelihood::Profile best = likelihood.profile(phi, theta);
-
-  ArmaFit fit;
-  fit.p = p;
-  fit.q = q;
-  fit.constant = constant;
-  fit.ar = phi;
-  fit.ma = theta;
-  fit.mean = best.mean;
-  fit.sigma2 = best.sigma2;
-  fit.llf = best.llf;
-  const double k = fit.parameter_count();
-  fit.aic = -2.0 * fit.llf + 2.0 * k;
-  fit.bic = -2.0 * fit.llf + std::log(n) * k;
-  fit.converged = opt.converged;
-  fit.iterations = opt.iterations;
+  ArmaFit fit = search.result(opt);
   fit.evaluations = evaluations;
+  fit.starts_tried = starts;
+  fit.start_won = won;
   return fit;
+}
+
+bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
+                 std::span<const double> ma, const std::string& label, bool only_if_better) {
+  CandidateSearch search(y, fit.p, fit.q, fit.constant);
+  std::vector<double> x0;
+  if (!search.unconstrained(ar, ma, x0)) return false;
+  const double current = -fit.llf / search.n();
+  ++fit.evaluations;
+  // only_if_better: a start no better than the optimum found is not
+  // searched from (it costs one evaluation); better by more than 1e-6 in
+  // llf: search.
+  if (only_if_better && !(search.value(x0) < current - 1e-6 / search.n())) return false;
+  const QuasiNewtonResult opt = search.search(x0);
+  ++fit.starts_tried;
+  fit.evaluations += opt.evaluations;
+  if (!(opt.value < current)) return false;
+  ArmaFit better = search.result(opt);
+  better.evaluations = fit.evaluations;
+  better.starts_tried = fit.starts_tried;
+  better.start_won = label;
+  fit = std::move(better);
+  return true;
 }
 
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends) {
+  const std::size_t per_trend = static_cast<std::size_t>((max_p + 1) * (max_q + 1));
+  auto slot = [&](std::size_t trend_index, int p, int q) {
+    return trend_index * per_trend + static_cast<std::size_t>(p * (max_q + 1) + q);
+  };
   struct Task {
-    bool constant;
+    std::size_t trend_index;
     int p, q;
   };
   std::vector<Task> tasks;
-  for (bool constant : trends)
+  for (std::size_t t = 0; t < trends.size(); ++t)
     for (int p = 0; p <= max_p; ++p)
-      for (int q = 0; q <= max_q; ++q) tasks.push_back({constant, p, q});
+      for (int q = 0; q <= max_q; ++q) tasks.push_back({t, p, q});
   std::vector<ArmaFit> fits(tasks.size());
-  // The candidates are independent: workers take them from a shared
-  // counter, the largest orders (the slowest fits) first so that no worker
-  // is left with one long fit at the end; each result goes to its own slot,
-  // so the output does not depend on the number of workers.
+  // The largest orders (the slowest fits) first, so that no worker is left
+  // with one long fit at the end; each result has its own slot, so the
+  // output does not depend on the number of workers.
   std::vector<std::size_t> order(tasks.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return tasks[a].p + tasks[a].q > tasks[b].p + tasks[b].q;
   });
-  std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
-      const Task& t = tasks[order[i]];
-      try {
-        fits[order[i]] = fit_arma(y, t.p, t.q, t.constant);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
+  parallel_for(order.size(), [&](std::size_t i) {
+    const Task& t = tasks[order[i]];
+    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index]);
+  });
+
+  // Warm starts: a candidate that nests a neighbour ((p-1, q) with
+  // phi_p = 0, (p, q-1) with theta_q = 0) can always reach the neighbour's
+  // likelihood, and from there often a higher maximum than from the cold
+  // starts (statsmodels' own best fits of the fixture set come from such
+  // starts); the same (phi, theta) is a start for the other trend, searched
+  // from where it beats the candidate's optimum. In waves of p + q, so each
+  // candidate starts from its neighbours' final optima.
+  const std::size_t other = trends.size() > 1 ? 1 : 0;
+  auto warm = [&](const std::vector<ArmaFit>& before, std::size_t i, bool neighbours) {
+    const Task& t = tasks[i];
+    ArmaFit& fit = fits[i];
+    if (neighbours && t.p > 0) {
+      const ArmaFit& from = before[slot(t.trend_index, t.p - 1, t.q)];
+      std::vector<double> ar = from.ar;
+      ar.push_back(0.0);
+      refine_arma(y, fit, ar, from.ma, "warm from ARMA(p-1,q)", false);
+    }
+    if (neighbours && t.q > 0) {
+      const ArmaFit& from = before[slot(t.trend_index, t.p, t.q - 1)];
+      std::vector<double> ma = from.ma;
+      ma.push_back(0.0);
+      refine_arma(y, fit, from.ar, ma, "warm from ARMA(p,q-1)", false);
+    }
+    if (other) {
+      const ArmaFit& from = before[slot(1 - t.trend_index, t.p, t.q)];
+      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", true);
     }
   };
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t helpers = std::min<std::size_t>(cores, tasks.size()) - 1;
-  std::vector<std::thread> threads;
-  threads.reserve(helpers);
-  for (std::size_t i = 0; i < helpers; ++i) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  for (int wave = 1; wave <= max_p + max_q; ++wave) {
+    std::vector<std::size_t> members;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (tasks[i].p + tasks[i].q == wave) members.push_back(i);
+    const std::vector<ArmaFit> before = fits;
+    parallel_for(members.size(), [&](std::size_t j) { warm(before, members[j], true); });
+  }
+  if (other) {  // the other trend's final optimum, once more
+    const std::vector<ArmaFit> before = fits;
+    parallel_for(tasks.size(), [&](std::size_t i) {
+      if (tasks[i].p + tasks[i].q > 0) warm(before, i, false);
+    });
+  }
   return fits;
 }
 

@@ -3,6 +3,7 @@
 // stationarity and invertibility enforced by statsmodels' transform, and
 // the order search over a (p, q, trend) grid.
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -22,8 +23,11 @@ struct ArmaFit {
   double aic = 0;
   double bic = 0;
   bool converged = false;
+  double gradient_norm = 0;  // infinity norm of d(-llf/n)/d(unconstrained parameters) at the end
   int iterations = 0;
-  int evaluations = 0;  // likelihood evaluations spent
+  int evaluations = 0;    // likelihood evaluations spent, every start included
+  int starts_tried = 0;   // local searches run
+  std::string start_won;  // where the winning search started
   // statsmodels' parameter order: [const], ar..., ma..., sigma2
   std::vector<double> params() const;
   int parameter_count() const { return p + q + (constant ? 1 : 0) + 1; }
@@ -37,12 +41,21 @@ struct ArmaFit {
 void arma_start_values(std::span<const double> y, int p, int q, bool constant,
                        std::vector<double>& ar, std::vector<double>& ma);
 
+// Local searches from statsmodels' start and from zeros; the better wins.
 ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant);
 
+// One more local search of `fit`'s candidate, from (ar, ma) (the orders of
+// fit); with only_if_better, run only when that start's likelihood beats
+// fit's optimum by more than 1e-6. Replaces fit (start_won = label) when it
+// ends higher, and then returns true.
+bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
+                 std::span<const double> ma, const std::string& label, bool only_if_better);
+
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
-// (false = "n", true = "c"), ordered trend-major, then p, then q. The fits
-// run on every core (std::thread::hardware_concurrency); the result is the
-// same as one after the other.
+// (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
+// for each, then warm starts (refine_arma) from the optima of the nested
+// neighbours (p-1, q), (p, q-1) and of the other trend. The fits run on
+// every core; the result does not depend on how many.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends);
 

@@ -34,7 +34,10 @@ nlohmann::json to_json(const Identification& id) {
                           {"aic", f.aic},
                           {"bic", f.bic},
                           {"params", f.params()},
-                          {"converged", f.converged}});
+                          {"converged", f.converged},
+                          {"gradient_norm", f.gradient_norm},
+                          {"starts_tried", f.starts_tried},
+                          {"start_won", f.start_won}});
   }
   out["candidates"] = candidates;
   const ArmaFit& best = id.candidates.at(id.best);

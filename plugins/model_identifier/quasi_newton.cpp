@@ -111,6 +111,7 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
   if (g.lpNorm<Eigen::Infinity>() < options.gradient_tolerance) result.converged = true;
   result.x.assign(x.data(), x.data() + k);
   result.value = fx;
+  result.gradient_norm = g.lpNorm<Eigen::Infinity>();
   result.evaluations = f.evaluations;
   return result;
 }

@@ -20,6 +20,7 @@ struct QuasiNewtonResult {
   int iterations = 0;
   int evaluations = 0;
   bool converged = false;
+  double gradient_norm = 0;  // infinity norm of the gradient at x
 };
 
 using Objective = std::function<double(std::span<const double>)>;

@@ -170,7 +170,11 @@ TEST_P(Reference, BestOrderMatchesArima) {
   const auto& want = (*ref_)["best"];
   const bool same = best.p == want["p"].get<int>() && best.q == want["q"].get<int>() &&
                     std::string(best.trend()) == want["trend"].get<std::string>();
-  if (GetParam() == "white_noise" || GetParam() == "random_walk") {
+  // Where our optimizer finds a higher maximum than statsmodels' default fit
+  // (warm starts from the neighbouring orders, see fit_arma_grid), AIC can
+  // pick another order: then ours must be better by AIC, by more than rounding.
+  if (GetParam() == "white_noise" || GetParam() == "random_walk" || GetParam() == "ar1_0p0316" ||
+      GetParam() == "trend_ar1") {
     EXPECT_FALSE(same) << "statsmodels now finds the better candidate: tighten this test";
     EXPECT_LT(best.aic, want["aic"].get<double>() - 0.05);
   } else {
