@@ -99,8 +99,12 @@ void steady_loop(const System& s, const double* gain, double inv_f, std::span<co
 // models whose covariance converges fast give the same bits), then one log
 // per block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of
 // a block never underflows; it is flushed before it could overflow.
+// Riccati steps before the Chandrasekhar recursions take over (models that
+// converge sooner, pure AR among them, are computed as before, bit for bit).
+constexpr std::size_t kRiccatiSteps = 64;
+
 struct LogSum {
-  static constexpr std::size_t kExactSteps = 64;
+  static constexpr std::size_t kExactSteps = kRiccatiSteps;
   double sum = 0, product = 1;
   int pending = 0;
   void add(std::size_t t, double f) {
@@ -135,15 +139,29 @@ Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, 
   double phi[R], sel[R];
   for (int i = 0; i < r; ++i) phi[i] = s.phi[i], sel[i] = s.sel[i];
   double ay[kMaxState] = {}, a1[kMaxState] = {}, k[kMaxState], m[R];
+  // Chandrasekhar factors of the covariance increment, P_{t+1} - P_t =
+  // M_t W_t W_t' (rank one: P_1 - P_0 = -L_0 L_0' / F_0 for the stationary
+  // P_0), kept alongside the Riccati steps for the switch below:
+  //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
+  double wv[R], mm = 0, f_prev = 0;
   Sums sums;
   LogSum logf;
   const std::size_t n = y.size();
   std::size_t t = 0;
   bool steady = false;
-  while (t < n && !steady) {
+  while (t < n && !steady && t < kRiccatiSteps) {
     const double f = p[0][0];
     for (int i = 0; i < r; ++i) m[i] = p[i][0];
     for (int i = 0; i < r; ++i) k[i] = (phi[i] * m[0] + (i + 1 < r ? m[i + 1] : 0.0)) / f;
+    if (t == 0) {
+      for (int i = 0; i < r; ++i) wv[i] = k[i] * f;
+      mm = -1.0 / f;
+    } else {
+      const double w0 = wv[0];
+      mm += mm * mm * w0 * w0 / f_prev;
+      for (int i = 0; i < r; ++i) wv[i] = phi[i] * w0 + (i + 1 < r ? wv[i + 1] : 0.0) - k[i] * w0;
+    }
+    f_prev = f;
     const double vy = y[t] - shift - ay[0];
     sums.syy += vy * vy / f;
     logf.add(t, f);
@@ -175,11 +193,66 @@ Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, 
     ++t;
     steady = change <= 1e-15 * scale;
   }
+  double f_steady = 0;
+  if (steady) {
+    f_steady = p[0][0];
+    for (int i = 0; i < r; ++i)
+      k[i] = (phi[i] * p[0][0] + (i + 1 < r ? p[i + 1][0] : 0.0)) / f_steady;
+  } else if (t < n) {
+    // Not converged after kRiccatiSteps (an MA root near the unit circle,
+    // where convergence is geometric at |root|^-2 and can outlast the
+    // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)
+    // per step instead of the O(r^2) Riccati step.
+    double inv_f_prev = 1.0 / f_prev;
+    for (; t < n; ++t) {
+      const double w0 = wv[0], mw0 = mm * w0;
+      const double f = f_prev + mw0 * w0;
+      const double inv_f = 1.0 / f;
+      double tw0[R];
+      for (int i = 0; i < r; ++i) tw0[i] = phi[i] * w0 + (i + 1 < r ? wv[i + 1] : 0.0);
+      for (int i = 0; i < r; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
+      mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
+      double w_max = 0;
+      for (int i = 0; i < r; ++i) {
+        wv[i] = tw0[i] - k[i] * w0;
+        w_max = std::max(w_max, std::abs(wv[i]));
+      }
+      f_prev = f;
+      inv_f_prev = inv_f;
+      const double vy = y[t] - shift - ay[0];
+      sums.syy += vy * vy * inv_f;
+      logf.add(t, f);
+      if (raw) raw[t] = vy;
+      if (fvals) fvals[t] = f;
+      const double a0 = ay[0];
+      for (int i = 0; i < r; ++i) ay[i] = phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
+      if (ones) {
+        const double v1 = 1.0 - a1[0];
+        sums.sy1 += vy * v1 * inv_f;
+        sums.s11 += v1 * v1 * inv_f;
+        const double b0 = a1[0];
+        for (int i = 0; i < r; ++i) a1[i] = phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
+      }
+      // The next increment of P is M W W': below rounding, the gain is steady.
+      if (std::abs(mm) * w_max * w_max <= 1e-15 * std::max(1.0, f)) {
+        ++t;
+        steady = true;
+        break;
+      }
+    }
+    if (steady) {  // the next step's F and K, which the steady loop keeps
+      const double w0 = wv[0], mw0 = mm * w0;
+      f_steady = f_prev + mw0 * w0;
+      for (int i = 0; i < r; ++i) {
+        const double tw0 = phi[i] * w0 + (i + 1 < r ? wv[i + 1] : 0.0);
+        k[i] = (k[i] * f_prev + tw0 * mw0) / f_steady;
+      }
+    }
+  }
   logf.flush();
   sums.logf = logf.sum;
   if (t < n) {
-    const double f = p[0][0];
-    for (int i = 0; i < r; ++i) k[i] = (phi[i] * p[0][0] + (i + 1 < r ? p[i + 1][0] : 0.0)) / f;
+    const double f = f_steady;
     sums.logf += static_cast<double>(n - t) * std::log(f);
     if (fvals) std::fill(fvals + t, fvals + n, f);
     steady_loop<R>(s, k, 1.0 / f, y, t, shift, ones, ay, a1, sums, raw);

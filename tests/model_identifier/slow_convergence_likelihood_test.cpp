@@ -1,0 +1,58 @@
+// The exact likelihood where the Kalman covariance converges slowly (an MA
+// root near the unit circle: after the first Riccati steps the
+// Chandrasekhar recursions carry the filter), against the dense Gaussian
+// density with the closed-form ARMA(1,1) autocovariances.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "arma_likelihood.hpp"
+
+namespace model_identifier {
+namespace {
+
+// log N(y; mu 1, Gamma), Gamma Toeplitz with
+//   g0 = s2 (1 + 2 phi theta + theta^2) / (1 - phi^2),
+//   g1 = s2 (1 + phi theta)(phi + theta) / (1 - phi^2),  g_h = phi g_{h-1}.
+double dense_arma11_loglike(const std::vector<double>& y, double phi, double theta, double mu,
+                            double s2) {
+  const Eigen::Index n = static_cast<Eigen::Index>(y.size());
+  std::vector<double> g(y.size());
+  g[0] = s2 * (1 + 2 * phi * theta + theta * theta) / (1 - phi * phi);
+  g[1] = s2 * (1 + phi * theta) * (phi + theta) / (1 - phi * phi);
+  for (std::size_t h = 2; h < g.size(); ++h) g[h] = phi * g[h - 1];
+  Eigen::MatrixXd cov(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) cov(i, j) = g[static_cast<std::size_t>(std::abs(i - j))];
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  Eigen::VectorXd d(n);
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = y[static_cast<std::size_t>(i)] - mu;
+  const Eigen::VectorXd z = llt.matrixL().solve(d);
+  double log_det = 0;
+  for (Eigen::Index i = 0; i < n; ++i) log_det += 2 * std::log(llt.matrixL()(i, i));
+  return -0.5 *
+         (static_cast<double>(n) * std::log(2 * std::numbers::pi) + log_det + z.squaredNorm());
+}
+
+TEST(SlowConvergenceLikelihood, NearNonInvertibleMaEqualsTheDenseGaussianDensity) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> e(0.0, 1.0);
+  std::vector<double> y(600);
+  for (double& v : y) v = 3.0 + e(rng);
+  for (const double theta : {-0.95, -0.99, -0.998}) {  // convergence rate theta^2 per step
+    for (const double phi : {0.3, 0.97}) {
+      const ArmaLikelihood likelihood(y, 1, 1, true);
+      const double ours =
+          likelihood.loglike(std::vector<double>{phi}, std::vector<double>{theta}, 2.9, 1.3);
+      const double dense = dense_arma11_loglike(y, phi, theta, 2.9, 1.3);
+      EXPECT_NEAR(ours, dense, 1e-9 * std::abs(dense)) << "phi " << phi << " theta " << theta;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace model_identifier
