@@ -4,9 +4,16 @@
 // centered Z axis of shared/data/repoimu_tstick_static_100hz.csv (as
 // statsmodels_bench.py beside this file uses), or, when the data folder is
 // absent, a seeded AR(1) 0.0316 series.
+//
+// With DRIFTFLOW_IDENTIFY_SERIES=name=file,name=file (one value per line),
+// the whole identification of each of those series is registered as well
+// (BM_Identify/<name>): ratio_table.py beside this file writes the series,
+// times statsmodels on them and runs this in the same run.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -82,6 +89,37 @@ void BM_AdfThreeForms(benchmark::State& state) {
 }
 BENCHMARK(BM_AdfThreeForms)->Unit(benchmark::kMillisecond);
 
+void register_series_from_environment() {
+  const char* list = std::getenv("DRIFTFLOW_IDENTIFY_SERIES");
+  if (list == nullptr) return;
+  std::stringstream items(list);
+  for (std::string item; std::getline(items, item, ',');) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    auto x = std::make_shared<std::vector<double>>();
+    std::ifstream in(item.substr(eq + 1));
+    for (double v; in >> v;) x->push_back(v);
+    if (x->empty()) continue;
+    benchmark::RegisterBenchmark(
+        ("BM_Identify/" + item.substr(0, eq)).c_str(),
+        [x](benchmark::State& state) {
+          model_identifier::IdentifyOptions options;
+          for (auto _ : state) {
+            benchmark::DoNotOptimize(model_identifier::identify(*x, options));
+          }
+        })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_series_from_environment();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -269,7 +269,7 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     }
     if (other) {
       const ArmaFit& from = before[slot(1 - t.trend_index, t.p, t.q)];
-      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", true);
+      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", false);
     }
   };
   for (int wave = 1; wave <= max_p + max_q; ++wave) {

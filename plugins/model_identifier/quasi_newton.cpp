@@ -112,6 +112,7 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
   result.x.assign(x.data(), x.data() + k);
   result.value = fx;
   result.gradient_norm = g.lpNorm<Eigen::Infinity>();
+  result.gradient_norm = g.lpNorm<Eigen::Infinity>();
   result.evaluations = f.evaluations;
   return result;
 }

@@ -9,8 +9,8 @@
 namespace model_identifier {
 
 struct QuasiNewtonOptions {
-  int max_iterations = 200;
-  double gradient_tolerance = 1e-6;  // on the infinity norm of the gradient
+  int max_iterations = 1000;
+  double gradient_tolerance = 1e-8;  // on the infinity norm of the gradient
   double difference_step = 1e-6;     // relative step of the central differences
 };
 
