@@ -114,8 +114,18 @@ class CandidateSearch {
     return -likelihood_.profile(phi_, theta_).llf / n_;
   }
 
+  // The transform maps partial autocorrelations r in (-1, 1) to
+  // u = r / sqrt(1 - r^2); |u| > 1e4 is |r| > 1 - 5e-9, a root on the unit
+  // circle to within rounding of the likelihood: a maximum there is not
+  // attained (the supremum is approached, not reached; trend-n fits of data
+  // far from zero, phi -> 1), and the search stops instead of crawling on.
+  static constexpr double kUnitCircle = 1e4;
+
   QuasiNewtonResult search(std::vector<double> x0) {
-    return minimize_bfgs([this](std::span<const double> x) { return value(x); }, std::move(x0));
+    QuasiNewtonOptions options;
+    options.bound = kUnitCircle;
+    return minimize_bfgs([this](std::span<const double> x) { return value(x); }, std::move(x0),
+                         options);
   }
 
   ArmaFit result(const QuasiNewtonResult& opt) {
@@ -134,6 +144,7 @@ class CandidateSearch {
     fit.aic = -2.0 * fit.llf + 2.0 * k;
     fit.bic = -2.0 * fit.llf + std::log(n_) * k;
     fit.converged = opt.converged;
+    fit.at_unit_circle = opt.at_bound;
     fit.gradient_norm = opt.gradient_norm;
     fit.iterations = opt.iterations;
     return fit;
@@ -157,7 +168,7 @@ class CandidateSearch {
 
 }  // namespace
 
-ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant) {
+ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros) {
   if (p + q > kMaxTransformOrder * 2 || p > kMaxArmaOrder || q > kMaxArmaOrder) {
     throw std::invalid_argument("fit_arma: orders above " + std::to_string(kMaxArmaOrder));
   }
@@ -180,7 +191,7 @@ ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant) {
   int evaluations = opt.evaluations;
   int starts = 1;
   const char* won = "statsmodels start";
-  if (p + q > 0) {
+  if (from_zeros && p + q > 0) {
     const QuasiNewtonResult from_zero = search.search(std::vector<double>(p + q, 0.0));
     evaluations += from_zero.evaluations;
     ++starts;
@@ -241,7 +252,9 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   });
   parallel_for(order.size(), [&](std::size_t i) {
     const Task& t = tasks[order[i]];
-    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index]);
+    // No cold start from zeros: the warm start from ARMA(0,0) is that start
+    // for p + q = 1, and the neighbours' optima are better ones above.
+    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false);
   });
 
   // Warm starts: a candidate that nests a neighbour ((p-1, q) with

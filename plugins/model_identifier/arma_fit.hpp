@@ -23,6 +23,10 @@ struct ArmaFit {
   double aic = 0;
   double bic = 0;
   bool converged = false;
+  // The search stopped on the edge of the stationary / invertible region
+  // (a root on the unit circle): the likelihood's supremum is there, not
+  // attained; converged is then false.
+  bool at_unit_circle = false;
   double gradient_norm = 0;  // infinity norm of d(-llf/n)/d(unconstrained parameters) at the end
   int iterations = 0;
   int evaluations = 0;    // likelihood evaluations spent, every start included
@@ -41,8 +45,9 @@ struct ArmaFit {
 void arma_start_values(std::span<const double> y, int p, int q, bool constant,
                        std::vector<double>& ar, std::vector<double>& ma);
 
-// Local searches from statsmodels' start and from zeros; the better wins.
-ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant);
+// Local searches from statsmodels' start and (from_zeros) from zeros; the
+// better wins.
+ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros = true);
 
 // One more local search of `fit`'s candidate, from (ar, ma) (the orders of
 // fit); with only_if_better, run only when that start's likelihood beats
@@ -53,9 +58,9 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
 
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
-// for each, then warm starts (refine_arma) from the optima of the nested
-// neighbours (p-1, q), (p, q-1) and of the other trend. The fits run on
-// every core; the result does not depend on how many.
+// from statsmodels' start for each, then warm starts (refine_arma) from the
+// optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend.
+// The fits run on every core; the result does not depend on how many.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends);
 

@@ -35,6 +35,7 @@ nlohmann::json to_json(const Identification& id) {
                           {"bic", f.bic},
                           {"params", f.params()},
                           {"converged", f.converged},
+                          {"at_unit_circle", f.at_unit_circle},
                           {"gradient_norm", f.gradient_norm},
                           {"starts_tried", f.starts_tried},
                           {"start_won", f.start_won}});

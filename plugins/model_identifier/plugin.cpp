@@ -237,6 +237,7 @@ driftflow::PluginInfo describe() {
       "Writes identify.json: n, mean, adf[] (statistic, pvalue (MacKinnon 1994), usedlag, nobs,\n"
       "critical 1/5/10% (MacKinnon 2010)), acf, pacf, band (1.96/sqrt(n)), candidates[] (p, q,\n"
       "trend, llf, aic, bic, params in statsmodels order [const] ar.. ma.. sigma2, converged,\n"
+      "at_unit_circle (stopped at a root on the unit circle: a supremum, not a maximum),\n"
       "gradient_norm (infinity norm, -llf/n over the unconstrained parameters), starts_tried,\n"
       "start_won (statsmodels start, zeros, warm from a neighbouring order or the other trend)),\n"
       "best, ar1_ls, ljung_box, noise_split; with window > 0 also windows[] (one per window).\n"

@@ -107,6 +107,10 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
       result.converged = g.lpNorm<Eigen::Infinity>() < 100 * options.gradient_tolerance;
       break;
     }
+    if (options.bound > 0 && x.lpNorm<Eigen::Infinity>() > options.bound) {
+      result.at_bound = true;
+      break;
+    }
   }
   if (g.lpNorm<Eigen::Infinity>() < options.gradient_tolerance) result.converged = true;
   result.x.assign(x.data(), x.data() + k);

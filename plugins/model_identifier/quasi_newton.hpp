@@ -12,6 +12,9 @@ struct QuasiNewtonOptions {
   int max_iterations = 1000;
   double gradient_tolerance = 1e-8;  // on the infinity norm of the gradient
   double difference_step = 1e-6;     // relative step of the central differences
+  // > 0: stop once a coordinate exceeds this magnitude (the caller's
+  // parameterization maps the edge of its domain to infinity there).
+  double bound = 0;
 };
 
 struct QuasiNewtonResult {
@@ -21,6 +24,7 @@ struct QuasiNewtonResult {
   int evaluations = 0;
   bool converged = false;
   double gradient_norm = 0;  // infinity norm of the gradient at x
+  bool at_bound = false;     // stopped by options.bound
 };
 
 using Objective = std::function<double(std::span<const double>)>;
