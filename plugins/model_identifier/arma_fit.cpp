@@ -261,9 +261,8 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // phi_p = 0, (p, q-1) with theta_q = 0) can always reach the neighbour's
   // likelihood, and from there often a higher maximum than from the cold
   // starts (statsmodels' own best fits of the fixture set come from such
-  // starts); the same (phi, theta) is a start for the other trend, searched
-  // from where it beats the candidate's optimum. In waves of p + q, so each
-  // candidate starts from its neighbours' final optima.
+  // starts); the same (phi, theta) is a start for the other trend. In waves
+  // of p + q, so each candidate starts from its neighbours' final optima.
   const std::size_t other = trends.size() > 1 ? 1 : 0;
   auto warm = [&](const std::vector<ArmaFit>& before, std::size_t i, bool neighbours) {
     const Task& t = tasks[i];
