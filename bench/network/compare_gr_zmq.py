@@ -75,7 +75,7 @@ def driftflow_run(cli, samples, path, sets, secure, out_dir):
     capture_sets, process_sets = secure if secure else ([], [])
     process = subprocess.Popen(
         [cli, "run", os.path.join(HERE, "graphs", "chain_process.pbtxt"), "--out",
-         os.path.join(out_dir, "process")] + [a for s in process_sets for a in s],
+         os.path.join(out_dir, "process")] + process_sets,
         env=env, stderr=subprocess.PIPE, text=True)
     # The processing side connects first and waits, as gr_zmq.py's RX does.
     time.sleep(0.3)
@@ -83,7 +83,7 @@ def driftflow_run(cli, samples, path, sets, secure, out_dir):
     capture = subprocess.Popen(
         [cli, "run", os.path.join(HERE, "graphs", "chain_capture.pbtxt"), "--out",
          os.path.join(out_dir, "capture"), "--set", "source.path=" + path] +
-        [a for s in capture_sets for a in s] + [a for s in sets for a in ("--set", s)],
+        capture_sets + [a for s in sets for a in ("--set", s)],
         env=env, stderr=subprocess.PIPE, text=True)
     found, log = None, []
     for line in process.stderr:
