@@ -114,6 +114,32 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
   EXPECT_EQ(json_field(sent, "dropped_oldest_unsent_samples"), 9000u) << sent;
 }
 
+// An unpaced stream of small batches: the envelopes waiting for the
+// receiver travel joined, many to a wire message (protocol 1.2), and every
+// sample still arrives once, in order, with the sender's and the
+// receiver's counts of envelopes equal.
+TEST(NetworkEndToEnd, WaitingEnvelopesTravelJoinedAndEverySampleArrivesOnce) {
+  constexpr std::size_t kSamples = 200000;
+  const ScratchDir dir("joined");
+  Child sender = start_capture(dir, kSamples, "  param { key: \"batch_size\" value: \"10\" }\n",
+                               "insecure: true");
+  const std::string endpoint = bound_endpoint(sender);
+  ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
+  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
+  ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
+  ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
+  expect_ramp(read_sink_samples(dir / "run" / "out.csv"), 0, kSamples);
+  const std::string received = read_text(dir / "run" / "network.json");
+  const std::string sent = read_text(dir / "cap_out" / "network.json");
+  // 20000 batches and the end; the end is not counted as a message.
+  EXPECT_EQ(json_field(received, "messages"), kSamples / 10) << received;
+  EXPECT_EQ(json_field(sent, "messages"), kSamples / 10 + 1) << sent;
+  EXPECT_LT(json_field(received, "wire_messages"), kSamples / 10 / 4) << received;
+  EXPECT_EQ(json_field(received, "gaps"), 0u);
+  EXPECT_EQ(json_field(received, "duplicates_dropped"), 0u);
+}
+
 TEST(NetworkEndToEnd, PlainTcpWithoutKeysOrInsecureIsRefusedWithTheReason) {
   const ScratchDir dir("nokeys");
   Child sender = start_capture(dir, 10, "", "");

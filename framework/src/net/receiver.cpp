@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "driftflow/messages.pb.h"
@@ -289,20 +290,26 @@ struct JoinedPayload {
     if (refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete this;
   }
   static void release(void*, void* hint) { static_cast<JoinedPayload*>(hint)->unref(); }
+  struct Unref {
+    void operator()(JoinedPayload* joined) const { joined->unref(); }
+  };
 };
 
 }  // namespace
 
 void NetworkReceiver::on_joined_data(Producer& p, PeerSocket::Incoming& in) {
   const auto& h = in.header;
+  // Moved first, split after: a small message keeps its bytes inside the
+  // message object itself, so they move with it.
+  auto* joined = new JoinedPayload{std::move(in.payload)};
+  const std::unique_ptr<JoinedPayload, JoinedPayload::Unref> ours(joined);  // our reference
   const auto parts = split_envelopes(
-      {static_cast<const std::uint8_t*>(in.payload.data()), in.payload.size()}, h.messages());
+      {static_cast<const std::uint8_t*>(joined->bytes.data()), joined->bytes.size()}, h.messages());
   if (parts.empty()) {
     throw std::runtime_error("malformed data message from '" + p.id + "': not " +
                              std::to_string(h.messages()) + " envelopes in " +
-                             std::to_string(in.payload.size()) + " bytes");
+                             std::to_string(joined->bytes.size()) + " bytes");
   }
-  auto* joined = new JoinedPayload{std::move(in.payload)};
   bool resume = false;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::uint64_t seq = h.sequence() + i;
@@ -322,7 +329,6 @@ void NetworkReceiver::on_joined_data(Producer& p, PeerSocket::Incoming& in) {
     stats_.samples += samples;
     forward(part);
   }
-  joined->unref();
   if (resume && std::chrono::steady_clock::now() - p.last_resume > kResumeRetry) send_resume(p);
 }
 
