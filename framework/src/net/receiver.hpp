@@ -3,7 +3,8 @@
 // Its thread takes messages from one or several producers (fan-in keeps
 // them apart by producer id), drops duplicates, reports gaps with their
 // exact sample range, forwards everything else in order to the local
-// consumers (renumbered, so their links stay gapless), acknowledges, and
+// consumers (as it arrived: the local side numbers what it reads; a joined
+// message's envelopes one by one, without a copy), acknowledges, and
 // keeps its position in an optional state file so a restart resumes.
 #include <chrono>
 #include <map>
