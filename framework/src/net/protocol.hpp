@@ -23,7 +23,8 @@ inline constexpr std::uint32_t kCoalesceMinor = 2;
 
 // Bytes a sender has sent to one receiver and not had acknowledged: at
 // 1, 4 and 16 MiB the two-process chain moved 87-115, 84-90 and 65-82
-// M samples/s (docs/network.md); smaller keeps less in memory and cache.
+// M samples/s (docs/network.md); smaller keeps less in memory and cache,
+// and 2 MiB leaves a slower link some room.
 // A receiver acknowledges after a quarter of it, so a sender never waits
 // for the acknowledgement timer while data flows.
 inline constexpr std::uint64_t kSendWindowBytes = std::uint64_t{2} << 20;
