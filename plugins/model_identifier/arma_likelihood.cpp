@@ -148,6 +148,26 @@ Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, 
   LogSum logf;
   const std::size_t n = y.size();
   std::size_t t = 0;
+  // The measurement update at a step with innovation variance f, shared by
+  // the Riccati and the Chandrasekhar steps; `by_f` divides by f the way
+  // each step does (a division, or a product with 1/f), so the arithmetic
+  // of each stays what it was.
+  const auto update = [&](std::size_t step, double f, auto by_f) {
+    const double vy = y[step] - shift - ay[0];
+    sums.syy += by_f(vy * vy);
+    logf.add(step, f);
+    if (raw) raw[step] = vy;
+    if (fvals) fvals[step] = f;
+    const double a0 = ay[0];
+    for (int i = 0; i < r; ++i) ay[i] = phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
+    if (ones) {
+      const double v1 = 1.0 - a1[0];
+      sums.sy1 += by_f(vy * v1);
+      sums.s11 += by_f(v1 * v1);
+      const double b0 = a1[0];
+      for (int i = 0; i < r; ++i) a1[i] = phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
+    }
+  };
   bool steady = false;
   while (t < n && !steady && t < kRiccatiSteps) {
     const double f = p[0][0];
@@ -162,20 +182,7 @@ Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, 
       for (int i = 0; i < r; ++i) wv[i] = phi[i] * w0 + (i + 1 < r ? wv[i + 1] : 0.0) - k[i] * w0;
     }
     f_prev = f;
-    const double vy = y[t] - shift - ay[0];
-    sums.syy += vy * vy / f;
-    logf.add(t, f);
-    if (raw) raw[t] = vy;
-    if (fvals) fvals[t] = f;
-    const double a0 = ay[0];
-    for (int i = 0; i < r; ++i) ay[i] = phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
-    if (ones) {
-      const double v1 = 1.0 - a1[0];
-      sums.sy1 += vy * v1 / f;
-      sums.s11 += v1 * v1 / f;
-      const double b0 = a1[0];
-      for (int i = 0; i < r; ++i) a1[i] = phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
-    }
+    update(t, f, [f](double x) { return x / f; });
     // P <- T (P - m m' / F) T' + R R'
     for (int j = 0; j < r; ++j)
       for (int i = 0; i < r; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
@@ -219,20 +226,7 @@ Sums run_filter_fixed(const System& s, std::span<const double> y, double shift, 
       }
       f_prev = f;
       inv_f_prev = inv_f;
-      const double vy = y[t] - shift - ay[0];
-      sums.syy += vy * vy * inv_f;
-      logf.add(t, f);
-      if (raw) raw[t] = vy;
-      if (fvals) fvals[t] = f;
-      const double a0 = ay[0];
-      for (int i = 0; i < r; ++i) ay[i] = phi[i] * a0 + (i + 1 < r ? ay[i + 1] : 0.0) + k[i] * vy;
-      if (ones) {
-        const double v1 = 1.0 - a1[0];
-        sums.sy1 += vy * v1 * inv_f;
-        sums.s11 += v1 * v1 * inv_f;
-        const double b0 = a1[0];
-        for (int i = 0; i < r; ++i) a1[i] = phi[i] * b0 + (i + 1 < r ? a1[i + 1] : 0.0) + k[i] * v1;
-      }
+      update(t, f, [inv_f](double x) { return x * inv_f; });
       // The next increment of P is M W W': below rounding, the gain is steady.
       if (std::abs(mm) * w_max * w_max <= 1e-15 * std::max(1.0, f)) {
         ++t;

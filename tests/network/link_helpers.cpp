@@ -51,6 +51,26 @@ Child start_capture(const std::filesystem::path& dir, std::size_t samples,
   return run_graph(dir / "capture.pbtxt", dir / "cap_out", dir / "capture.log");
 }
 
+::testing::AssertionResult stream_to_end(const std::filesystem::path& dir, std::size_t samples,
+                                         const std::string& extra_params,
+                                         const std::string& binding) {
+  Child sender = start_capture(dir, samples, extra_params, binding);
+  const std::string endpoint = bound_endpoint(sender);
+  if (endpoint.empty()) {
+    return ::testing::AssertionFailure() << "no bound endpoint\n" << read_text(sender.log);
+  }
+  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
+  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
+  if (const int code = wait_exit(receiver); code != 0) {
+    return ::testing::AssertionFailure() << "receiver exit " << code << "\n"
+                                         << read_text(receiver.log);
+  }
+  if (const int code = wait_exit(sender); code != 0) {
+    return ::testing::AssertionFailure() << "sender exit " << code << "\n" << read_text(sender.log);
+  }
+  return ::testing::AssertionSuccess();
+}
+
 std::string process_graph_text(const std::string& endpoint, const std::string& binding) {
   return "name: \"process\"\n"
          "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\"\n"

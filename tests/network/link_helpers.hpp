@@ -2,6 +2,8 @@
 // Helpers shared by the network tests: graph text for a capture and a
 // processing graph, starting them, the sender's bound endpoint, the input
 // ramp, and what the receiver reports lost.
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -52,6 +54,13 @@ std::string paced(int rate_hz, int batch);
 Child start_capture(const std::filesystem::path& dir, std::size_t samples,
                     const std::string& extra_params, const std::string& binding,
                     const std::string& endpoint = "tcp://127.0.0.1:*");
+// The ramp streamed from start to end: start_capture(dir, samples,
+// extra_params, binding), then an insecure processing graph
+// (DIR/process.pbtxt, output in DIR/run, log in DIR/process.log) until
+// both exit; a failure says which side and holds its log.
+::testing::AssertionResult stream_to_end(const std::filesystem::path& dir, std::size_t samples,
+                                         const std::string& extra_params,
+                                         const std::string& binding);
 // stream "raw" from `endpoint` -> csv_sink out.csv.
 std::string process_graph_text(const std::string& endpoint, const std::string& binding);
 

@@ -121,14 +121,8 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
 TEST(NetworkEndToEnd, WaitingEnvelopesTravelJoinedAndEverySampleArrivesOnce) {
   constexpr std::size_t kSamples = 200000;
   const ScratchDir dir("joined");
-  Child sender = start_capture(dir, kSamples, "  param { key: \"batch_size\" value: \"10\" }\n",
-                               "insecure: true");
-  const std::string endpoint = bound_endpoint(sender);
-  ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-  write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
-  Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
-  ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
-  ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
+  ASSERT_TRUE(stream_to_end(dir, kSamples, "  param { key: \"batch_size\" value: \"10\" }\n",
+                            "insecure: true"));
   expect_ramp(read_sink_samples(dir / "run" / "out.csv"), 0, kSamples);
   const std::string received = read_text(dir / "run" / "network.json");
   const std::string sent = read_text(dir / "cap_out" / "network.json");

@@ -20,15 +20,9 @@ TEST(NetworkFloat32, ReceiverGetsEverySampleExactlyInHalfTheBytes) {
   std::uint64_t wire_bytes[2] = {0, 0};
   for (int float32 = 0; float32 < 2; ++float32) {
     const ScratchDir dir(float32 ? "f32_stream" : "f64_stream");
-    Child sender =
-        start_capture(dir, kSamples, "  param { key: \"batch_size\" value: \"1000\" }\n",
-                      std::string("insecure: true") + (float32 ? " sample_format: FLOAT32" : ""));
-    const std::string endpoint = bound_endpoint(sender);
-    ASSERT_FALSE(endpoint.empty()) << read_text(dir / "capture.log");
-    write_text(dir / "process.pbtxt", process_graph_text(endpoint, "insecure: true"));
-    Child receiver = run_graph(dir / "process.pbtxt", dir / "run", dir / "process.log");
-    ASSERT_EQ(wait_exit(receiver), 0) << read_text(receiver.log);
-    ASSERT_EQ(wait_exit(sender), 0) << read_text(sender.log);
+    ASSERT_TRUE(
+        stream_to_end(dir, kSamples, "  param { key: \"batch_size\" value: \"1000\" }\n",
+                      std::string("insecure: true") + (float32 ? " sample_format: FLOAT32" : "")));
     // The ramp i * 0.25 is exact in float32: the same values arrive.
     expect_ramp(read_sink_samples(dir / "run" / "out.csv"), 0, kSamples);
     wire_bytes[float32] = json_field(read_text(dir / "cap_out" / "network.json"), "wire_bytes");

@@ -46,6 +46,16 @@ zmq::message_t encode(std::uint64_t sequence, int field_number, const Body& body
   return message;
 }
 
+// Skips one packed run of values `width` bytes wide and counts them.
+bool skip_packed(io::CodedInputStream& in, std::size_t width, std::uint64_t& values) {
+  std::uint32_t length = 0;
+  if (!in.ReadVarint32(&length) || length % width != 0 || !in.Skip(static_cast<int>(length))) {
+    return false;
+  }
+  values += length / width;
+  return true;
+}
+
 // Reads the Batch fields a transport needs; the values are skipped as one
 // length-delimited run (packed) or counted one by one (unpacked writers).
 bool summarize_batch(io::CodedInputStream& in, EnvelopeSummary& out) {
@@ -65,26 +75,16 @@ bool summarize_batch(io::CodedInputStream& in, EnvelopeSummary& out) {
       case tag(msg::Batch::kFirstIndexFieldNumber, Wire::WIRETYPE_VARINT):
         if (!in.ReadVarint64(&out.first_index)) return false;
         break;
-      case tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED): {
-        std::uint32_t length = 0;
-        if (!in.ReadVarint32(&length) || length % sizeof(double) != 0 || !in.Skip(length)) {
-          return false;
-        }
-        values += length / sizeof(double);
+      case tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED):
+        if (!skip_packed(in, sizeof(double), values)) return false;
         break;
-      }
       case tag(msg::Batch::kValuesFieldNumber, Wire::WIRETYPE_FIXED64):
         if (!in.Skip(sizeof(double))) return false;
         ++values;
         break;
-      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED): {
-        std::uint32_t length = 0;
-        if (!in.ReadVarint32(&length) || length % sizeof(float) != 0 || !in.Skip(length)) {
-          return false;
-        }
-        values += length / sizeof(float);
+      case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_LENGTH_DELIMITED):
+        if (!skip_packed(in, sizeof(float), values)) return false;
         break;
-      }
       case tag(msg::Batch::kValuesF32FieldNumber, Wire::WIRETYPE_FIXED32):
         if (!in.Skip(sizeof(float))) return false;
         ++values;
