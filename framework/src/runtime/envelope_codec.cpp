@@ -334,6 +334,7 @@ bool view_batch(io::CodedInputStream& in, const std::uint8_t* base, BatchView& o
 
 void BatchView::copy_values(double* out) const {
   for (const Run& run : runs) {
+    if (run.count == 0) continue;  // an empty packed field: `out` may be null
     if (float32) {
       for (std::size_t i = 0; i < run.count; ++i) {
         float f = 0;
