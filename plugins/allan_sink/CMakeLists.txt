@@ -1,6 +1,9 @@
-# allan_sink: overlapping Allan deviation of labelled streams -> allan.json,
-# allan.csv, allan.svg. The core knows nothing of the framework.
+# allan_sink: overlapping Allan deviation of labelled streams and the IEEE
+# 952/1293 noise terms fitted to it -> allan.json, allan.csv, allan.svg,
+# allan_noise.csv and optionally Kalibr's imu.yaml. The core knows nothing of
+# the framework.
 driftflow_add_core(allan_sink_core
   SOURCES allan.cpp allan_ci.cpp allan_curve.cpp allan_summary.cpp allan_report.cpp
-  LIBS svg_plot Boost::headers nlohmann_json::nlohmann_json)
+          noise_fit.cpp noise_units.cpp noise_report.cpp kalibr_yaml.cpp
+  LIBS svg_plot Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json)
 driftflow_add_plugin(allan_sink SOURCES plugin.cpp LIBS allan_sink_core nlohmann_json::nlohmann_json)

@@ -83,6 +83,13 @@ std::vector<std::size_t> averaging_factors(const TauGrid& grid, std::size_t n, d
 }
 
 void PhaseSeries::load(std::span<const double> y) {
+  std::vector<double> copy;
+  copy.reserve(y.size() + 1);  // room for the phase's extra point
+  copy.assign(y.begin(), y.end());
+  adopt(std::move(copy));
+}
+
+void PhaseSeries::adopt(std::vector<double>&& y) {
   // Centering first keeps the integrated series small (a -9.8 m/s^2 offset
   // over 10^7 samples would otherwise cost ~7 digits in the differences);
   // the Allan variance ignores a constant rate, so nothing else changes.
@@ -92,12 +99,19 @@ void PhaseSeries::load(std::span<const double> y) {
     comp += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
     sum = t;
   }
-  mean_ = y.empty() ? 0.0 : (sum + comp) / static_cast<double>(y.size());
-  phase_.resize(y.size() + 1);
+  const std::size_t n = y.size();
+  mean_ = n == 0 ? 0.0 : (sum + comp) / static_cast<double>(n);
+  // The phase takes over the samples' storage: phase_[k+1] overwrites y_k
+  // once y_k has been read, so a long record is held once, not twice.
+  phase_ = std::move(y);
+  phase_.push_back(0.0);
+  double next = phase_[0];
   phase_[0] = 0.0;
   double acc = 0.0, c = 0.0;  // Kahan: the phase of a long record is a long sum
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    const double v = (y[i] - mean_) - c;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double yi = next;
+    next = phase_[i + 1];
+    const double v = (yi - mean_) - c;
     const double t = acc + v;
     c = (t - acc) - v;
     acc = t;

@@ -48,6 +48,8 @@ void check_series(std::span<const double> y, double fs);
 class PhaseSeries {
  public:
   void load(std::span<const double> y);
+  // The same, taking over the samples' storage (no second copy of the record).
+  void adopt(std::vector<double>&& y);
   // Overlapping Allan variance at averaging factor m (1 <= m <= n/2).
   double avar(std::size_t m) const;
   // Number of overlapping second differences at m: N_phase - 2m = n + 1 - 2m.

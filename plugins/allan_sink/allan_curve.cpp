@@ -4,14 +4,12 @@
 
 namespace allan {
 
-Curve compute_curve(std::span<const double> y, double fs, const CurveOptions& options) {
-  check_series(y, fs);
-  const std::vector<std::size_t> factors = averaging_factors(options.grid, y.size(), fs);
-  PhaseSeries phase;
-  phase.load(y);
+namespace {
 
+Curve curve_of(const PhaseSeries& phase, const std::vector<std::size_t>& factors, double fs,
+               const CurveOptions& options) {
   Curve curve;
-  curve.n = y.size();
+  curve.n = phase.samples();
   curve.sample_rate_hz = fs;
   curve.mean = phase.mean();
   curve.ci_method = describe_ci(options.ci, options.edf_noise, options.confidence);
@@ -25,7 +23,7 @@ Curve compute_curve(std::span<const double> y, double fs, const CurveOptions& op
     p.adev = std::sqrt(phase.avar(m));
     Interval ci;
     if (options.ci == CiMethod::kChiSquared) {
-      p.edf = edf_simple(y.size() + 1, m, options.edf_noise);
+      p.edf = edf_simple(curve.n + 1, m, options.edf_noise);
       ci = chi2_interval(p.adev, p.edf, options.confidence);
     } else {
       ci = simple_interval(p.adev, p.terms);
@@ -35,6 +33,24 @@ Curve compute_curve(std::span<const double> y, double fs, const CurveOptions& op
     curve.points.push_back(p);
   }
   return curve;
+}
+
+}  // namespace
+
+Curve compute_curve(std::span<const double> y, double fs, const CurveOptions& options) {
+  check_series(y, fs);
+  const std::vector<std::size_t> factors = averaging_factors(options.grid, y.size(), fs);
+  PhaseSeries phase;
+  phase.load(y);
+  return curve_of(phase, factors, fs, options);
+}
+
+Curve compute_curve(std::vector<double>&& y, double fs, const CurveOptions& options) {
+  check_series(y, fs);
+  const std::vector<std::size_t> factors = averaging_factors(options.grid, y.size(), fs);
+  PhaseSeries phase;
+  phase.adopt(std::move(y));
+  return curve_of(phase, factors, fs, options);
 }
 
 }  // namespace allan

@@ -41,5 +41,8 @@ struct Curve {
 // Validates the series (check_series) and computes the curve. Throws
 // std::invalid_argument on bad input.
 Curve compute_curve(std::span<const double> y, double fs, const CurveOptions& options);
+// The same, consuming the samples: their storage becomes the integrated
+// series, so the record is held once (what a long multi-channel record needs).
+Curve compute_curve(std::vector<double>&& y, double fs, const CurveOptions& options);
 
 }  // namespace allan

@@ -4,7 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 #include <utility>
+
+#include "noise_report.hpp"
+#include "noise_units.hpp"
 
 namespace allan {
 namespace {
@@ -14,19 +18,6 @@ std::string shortest(double v) {
   char buf[32];
   const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
   return std::string(buf, end);
-}
-
-std::string squeeze(const std::string& unit) {
-  std::string out;
-  for (char c : unit) {
-    if (c != ' ') out += c;
-  }
-  return out;
-}
-
-bool is_mps2(const std::string& u) {
-  return u == "m/s^2" || u == "m/s2" || u == "ms^-2" || u == "m*s^-2" || u == "m/s**2" ||
-         u == "m/s\xC2\xB2" /* m/s² */;
 }
 
 nlohmann::ordered_json or_null(const std::optional<double>& v) {
@@ -79,12 +70,9 @@ std::string pretty_unit(const std::string& unit) {
 }  // namespace
 
 std::optional<double> to_mg(double value, const std::string& unit, double g) {
-  const std::string u = squeeze(unit);
-  if (is_mps2(u)) return value / g * 1000.0;
-  if (u == "g") return value * 1000.0;
-  if (u == "mg") return value;
-  if (u == "ug" || u == "\xC2\xB5g" || u == "\xCE\xBCg") return value / 1000.0;
-  return std::nullopt;
+  const RateUnit u = parse_rate_unit(unit, g);
+  if (u.quantity != Quantity::kAcceleration) return std::nullopt;
+  return value * u.to_si / g * 1000.0;
 }
 
 nlohmann::ordered_json stream_json(const StreamResult& r, double g) {
@@ -116,6 +104,7 @@ nlohmann::ordered_json stream_json(const StreamResult& r, double g) {
   });
   if (c.confidence > 0.0) j["edf"] = column([](const CurvePoint& p) { return p.edf; });
 
+  const RateUnit rate_unit = parse_rate_unit(r.unit, g);
   const BiasInstability& b = r.summary.bias;
   nlohmann::ordered_json bias;
   bias["tau"] = b.tau;
@@ -131,15 +120,35 @@ nlohmann::ordered_json stream_json(const StreamResult& r, double g) {
         "the curve is still falling at its longest tau: the record is too short to "
         "show the floor, so this is an upper bound";
   }
+  bias["convention"] =
+      "read-out: the curve's minimum (adev, mg) and IEEE Std 952's B = minimum / 0.664 "
+      "(ieee952_adev, ieee952_mg)";
+  bias["in"] = expressed_json(NoiseTerm::kBiasInstability, rate_unit, b.adev, g);
+  bias["ieee952_in"] =
+      expressed_json(NoiseTerm::kBiasInstability, rate_unit, b.adev / kIeee952FlickerFactor, g);
   j["bias_instability"] = bias;
   j["velocity_random_walk"] = line_json(r.summary.velocity_random_walk, r.unit, g, "/sqrt(Hz)",
                                         "mg/sqrt(Hz)", "white rate noise");
-  if (is_mps2(squeeze(r.unit)) && r.summary.velocity_random_walk.found) {
+  if (rate_unit.quantity == Quantity::kAcceleration && r.summary.velocity_random_walk.found) {
     // The datasheet unit of accelerometer VRW: m/s/sqrt(h) = 60 * m/s^2/sqrt(Hz).
-    j["velocity_random_walk"]["m_per_s_per_sqrt_h"] = r.summary.velocity_random_walk.value * 60.0;
+    j["velocity_random_walk"]["m_per_s_per_sqrt_h"] =
+        r.summary.velocity_random_walk.value * rate_unit.to_si * 60.0;
   }
   j["rate_random_walk"] = line_json(r.summary.rate_random_walk, r.unit, g, "*sqrt(Hz)",
                                     "mg*sqrt(Hz)", "random walk of the rate");
+  j["velocity_random_walk"]["convention"] =
+      "read-out: the line sigma = N / sqrt(tau) (slope -1/2) fitted where the curve has that "
+      "slope, read at tau = 1 s";
+  j["rate_random_walk"]["convention"] =
+      "read-out: the line sigma = K sqrt(tau / 3) (slope +1/2) fitted where the curve has that "
+      "slope, read at tau = 3 s";
+  for (auto [key, line, term] :
+       {std::tuple{"velocity_random_walk", &r.summary.velocity_random_walk, NoiseTerm::kWhite},
+        std::tuple{"rate_random_walk", &r.summary.rate_random_walk, NoiseTerm::kRateRandomWalk}}) {
+    j[key]["name"] = term_name(term, rate_unit.quantity);
+    if (line->found) j[key]["in"] = expressed_json(term, rate_unit, line->value, g);
+  }
+  j["noise_fit"] = noise_fit_json(r.fit, r.unit, g);
   return j;
 }
 
@@ -233,6 +242,18 @@ svgplot::Plot report_plot(const std::vector<StreamResult>& results, double g,
       }
       plot.series.push_back(std::move(fit));
     }
+    // The fitted IEEE model, thin and solid, over the points it was fitted to.
+    svgplot::Series model;
+    model.color = color;
+    model.markers = false;
+    model.line_width = 1.0;
+    for (std::size_t k = 0; k < r.curve.points.size(); ++k) {
+      if (k < r.fit.model_adev.size() && r.fit.model_adev[k] > 0.0) {
+        model.x.push_back(r.curve.points[k].tau);
+        model.y.push_back(r.fit.model_adev[k]);
+      }
+    }
+    if (model.x.size() > 1) plot.series.push_back(std::move(model));
     plot.annotations.push_back({b.tau, b.adev, "", color});
   }
   return plot;

@@ -8,6 +8,7 @@
 
 #include "allan_curve.hpp"
 #include "allan_summary.hpp"
+#include "noise_fit.hpp"
 #include "svg_plot.hpp"
 
 namespace allan {
@@ -18,7 +19,8 @@ struct StreamResult {
   std::string label;
   std::string unit;  // as the stream declares it; "" when unknown
   Curve curve;
-  NoiseSummary summary;
+  NoiseSummary summary;  // the read-outs: minimum, -1/2 line at 1 s, +1/2 line at 3 s
+  NoiseFit fit;          // the IEEE 952 / 1293 model fitted over the whole curve
 };
 
 // Converts an acceleration in `unit` to mg: m/s^2 (also "m/s2", "m s^-2",

@@ -1,7 +1,11 @@
 // allan_sink: buffers each labelled input stream to its end, then writes the
 // overlapping Allan deviation of every stream to allan.json, allan.csv and
 // allan.svg in the run's output folder. Thin adapter over allan_sink_core.
+#include <algorithm>
 #include <array>
+#include <boost/algorithm/string/classification.hpp>
+#include <boost/algorithm/string/split.hpp>
+#include <boost/algorithm/string/trim.hpp>
 #include <cmath>
 #include <cstdio>
 #include <driftflow/plugin.hpp>
@@ -13,11 +17,15 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "allan_curve.hpp"
 #include "allan_report.hpp"
 #include "allan_summary.hpp"
+#include "kalibr_yaml.hpp"
+#include "noise_fit.hpp"
+#include "noise_report.hpp"
 #include "svg_plot.hpp"
 
 namespace {
@@ -28,14 +36,38 @@ constexpr driftflow::Input<driftflow::Samples> kIn{"in", 2, driftflow::kOptional
 // Input names by index; results and files list the streams in this order.
 constexpr std::array<std::string_view, 3> kPorts = {kRaw.name, kFiltered.name, kIn.name};
 
-// Everything one input port has received. Channels, rate and unit are those
-// of the first batch: the engine keeps them fixed for the whole stream.
+// "a, b,c" -> {"a", "b", "c"}; "" -> {}.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  if (text.empty()) return items;
+  boost::algorithm::split(items, text, boost::algorithm::is_any_of(","));
+  for (auto& item : items) boost::algorithm::trim(item);
+  return items;
+}
+
+// A batch's label or unit names every channel when it lists one entry per
+// channel ("ax,ay,az" / "m/s^2,m/s^2,rad/s"); else it is one for all.
+std::vector<std::string> per_channel(const std::string& text, unsigned channels) {
+  auto items = split_list(text);
+  if (channels > 1 && items.size() == channels) return items;
+  return {};
+}
+
+// Everything one input port has received, one series per channel (the
+// batches interleave them). Channels, rate and unit are those of the first
+// batch: the engine keeps them fixed for the whole stream.
 struct Stream {
   std::string label;
   std::string unit;
   double rate = 0.0;
   unsigned channels = 1;
-  std::vector<double> values;  // interleaved, as the batches carry them
+  std::vector<std::vector<double>> series;  // by channel
+};
+
+// Where one channel's result comes from, for the names and the messages.
+struct ChannelKey {
+  std::size_t port = 0;
+  unsigned channel = 0;
 };
 
 class AllanSink : public driftflow::Node {
@@ -62,6 +94,29 @@ class AllanSink : public driftflow::Node {
     options_.edf_noise = allan::parse_noise_type(p.get<std::string>("edf_noise"));
     options_.confidence = p.get<double>("confidence");
     rate_override_ = p.optional<double>("sample_rate_hz");
+    channel_names_ = split_list(p.get<std::string>("channel_names"));
+    channel_units_ = split_list(p.get<std::string>("channel_units"));
+    fit_options_.model_error = p.get<double>("fit_model_error");
+    fit_options_.enabled.fill(false);
+    for (const auto& symbol : split_list(p.get<std::string>("fit_terms"))) {
+      bool known = false;
+      for (allan::NoiseTerm t : allan::kNoiseTerms) {
+        if (symbol == allan::term_symbol(t)) {
+          fit_options_.enabled[static_cast<std::size_t>(t)] = known = true;
+        }
+      }
+      if (!known) {
+        throw std::runtime_error("parameter fit_terms: '" + symbol +
+                                 "' is not a term; use any of Q, N, B, K, R (e.g. N,B,K)");
+      }
+    }
+    if (std::find(fit_options_.enabled.begin(), fit_options_.enabled.end(), true) ==
+        fit_options_.enabled.end()) {
+      throw std::runtime_error("parameter fit_terms: give at least one of Q, N, B, K, R");
+    }
+    kalibr_file_ = p.get<std::string>("kalibr_file");
+    kalibr_.inflation = p.get<double>("kalibr_inflation");
+    kalibr_.rostopic = p.get<std::string>("kalibr_rostopic");
     reference_mg_ = p.get<std::vector<double>>("reference_bias_mg");  // empty: none given
     reference_source_ = p.get<std::string>("reference_source");
   }
@@ -75,15 +130,26 @@ class AllanSink : public driftflow::Node {
       s.unit = batch.unit();
       s.rate = rate_override_.value_or(batch.sample_rate_hz());
       s.channels = batch.channels();
+      s.series.resize(s.channels);
     }
     const auto v = batch.values();
-    stream->values.insert(stream->values.end(), v.begin(), v.end());
+    if (stream->channels == 1) {
+      stream->series[0].insert(stream->series[0].end(), v.begin(), v.end());
+      return;
+    }
+    const std::size_t samples = v.size() / stream->channels;
+    for (unsigned c = 0; c < stream->channels; ++c) {
+      auto& series = stream->series[c];
+      series.reserve(series.size() + samples);
+      for (std::size_t i = 0; i < samples; ++i) series.push_back(v[i * stream->channels + c]);
+    }
   }
 
   void finish(driftflow::Context& ctx) override {
+    check_channel_lists();
     std::vector<allan::StreamResult> results;
     for (std::size_t port = 0; port < kPorts.size(); ++port) {
-      if (streams_[port]) add_results(std::string(kPorts[port]), *streams_[port], results);
+      if (streams_[port]) add_results(port, *streams_[port], results);
     }
     if (results.empty()) {
       throw std::runtime_error(
@@ -94,7 +160,9 @@ class AllanSink : public driftflow::Node {
     std::map<std::string, int> seen;
     for (const auto& r : results) ++seen[r.label];
     for (std::size_t i = 0; i < results.size(); ++i) {
-      if (seen[results[i].label] > 1) results[i].label += " (" + ports_[i] + ")";
+      if (seen[results[i].label] > 1) {
+        results[i].label += " (" + std::string(kPorts[keys_[i].port]) + ")";
+      }
     }
 
     // The table and the plot sit beside the JSON under the same stem, so one
@@ -109,6 +177,21 @@ class AllanSink : public driftflow::Node {
     driftflow::write_file_atomically(sibling(".csv"), allan::report_csv(results));
     driftflow::write_file_atomically(sibling(".svg"),
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
+    const auto table_path =
+        std::filesystem::path(json_path).replace_filename(json_path.stem().string() + "_noise.csv");
+    driftflow::write_file_atomically(table_path, allan::noise_table_csv(results, g_));
+    std::string written = json_path.string() + ", " + sibling(".csv").string() + ", " +
+                          sibling(".svg").string() + ", " + table_path.string();
+    if (!kalibr_file_.empty()) {
+      const auto kalibr_path = ctx.output_dir() / kalibr_file_;
+      try {
+        driftflow::write_file_atomically(
+            kalibr_path, allan::kalibr_yaml(allan::kalibr_model(results, g_, kalibr_), kalibr_));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error("parameter kalibr_file: " + std::string(e.what()));
+      }
+      written += ", " + kalibr_path.string();
+    }
     for (const auto& r : results) {
       const auto& b = r.summary.bias;
       const auto mg = allan::to_mg(b.adev, r.unit, g_);
@@ -118,32 +201,61 @@ class AllanSink : public driftflow::Node {
                     mg ? (" (" + std::to_string(*mg).substr(0, 8) + " mg)").c_str() : "", b.tau);
       ctx.log(line);
     }
-    ctx.log("wrote " + json_path.string() + ", " + sibling(".csv").string() + ", " +
-            sibling(".svg").string());
+    for (const auto& line : allan::noise_log_lines(results, g_)) ctx.log(line);
+    ctx.log("wrote " + written);
   }
 
  private:
-  void add_results(const std::string& port, const Stream& s,
-                   std::vector<allan::StreamResult>& out) {
+  // channel_names / channel_units list the channels of all connected
+  // streams, in port order; a list of the wrong length would silently
+  // shift every name, so it is refused.
+  void check_channel_lists() const {
+    std::size_t total = 0;
+    for (const auto& s : streams_) {
+      if (s) total += s->channels;
+    }
+    for (const auto& [name, list] : {std::pair{"channel_names", &channel_names_},
+                                     std::pair{"channel_units", &channel_units_}}) {
+      if (!list->empty() && list->size() != total) {
+        throw std::runtime_error("parameter " + std::string(name) + " has " +
+                                 std::to_string(list->size()) + " entries for " +
+                                 std::to_string(total) +
+                                 " channels (one per channel of the connected streams, in the "
+                                 "order raw, filtered, in)");
+      }
+    }
+  }
+
+  void add_results(std::size_t port, Stream& s, std::vector<allan::StreamResult>& out) {
+    const std::string port_name(kPorts[port]);
     if (!(s.rate > 0.0)) {
-      throw std::runtime_error("input " + port +
+      throw std::runtime_error("input " + port_name +
                                ": the stream has no sample rate; set the "
                                "source's sample_rate_hz or this node's sample_rate_hz");
     }
-    std::vector<double> channel(s.values.size() / s.channels);
+    const auto labels = per_channel(s.label, s.channels);
+    const auto units = per_channel(s.unit, s.channels);
     for (unsigned c = 0; c < s.channels; ++c) {
-      for (std::size_t i = 0; i < channel.size(); ++i) channel[i] = s.values[i * s.channels + c];
+      const std::size_t index = keys_.size();
       allan::StreamResult r;
-      r.label = s.channels == 1 ? s.label : s.label + ".ch" + std::to_string(c + 1);
-      r.unit = s.unit;
+      if (!channel_names_.empty()) {
+        r.label = channel_names_[index];
+      } else if (!labels.empty()) {
+        r.label = labels[c];
+      } else {
+        r.label = s.channels == 1 ? s.label : s.label + ".ch" + std::to_string(c + 1);
+      }
+      r.unit = !channel_units_.empty() ? channel_units_[index] : !units.empty() ? units[c] : s.unit;
       try {
-        r.curve = allan::compute_curve(channel, s.rate, options_);
+        // Consumes the channel's samples: the record is held once.
+        r.curve = allan::compute_curve(std::move(s.series[c]), s.rate, options_);
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error("input " + port + " (stream '" + r.label + "'): " + e.what());
+        throw std::runtime_error("input " + port_name + " (stream '" + r.label + "'): " + e.what());
       }
       r.summary = allan::summarize(r.curve);
+      r.fit = allan::fit_noise_model(r.curve, fit_options_);
       out.push_back(std::move(r));
-      ports_.push_back(port);
+      keys_.push_back({port, c});
     }
   }
 
@@ -174,15 +286,20 @@ class AllanSink : public driftflow::Node {
   std::optional<double> rate_override_;
   std::vector<double> reference_mg_;
   std::string reference_source_;
+  std::vector<std::string> channel_names_;
+  std::vector<std::string> channel_units_;
+  allan::FitOptions fit_options_;
+  std::string kalibr_file_;
+  allan::KalibrOptions kalibr_;
   std::array<std::optional<Stream>, kPorts.size()> streams_;  // by input index
-  std::vector<std::string> ports_;                            // port of each result, in order
+  std::vector<ChannelKey> keys_;                              // where each result comes from
 };
 
 driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "allan_sink";
-  info.version = "2.0.0";
+  info.version = "2.1.0";
   info.summary = "Overlapping Allan deviation of labelled streams -> allan.json, .csv, .svg";
   info.ports = {
       port(kRaw, "stream to analyse, e.g. the centered record"),
@@ -224,15 +341,41 @@ driftflow::PluginInfo describe() {
           .range(0.0, std::nullopt),
       param("reference_source", ParamType::kString, "",
             "where reference_bias_mg comes from (publication, sensor, record)"),
+      param("channel_names", ParamType::kString, "",
+            "names of the channels of all connected streams in port order, comma-separated "
+            "(e.g. ax,ay,az,gx,gy,gz); default: the batch label's entries when it lists one per "
+            "channel, else label.chN"),
+      param("channel_units", ParamType::kString, "",
+            "units of the channels, comma-separated like channel_names (e.g. "
+            "m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s); default: the batch unit, which may itself "
+            "list one unit per channel"),
+      param("fit_terms", ParamType::kString, "Q,N,B,K,R",
+            "noise terms of the IEEE 952/1293 model to fit: quantization Q, white noise N, bias "
+            "instability B, rate random walk K, rate ramp R"),
+      param("fit_model_error", ParamType::kDouble, "0.05",
+            "relative model error per curve point, added to the estimate's scatter in the fit's "
+            "weights (0: statistics only)")
+          .range(0.0, 10.0),
+      param("kalibr_file", ParamType::kString, "",
+            "also write Kalibr's IMU noise file (e.g. imu.yaml) to the output folder: N and K of "
+            "the acceleration and angular-rate channels, in SI units"),
+      param("kalibr_inflation", ParamType::kDouble, "1",
+            "factor applied to the four Kalibr noise values (1: as fitted)")
+          .range(1e-6, 1e6),
+      param("kalibr_rostopic", ParamType::kString, "/imu0",
+            "rostopic written into the Kalibr file (set it to your IMU's topic)"),
   };
   info.description =
       "Buffers every connected input to its end of stream, then computes the overlapping Allan "
       "deviation (allantools oadev) per stream and channel. A stream's label is its batches' "
       "label, else the port name. Summary per stream: bias instability (curve minimum, its tau, "
       "in the stream unit and mg, and the IEEE 952 value min/0.664), velocity random walk (-1/2 "
-      "slope line at tau = 1 s) and rate random walk (+1/2 slope line at tau = 3 s). Files: "
-      "report_file (default allan.json) and, beside it with the same stem, .csv (the curves) "
-      "and .svg (log-log, error bars, minima marked). See docs/allan.md.";
+      "slope line at tau = 1 s) and rate random walk (+1/2 slope line at tau = 3 s), and the IEEE "
+      "Std 952/1293 model (Q, N, B, K, R) fitted over the whole curve by weighted least squares, "
+      "each term with its standard error in SI and datasheet units. Files: report_file "
+      "(default allan.json) and, beside it with the same stem, .csv (the curves), .svg "
+      "(log-log, error bars, minima marked, fitted model) and _noise.csv (the terms, one row "
+      "per channel, term and unit); with kalibr_file also Kalibr's imu.yaml. See docs/allan.md.";
   return info;
 }
 
