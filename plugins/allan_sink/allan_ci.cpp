@@ -54,7 +54,7 @@ double edf_simple(std::size_t n_phase, std::size_t m_int, NoiseType noise) {
       return (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * (4.0 * m * m) /
              (4.0 * m * m + 5.0);
     case NoiseType::kFlickerFm:
-      if (m_int == 1) return 2.0 * (n - 2.0) / (2.3 * n - 4.9);
+      if (m_int == 1) return 2.0 * (n - 2.0) * (n - 2.0) / (2.3 * n - 4.9);
       return 5.0 * n * n / (4.0 * m * (n + 3.0 * m));
     case NoiseType::kRandomWalkFm:
       return (n - 2.0) / (m * (n - 3.0) * (n - 3.0)) *

@@ -73,6 +73,9 @@ nlohmann::ordered_json noise_fit_json(const NoiseFit& fit, const std::string& un
     e["in"] = expressed_json(t, rate_unit, f.value, g);
     e["std_error_in"] = expressed_json(t, rate_unit, f.std_error, g);
     e["upper_bound"] = finite_or_null(f.upper_bound);
+    if (std::isfinite(f.upper_bound)) {
+      e["upper_bound_in"] = expressed_json(t, rate_unit, f.upper_bound, g);
+    }
     e["upper_bound_note"] =
         "largest value whose contribution alone stays below every point's upper confidence end";
     if (f.dominant_points > 0) {

@@ -1,8 +1,10 @@
-// driftflow allan FILE --rate HZ: the Allan deviation of one recorded
-// column, as JSON on stdout. Runs the graph file_source -> allan_sink with
-// the engine (no second implementation) and prints its allan.json.
+// driftflow allan FILE --rate HZ: the Allan deviation and noise terms of
+// recorded columns, as JSON on stdout, optionally Kalibr's imu.yaml. Runs
+// the graph file_source -> allan_sink with the engine (no second
+// implementation) and prints its allan.json.
 #include <unistd.h>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,11 +31,23 @@ std::string quoted(const std::string& text) {
   return out + '"';
 }
 
+// A number as text that reads back as the same double (std::to_string
+// would round 1/3 Hz to 0.333333 and 1e-7 Hz to 0).
+std::string exact(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
 struct AllanArgs {
   std::string file;
   double rate = 0.0;
   std::string column = "1";
   std::string unit;
+  std::string names;
+  std::string kalibr;  // --kalibr: write Kalibr's imu.yaml here
+  double kalibr_inflation = 1.0;
+  std::string fit_terms = "Q,N,B,K,R";
   std::string tau = "octave";
   std::string ci = "chi2";
   std::string label;
@@ -51,14 +65,23 @@ std::string graph_text(const AllanArgs& a) {
     << "  output_stream: \"samples\"\n";
   param("path", a.file);
   param("columns", a.column);
-  param("sample_rate_hz", std::to_string(a.rate));
-  param("unit", a.unit);
+  param("sample_rate_hz", exact(a.rate));
+  // Several units (one per column) go to the sink; the source carries one.
+  const bool per_column_units = a.unit.find(',') != std::string::npos;
+  param("unit", per_column_units ? "" : a.unit);
   param("label", a.label);
   param("delimiter", a.delimiter);
   param("skip_lines", std::to_string(a.skip_lines));
   g << "}\nnode {\n  name: \"allan\"\n  plugin: \"allan_sink\"\n  input_stream: \"in:samples\"\n";
   param("tau", a.tau);
   param("ci", a.ci);
+  if (per_column_units) param("channel_units", a.unit);
+  if (!a.names.empty()) param("channel_names", a.names);
+  param("fit_terms", a.fit_terms);
+  if (!a.kalibr.empty()) {
+    param("kalibr_file", "imu.yaml");
+    param("kalibr_inflation", exact(a.kalibr_inflation));
+  }
   param("title", "Allan deviation of " + a.label);
   g << "}\n";
   return g.str();
@@ -71,8 +94,21 @@ int allan_verb(const std::vector<std::string>& args) {
   po::options_description description("allan options");
   description.add_options()("file", po::value(&a.file)->required(), "recorded series (CSV/text)")(
       "rate", po::value(&a.rate)->required(), "sample rate in Hz")(
-      "column", po::value(&a.column), "1-based column number or header name (default 1)")(
-      "unit", po::value(&a.unit), "unit of the values, e.g. m/s^2 (enables the mg values)")(
+      "column", po::value(&a.column),
+      "1-based column number or header name (default 1); several, comma-separated, "
+      "analyse each (e.g. 6,7,8,9,10,11 for accel and gyro x/y/z)")("columns", po::value(&a.column),
+                                                                    "the same as --column")(
+      "unit", po::value(&a.unit),
+      "unit of the values, e.g. m/s^2 (enables the mg values), or one per column, "
+      "comma-separated (e.g. m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s)")(
+      "names", po::value(&a.names), "channel names, one per column, comma-separated")(
+      "fit-terms", po::value(&a.fit_terms),
+      "noise terms to fit, any of Q,N,B,K,R (default all five)")(
+      "kalibr", po::value(&a.kalibr),
+      "also write Kalibr's IMU noise file (imu.yaml) to this path: N and K of the "
+      "acceleration and angular-rate columns, in SI units")(
+      "kalibr-inflation", po::value(&a.kalibr_inflation),
+      "factor applied to the Kalibr values (default 1: as fitted)")(
       "tau", po::value(&a.tau), "tau grid: octave (default), decade or all")(
       "ci", po::value(&a.ci), "confidence interval: chi2 (default) or simple")(
       "label", po::value(&a.label), "stream label in the JSON (default: the file name)")(
@@ -84,7 +120,8 @@ int allan_verb(const std::vector<std::string>& args) {
   positional.add("file", 1);
   po::variables_map vm;
   const std::string usage =
-      "driftflow allan FILE --rate HZ [--column K] [--unit U] [--tau octave|decade|all]";
+      "driftflow allan FILE --rate HZ [--column K[,K...]] [--unit U[,U...]] "
+      "[--tau octave|decade|all] [--kalibr imu.yaml]";
   if (auto code = parse_verb_args(args, usage, description, positional, vm)) return *code;
   if (a.tau != "octave" && a.tau != "decade" && a.tau != "all") {
     std::cerr << "driftflow allan: --tau: expected octave, decade or all, got '" << a.tau
@@ -125,12 +162,29 @@ int allan_verb(const std::vector<std::string>& args) {
     std::cerr << "driftflow allan: the graph ran but wrote no " << (dir / "allan.json") << '\n';
     return kExitFailure;
   }
+  if (!a.kalibr.empty()) {
+    // Copied out of the result folder (which may be temporary), atomically:
+    // an imu.yaml is either the new one or untouched.
+    const fs::path target(a.kalibr);
+    const fs::path tmp = target.string() + ".tmp";
+    std::error_code error;
+    fs::copy_file(dir / "imu.yaml", tmp, fs::copy_options::overwrite_existing, error);
+    if (!error) fs::rename(tmp, target, error);
+    if (error) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      std::cerr << "driftflow allan: --kalibr: cannot write " << target << ": " << error.message()
+                << '\n';
+      return kExitFailure;
+    }
+  }
   std::cout << json.rdbuf();
   return kExitOk;
 }
 
 const RegisterVerb registered{
-    {"allan", "overlapping Allan deviation of one recorded column, as JSON", allan_verb}};
+    {"allan", "overlapping Allan deviation and IEEE noise terms of recorded columns, as JSON",
+     allan_verb}};
 
 }  // namespace
 }  // namespace driftflow::cli
