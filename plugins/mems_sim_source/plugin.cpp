@@ -1,6 +1,6 @@
-// mems_sim_source: the MEMS accelerometer simulator as a graph source. The
-// model and its parameters are documented in docs/noise_model.md; this file
-// only maps parameters to mems_sim::SimConfig and samples to batches.
+// mems_sim_source: the MEMS accelerometer / gyroscope simulator as a graph
+// source. The model and its parameters are documented in docs/noise_model.md;
+// this file only maps parameters to mems_sim::SimConfig and samples to batches.
 #include <chrono>
 #include <cmath>
 #include <driftflow/plugin.hpp>
@@ -16,6 +16,16 @@ namespace {
 using driftflow::Params;
 
 constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
+
+// A band "shortest,longest" of correlation times; the core checks the values.
+mems_sim::CorrelationBand band_from(const Params& p, const std::string& name) {
+  const auto values = p.get<std::vector<double>>(name);
+  if (values.size() != 2) {
+    throw std::runtime_error("'" + name + "' needs two values, the shortest and the longest " +
+                             "correlation time in s, got " + std::to_string(values.size()));
+  }
+  return {values[0], values[1]};
+}
 
 mems_sim::SimConfig config_from(const Params& p) {
   mems_sim::SimConfig c;
@@ -62,16 +72,38 @@ mems_sim::SimConfig config_from(const Params& p) {
     c.bias_instability.push_back(
         {mems_sim::phi_from_correlation_time(taus[j], c.sample_rate_hz), sigmas[j]});
   }
+  c.bias_instability_coefficient = p.get<double>("bias_instability");
+  c.bias_instability_band = band_from(p, "bias_instability_band_s");
   c.rate_random_walk = p.get<double>("rate_random_walk");
+  c.rate_ramp = p.get<double>("rate_ramp");
   c.quantization_step = p.get<double>("quantization_step");
+
+  c.gyro_channels = static_cast<unsigned>(p.get<std::int64_t>("gyro_channels"));
+  mems_sim::ChannelModel& g = c.gyro;
+  g.bias = p.get<double>("gyro_bias");
+  g.white_density = p.get<double>("gyro_white_density");
+  g.bias_instability_coefficient = p.get<double>("gyro_bias_instability");
+  g.bias_instability_band = band_from(p, "gyro_bias_instability_band_s");
+  g.rate_random_walk = p.get<double>("gyro_rate_random_walk");
+  g.rate_ramp = p.get<double>("gyro_rate_ramp");
+  g.quantization_step = p.get<double>("gyro_quantization_step");
   c.pendulum = {p.get<double>("pendulum_x0"), p.get<double>("pendulum_alpha"),
                 p.get<double>("pendulum_omega"), p.get<double>("pendulum_phase")};
   try {
     mems_sim::validate(c);
+    mems_sim::validate_batch_size(c, static_cast<std::uint64_t>(p.get<std::int64_t>("batch_size")));
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(std::string("bad simulator parameters: ") + e.what());
   }
   return c;
+}
+
+std::string unit_from(const mems_sim::SimConfig& c, const Params& p) {
+  try {
+    return mems_sim::stream_unit(c, p.get<std::string>("unit"), p.get<std::string>("gyro_unit"));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("bad simulator parameters: ") + e.what());
+  }
 }
 
 // Stream time of sample `index`, ns.
@@ -84,7 +116,7 @@ class MemsSimSource : public driftflow::Node {
   explicit MemsSimSource(const Params& p)
       : sim_(config_from(p)),
         batch_size_(static_cast<std::size_t>(p.get<std::int64_t>("batch_size"))),
-        unit_(p.get<std::string>("unit")),
+        unit_(unit_from(sim_.config(), p)),
         label_(p.get<std::string>("label")),
         realtime_(p.get<bool>("realtime")) {}
 
@@ -109,7 +141,7 @@ class MemsSimSource : public driftflow::Node {
       first_ns +=
           std::chrono::duration_cast<std::chrono::nanoseconds>(start_->time_since_epoch()).count();
     }
-    driftflow::OutputBatch batch = ctx.allocate(kOut, n, c.channels);
+    driftflow::OutputBatch batch = ctx.allocate(kOut, n, c.total_channels());
     batch.set_sample_rate_hz(c.sample_rate_hz);
     batch.set_first_index(sim_.produced());
     batch.set_first_timestamp_ns(first_ns);
@@ -134,10 +166,10 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "mems_sim_source";
-  info.version = "2.0.0";
+  info.version = "2.1.0";
   info.summary =
-      "Seedable MEMS accelerometer simulator (white, AR(1), Gauss-Markov, RRW, "
-      "quantization, optional damped pendulum)";
+      "Seedable 6-axis MEMS IMU simulator: accelerometer and gyroscope channels (white, AR(1), "
+      "Gauss-Markov, bias instability, RRW, rate ramp, quantization, optional damped pendulum)";
   info.ports = {port(kOut, "simulated samples, interleaved by channel")};
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "100", "sample rate fs, Hz").range(1e-6, 1e9),
@@ -146,8 +178,13 @@ driftflow::PluginInfo describe() {
           .range(0, 1e9),
       param("samples", ParamType::kInt, "", "record length in samples (instead of duration_s)")
           .range(0, 1e12),
-      param("channels", ParamType::kInt, "1", "independent channels with the same model")
+      param("channels", ParamType::kInt, "1",
+            "independent accelerometer channels with the same model (channels 0 .. channels-1)")
           .range(1, 4096),
+      param("gyro_channels", ParamType::kInt, "0",
+            "gyroscope channels after the accelerometer channels, each with the gyro_* model; "
+            "adding them leaves the accelerometer samples unchanged")
+          .range(0, 64),
       param("seed", ParamType::kInt, "1",
             "seed; the same seed gives the same samples on every machine")
           .range(0, 9.2e18),
@@ -169,9 +206,19 @@ driftflow::PluginInfo describe() {
       param("bi_sigma", ParamType::kDoubleList, "",
             "bias instability: stationary std of each Gauss-Markov term (same count)")
           .range(0, {}),
+      param("bias_instability", ParamType::kDouble, "0",
+            "bias instability coefficient B, unit (0 = off): a bank of Gauss-Markov terms over "
+            "bias_instability_band_s whose ADEV floor is 0.664 B (AVAR B^2 2 ln2/pi)")
+          .range(0, {}),
+      param("bias_instability_band_s", ParamType::kDoubleList, "0.1,1000",
+            "shortest,longest correlation time of the bias_instability bank, s (log-spaced, 2 "
+            "per octave, at most 64 terms); the floor holds well inside the band")
+          .range(1e-12, {}),
       param("rate_random_walk", ParamType::kDouble, "0",
             "rate random walk K, unit/s/sqrt(Hz); ADEV K*sqrt(tau/3)")
           .range(0, {}),
+      param("rate_ramp", ParamType::kDouble, "0",
+            "rate ramp R, unit/s: adds R*t (t = k/fs); ADEV R*tau/sqrt(2)"),
       param("quantization_step", ParamType::kDouble, "0",
             "round each output to this step (0 = off); adds ~step^2/12 white variance")
           .range(0, {}),
@@ -180,8 +227,32 @@ driftflow::PluginInfo describe() {
       param("pendulum_alpha", ParamType::kDouble, "0", "pendulum damping alpha, 1/s").range(0, {}),
       param("pendulum_omega", ParamType::kDouble, "0", "pendulum angular frequency, rad/s"),
       param("pendulum_phase", ParamType::kDouble, "0", "pendulum phase, rad"),
-      param("batch_size", ParamType::kInt, "100", "samples per emitted batch").range(1, 1e7),
-      param("unit", ParamType::kString, "m/s^2", "unit written into the batches"),
+      param("gyro_bias", ParamType::kDouble, "0", "gyro channels: constant offset, gyro_unit"),
+      param("gyro_white_density", ParamType::kDouble, "0",
+            "gyro channels: angle random walk N, gyro_unit/sqrt(Hz); ADEV N/sqrt(tau)")
+          .range(0, {}),
+      param("gyro_bias_instability", ParamType::kDouble, "0",
+            "gyro channels: bias instability coefficient B, gyro_unit; ADEV floor 0.664 B")
+          .range(0, {}),
+      param("gyro_bias_instability_band_s", ParamType::kDoubleList, "0.1,1000",
+            "gyro channels: shortest,longest correlation time of the bias instability bank, s")
+          .range(1e-12, {}),
+      param("gyro_rate_random_walk", ParamType::kDouble, "0",
+            "gyro channels: rate random walk K, gyro_unit/s/sqrt(Hz); ADEV K*sqrt(tau/3)")
+          .range(0, {}),
+      param("gyro_rate_ramp", ParamType::kDouble, "0",
+            "gyro channels: rate ramp R, gyro_unit/s; ADEV R*tau/sqrt(2)"),
+      param("gyro_quantization_step", ParamType::kDouble, "0",
+            "gyro channels: round each output to this step (0 = off)")
+          .range(0, {}),
+      param("batch_size", ParamType::kInt, "100",
+            "samples per emitted batch; batch_size x (channels + gyro_channels) at most 2^26")
+          .range(1, 1e7),
+      param("unit", ParamType::kString, "m/s^2",
+            "unit of the accelerometer channels written into the batches"),
+      param("gyro_unit", ParamType::kString, "rad/s",
+            "unit of the gyro channels; with gyro_channels > 0 the batches' unit is the "
+            "comma-separated list of per-channel units"),
       param("label", ParamType::kString, "", "stream label written into the batches"),
       param("realtime", ParamType::kBool, "false",
             "pace the output at sample_rate_hz as a live sensor: each batch leaves when its last "
@@ -192,8 +263,12 @@ driftflow::PluginInfo describe() {
       "Every term of every channel draws from its own std::mt19937_64 engine (seeded from "
       "seed, channel and term with splitmix64) through a Marsaglia polar normal generator "
       "written with IEEE-exact operations, so records are bit-identical across machines and "
-      "independent of batch_size. The full model and the Allan signature of each term: "
-      "docs/noise_model.md.";
+      "independent of batch_size. Gyro channel j is seeded as channel channels + j, so adding "
+      "gyro channels leaves the accelerometer channels unchanged. Without gyro channels the "
+      "batches' unit is `unit`; with them it is one unit per channel joined with commas (e.g. "
+      "m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s), which allan_sink reads as per-channel units. The "
+      "pendulum moves the accelerometer channels only. The full model and the Allan signature "
+      "of each term: docs/noise_model.md.";
   return info;
 }
 
