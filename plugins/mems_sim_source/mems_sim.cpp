@@ -91,10 +91,14 @@ void validate_batch_size(const SimConfig& c, std::uint64_t batch_size) {
   const std::uint64_t total = c.total_channels();
   // Compared by division, so a huge batch_size cannot wrap the product.
   if (batch_size >= 1 && total >= 1 && batch_size <= kMaxBatchValues / total) return;
+  const std::string values = total >= 1 && batch_size > ~std::uint64_t{0} / total
+                                 ? "more than 2^64"
+                                 : std::to_string(batch_size * total);
   throw std::invalid_argument(
       "batch_size " + std::to_string(batch_size) + " x (channels " + std::to_string(c.channels) +
-      " + gyro_channels " + std::to_string(c.gyro_channels) + ") values per batch must be in [1, " +
-      std::to_string(kMaxBatchValues) + "]; lower batch_size or the channel count");
+      " + gyro_channels " + std::to_string(c.gyro_channels) + ") = " + values +
+      " values per batch; it must be in [1, " + std::to_string(kMaxBatchValues) +
+      "]: lower batch_size or the channel count");
 }
 
 std::string stream_unit(const SimConfig& c, const std::string& unit, const std::string& gyro_unit) {

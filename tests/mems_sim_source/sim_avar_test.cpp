@@ -3,7 +3,7 @@
 // floor), and simulated records against the closed forms. Statistical
 // tolerances are 5 standard errors of the overlapping Allan variance,
 // sqrt(2 / edf) with the equivalent degrees of freedom of NIST SP 1065
-// Table 4, so a correct simulator fails with probability < 1e-5 per check
+// Table 5, so a correct simulator fails with probability < 1e-5 per check
 // for the fixed seeds used here.
 #include "sim_avar.hpp"
 
@@ -50,7 +50,8 @@ double overlapping_avar(const std::vector<double>& v, std::size_t nch, std::size
   return s / (2 * md * md * static_cast<double>(n - 2 * m + 1));
 }
 
-// Equivalent degrees of freedom of the overlapping AVAR, NIST SP 1065 Table 4.
+// Equivalent degrees of freedom of the overlapping AVAR, NIST SP 1065 Table 5
+// (flicker FM at m = 1 with (N - 2)^2: an edf must grow with N).
 double edf_white_fm(double n, double m) {
   return (3 * (n - 1) / (2 * m) - 2 * (n - 2) / n) * 4 * m * m / (4 * m * m + 5);
 }
