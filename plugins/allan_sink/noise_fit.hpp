@@ -58,7 +58,11 @@ struct FittedTerm {
 };
 
 struct FitOptions {
-  std::array<bool, kNoiseTermCount> enabled = {true, true, true, true, true};
+  // The rate ramp is left out unless asked for: over the few long-tau points
+  // of a record, one realization of a rate random walk often looks like a
+  // drift, and a fit free to choose takes the ramp where the sensor has a
+  // random walk (and a Kalman filter wants K).
+  std::array<bool, kNoiseTermCount> enabled = {true, true, true, true, false};
   // Relative model error per point, added in quadrature to the estimate's
   // own scatter sqrt(2 / EDF): a real sensor's curve departs from the pure
   // power laws (the anti-alias filter bends the first octaves), and without

@@ -349,9 +349,10 @@ driftflow::PluginInfo describe() {
             "units of the channels, comma-separated like channel_names (e.g. "
             "m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s); default: the batch unit, which may itself "
             "list one unit per channel"),
-      param("fit_terms", ParamType::kString, "Q,N,B,K,R",
+      param("fit_terms", ParamType::kString, "Q,N,B,K",
             "noise terms of the IEEE 952/1293 model to fit: quantization Q, white noise N, bias "
-            "instability B, rate random walk K, rate ramp R"),
+            "instability B, rate random walk K, rate ramp R (not by default: on the few "
+            "long-tau points a random walk and a ramp are hard to tell apart)"),
       param("fit_model_error", ParamType::kDouble, "0.05",
             "relative model error per curve point, added to the estimate's scatter in the fit's "
             "weights (0: statistics only)")

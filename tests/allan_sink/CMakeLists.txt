@@ -3,6 +3,11 @@ driftflow_add_test(test_allan_sink
           noise_fit_test.cpp
           allan_cli_test.cpp
   LIBS allan_sink_core nlohmann_json::nlohmann_json)
+# The bias-instability test simulates its record with the simulator's core.
+if(TARGET mems_sim_source_core)
+  driftflow_add_test(test_noise_fit_bias SOURCES noise_fit_bias_test.cpp
+    LIBS allan_sink_core mems_sim_source_core)
+endif()
 # The end-to-end tests run the driftflow executable with these plugins.
 add_dependencies(test_allan_sink driftflow_cli allan_sink file_source)
 

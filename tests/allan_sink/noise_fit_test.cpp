@@ -61,6 +61,7 @@ TEST(NoiseFit, RecoversEveryTermOfAnExactModelCurve) {
   const auto c = model_curve(q, n, b, k, r, 100.0, std::size_t{1} << 26);
   allan::FitOptions o;
   o.model_error = 0.0;
+  o.enabled.fill(true);
   const auto fit = allan::fit_noise_model(c, o);
   EXPECT_NEAR(value(fit, NoiseTerm::kQuantization), q, 1e-6 * q);
   EXPECT_NEAR(value(fit, NoiseTerm::kWhite), n, 1e-6 * n);
@@ -82,7 +83,9 @@ TEST(NoiseFit, RecoversEveryTermOfAnExactModelCurve) {
 TEST(NoiseFit, TermsAbsentFromTheCurveStayAtZeroWithAnUpperBound) {
   const double n = 1e-3, k = 2e-6;
   const auto c = model_curve(0, n, 0, k, 0, 100.0, std::size_t{1} << 22);
-  const auto fit = allan::fit_noise_model(c);
+  allan::FitOptions o;
+  o.enabled.fill(true);
+  const auto fit = allan::fit_noise_model(c, o);
   EXPECT_NEAR(value(fit, NoiseTerm::kWhite), n, 1e-6 * n);
   EXPECT_NEAR(value(fit, NoiseTerm::kRateRandomWalk), k, 1e-6 * k);
   for (NoiseTerm t :
@@ -146,7 +149,9 @@ struct Simulated {
 TEST(NoiseFit, RecoversQNKRFromASimulatedRecordWithinThreeStandardErrors) {
   const Simulated sim(std::size_t{1} << 21, 1234);
   const auto c = allan::compute_curve(std::span<const double>(sim.y), sim.fs, {});
-  const auto fit = allan::fit_noise_model(c);
+  allan::FitOptions o;  // the default weights, and the ramp asked for
+  o.enabled.fill(true);
+  const auto fit = allan::fit_noise_model(c, o);
   const std::pair<NoiseTerm, double> truth[] = {{NoiseTerm::kQuantization, sim.q},
                                                 {NoiseTerm::kWhite, sim.n},
                                                 {NoiseTerm::kRateRandomWalk, sim.k},

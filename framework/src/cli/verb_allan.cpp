@@ -47,7 +47,7 @@ struct AllanArgs {
   std::string names;
   std::string kalibr;  // --kalibr: write Kalibr's imu.yaml here
   double kalibr_inflation = 1.0;
-  std::string fit_terms = "Q,N,B,K,R";
+  std::string fit_terms = "Q,N,B,K";
   std::string tau = "octave";
   std::string ci = "chi2";
   std::string label;
@@ -103,7 +103,7 @@ int allan_verb(const std::vector<std::string>& args) {
       "comma-separated (e.g. m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s)")(
       "names", po::value(&a.names), "channel names, one per column, comma-separated")(
       "fit-terms", po::value(&a.fit_terms),
-      "noise terms to fit, any of Q,N,B,K,R (default all five)")(
+      "noise terms to fit, any of Q,N,B,K,R (default Q,N,B,K)")(
       "kalibr", po::value(&a.kalibr),
       "also write Kalibr's IMU noise file (imu.yaml) to this path: N and K of the "
       "acceleration and angular-rate columns, in SI units")(
