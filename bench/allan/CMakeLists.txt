@@ -1,1 +1,2 @@
 driftflow_add_bench(bench_allan SOURCES bench_allan.cpp LIBS allan_sink_core)
+driftflow_add_bench(bench_imu_noise SOURCES bench_imu_noise.cpp LIBS allan_sink_core)

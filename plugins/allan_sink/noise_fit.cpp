@@ -285,6 +285,10 @@ NoiseFit fit_noise_model(const Curve& curve, const FitOptions& options) {
     FittedTerm& t = fit.terms[j];
     if (!(s.coefficient[j] > 0.0)) continue;
     t.resolved = true;
+    // A resolved term has its standard error; the bound of the term alone
+    // against the curve says nothing about it (the fit may well exceed it at
+    // a first point bent by the sensor's anti-alias filter).
+    t.upper_bound = std::numeric_limits<double>::quiet_NaN();
     t.value = std::sqrt(s.coefficient[j]);
     t.std_error = std::sqrt(s.variance[j] * error_scale) / (2.0 * t.value);
   }

@@ -47,9 +47,9 @@ struct FittedTerm {
   double value = 0.0;  // Q, N, B, K or R, in the stream's unit times its term's unit
   double std_error =
       0.0;  // of `value` (delta method from the coefficient squared); 0 when unresolved
-  // The largest value whose contribution alone stays below every point's
-  // upper confidence end (adev_hi^2): a conservative bound that exists even
-  // when the term is not resolved.
+  // For a term the fit did not resolve: the largest value whose
+  // contribution alone stays below every point's upper confidence end
+  // (adev_hi^2), a conservative bound. NaN for a resolved term.
   double upper_bound = 0.0;
   // Curve points where this term contributes most to the model, and their tau range.
   std::size_t dominant_points = 0;

@@ -140,7 +140,6 @@ class AllanSink : public driftflow::Node {
     const std::size_t samples = v.size() / stream->channels;
     for (unsigned c = 0; c < stream->channels; ++c) {
       auto& series = stream->series[c];
-      series.reserve(series.size() + samples);
       for (std::size_t i = 0; i < samples; ++i) series.push_back(v[i * stream->channels + c]);
     }
   }
