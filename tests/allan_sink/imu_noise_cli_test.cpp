@@ -200,4 +200,33 @@ TEST(ImuNoiseRealRecord, TStickSixAxesFitAgreesWithTheOneSecondReadOut) {
   }
 }
 
+TEST(ImuNoiseGraph, SimulatedSixAxisGraphCarriesUnitsPerChannelToTheTableAndImuYaml) {
+  // graphs/imu_noise.pbtxt sets no channel_units: the simulator's batches
+  // list one unit per channel, and the sink must read them so.
+  const driftflow::testing::ScratchDir dir{"imu_noise_graph"};
+  const auto r = driftflow::testing::run_cli(
+      {"run", "graphs/imu_noise.pbtxt", "--out", dir.string(), "--set", "sim.duration_s=600"},
+      {.merge_stderr = false});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "allan.json"));
+  ASSERT_EQ(j["streams"].size(), 6u);
+  for (int c = 0; c < 6; ++c) {
+    const auto& s = j["streams"][c];
+    const bool gyro = c >= 3;
+    EXPECT_EQ(s["unit"], gyro ? "rad/s" : "m/s^2") << c;
+    EXPECT_EQ(s["noise_fit"]["quantity"], gyro ? "angular rate" : "acceleration") << c;
+  }
+  EXPECT_EQ(j["streams"][3]["label"], "gx");
+  // The white noise of ten minutes at 200 Hz is well determined: the
+  // graph's own N values (its header comment) within 3 standard errors.
+  for (int c = 0; c < 6; ++c) {
+    const auto& n = j["streams"][c]["noise_fit"]["terms"]["white_noise"];
+    EXPECT_NEAR(n["in"][0]["value"].get<double>(), c < 3 ? 1.5e-3 : 8.7e-5,
+                3 * n["std_error_in"][0]["value"].get<double>())
+        << c;
+  }
+  EXPECT_TRUE(fs::exists(dir / "imu.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "allan_noise.csv"));
+}
+
 }  // namespace
