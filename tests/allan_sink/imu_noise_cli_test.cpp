@@ -205,7 +205,8 @@ TEST(ImuNoiseGraph, SimulatedSixAxisGraphCarriesUnitsPerChannelToTheTableAndImuY
   // list one unit per channel, and the sink must read them so.
   const driftflow::testing::ScratchDir dir{"imu_noise_graph"};
   const auto r = driftflow::testing::run_cli(
-      {"run", "graphs/imu_noise.pbtxt", "--out", dir.string(), "--set", "sim.duration_s=600"},
+      {"run", (fs::path(DRIFTFLOW_SOURCE_DIR) / "graphs/imu_noise.pbtxt").string(), "--out",
+       dir.string(), "--set", "sim.duration_s=600"},
       {.merge_stderr = false});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(std::ifstream(dir / "allan.json"));
