@@ -30,10 +30,23 @@ ModelReading read_sent_model(const SentModel& sent) {
   for (double v : {sent.innovation_variance, sent.process_variance, sent.measurement_variance}) {
     if (!std::isfinite(v)) throw std::invalid_argument("the model has a non-finite variance");
   }
+  require_finite(sent.state_ar, "state AR");
   ModelReading m;
   m.phi = sent.ar;
   if (sent.process_variance > 0.0) m.q = sent.process_variance;
   if (sent.measurement_variance > 0.0) m.r = sent.measurement_variance;
+  if (!sent.state_ar.empty() && m.q > 0.0 && m.r > 0.0) {
+    // q and r belong to this AR(p): the state model fitted with them.
+    m.phi = sent.state_ar;
+    m.form = "AR(" + std::to_string(sent.state_ar.size()) + ") + measurement noise";
+    if (!sent.ma.empty() || sent.state_ar != sent.ar) {
+      m.note = "filtering with the AR(" + std::to_string(sent.state_ar.size()) +
+               ") + measurement-noise model fitted by exact likelihood, not the AR part of the "
+               "ARMA(" +
+               std::to_string(sent.ar.size()) + "," + std::to_string(sent.ma.size()) + ") model";
+    }
+    return m;
+  }
   const std::string p = std::to_string(sent.ar.size());
   if (sent.ma.empty()) {
     m.form = sent.ar.empty() ? "AR(0), white state" : "AR(" + p + ")";

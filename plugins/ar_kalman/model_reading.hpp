@@ -23,6 +23,9 @@ struct SentModel {
   double innovation_variance = 0.0;   // sigma^2 of the ARMA innovations; <= 0: not sent
   double process_variance = 0.0;      // q; <= 0: not sent
   double measurement_variance = 0.0;  // r; <= 0: not sent
+  // The AR part of the AR(p) + noise model q and r were fitted with (exact
+  // likelihood); empty when not sent. Filtered with instead of `ar`.
+  std::vector<double> state_ar;
 };
 
 struct ModelReading {

@@ -97,6 +97,7 @@ class ArKalmanNode : public driftflow::Node {
     sent.innovation_variance = model.innovation_variance();
     sent.process_variance = model.process_variance();
     sent.measurement_variance = model.measurement_variance();
+    sent.state_ar.assign(model.state_ar().begin(), model.state_ar().end());
     try {
       reading_ = ak::read_sent_model(sent);
     } catch (const std::invalid_argument& e) {

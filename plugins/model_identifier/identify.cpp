@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ar_noise_model.hpp"
 #include "arma_likelihood.hpp"
 
 namespace model_identifier {
@@ -28,6 +29,7 @@ bool arma11_noise_split(double phi, double theta, double sigma2, NoiseSplit& out
   if (!(r >= 0) || !(q >= 0)) return false;
   out.source = "arma11";
   out.phi = phi;
+  out.identifiable = true;
   out.process_variance = q;
   out.measurement_variance = r;
   return true;
@@ -109,9 +111,27 @@ Identification identify(std::span<const double> x_in, const IdentifyOptions& opt
   // lags, no degrees-of-freedom adjustment.
   out.ljung_box = ljung_box(standardized, std::min<int>(10, static_cast<int>(n / 5)), 0);
 
-  // Noise split: the ARMA(1,1) candidate of the best model's trend, read as
-  // AR(1) + measurement noise; if it has no valid reading, all of the
-  // innovation variance is process noise (r = 0) with the best model's phi_1.
+  // Noise split: for a best model with an AR part, AR(p) + measurement
+  // noise by exact likelihood on the centered window (what the Kalman
+  // filter runs on); else the ARMA(1,1) candidate of the best model's trend
+  // read as AR(1) + noise, or, without a valid reading, all of the
+  // innovation variance as process noise (r = 0).
+  if (best.p >= 1 && best.p <= kMaxArNoiseOrder) {
+    std::vector<double> z(x.begin(), x.end());
+    if (!options.center)
+      for (double& v : z) v -= out.mean;
+    const ArNoiseFit fit = fit_ar_noise(z, best.p);
+    out.noise.source = "ar_noise_ml";
+    out.noise.state_ar = fit.phi;
+    out.noise.phi = fit.phi.empty() ? 0.0 : fit.phi[0];
+    out.noise.process_variance = fit.q;
+    out.noise.measurement_variance = fit.r;
+    out.noise.llf = fit.llf;
+    out.noise.std_errors = fit.std_errors;
+    out.noise.identifiable = fit.identifiable;
+    out.noise.note = fit.note;
+    return out;
+  }
   bool split = false;
   for (const ArmaFit& fit : out.candidates) {
     if (fit.p == 1 && fit.q == 1 && fit.constant == best.constant)

@@ -29,10 +29,18 @@ struct IdentifyOptions {
 // Kalman split of the noise for x_k = phi x_{k-1} + w_k (var q),
 // z_k = x_k + v_k (var r). See noise_split() in identify.cpp for the formula.
 struct NoiseSplit {
-  std::string source;  // "arma11" or "innovations"
-  double phi = 0;
+  // "ar_noise_ml" (exact likelihood of AR(p) + measurement noise, p the
+  // best model's AR order), "arma11" (moment reading of the ARMA(1,1)
+  // candidate, for a best model without AR part) or "innovations".
+  std::string source;
+  double phi = 0;                   // phi_1 of the split's state model
+  std::vector<double> state_ar;     // its phi_1..phi_p (ar_noise_ml)
   double process_variance = 0;      // q
   double measurement_variance = 0;  // r
+  double llf = 0;                   // ar_noise_ml: log-likelihood at (state_ar, q, r)
+  std::vector<double> std_errors;   // ar_noise_ml: of phi_1..phi_p, q, r (empty: none)
+  bool identifiable = false;        // q and r told apart by the record
+  std::string note;                 // why not, in words
 };
 
 struct Identification {

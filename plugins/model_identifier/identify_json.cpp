@@ -53,7 +53,27 @@ nlohmann::json to_json(const Identification& id) {
   out["noise_split"] = {{"source", id.noise.source},
                         {"phi", id.noise.phi},
                         {"process_variance", id.noise.process_variance},
-                        {"measurement_variance", id.noise.measurement_variance}};
+                        {"measurement_variance", id.noise.measurement_variance},
+                        {"identifiable", id.noise.identifiable}};
+  if (id.noise.source == "ar_noise_ml") {
+    auto& split = out["noise_split"];
+    split["method"] =
+        "exact likelihood of AR(p) + white measurement noise, stationary initialization "
+        "(statsmodels SARIMAX(order=(p, 0, 0), measurement_error=True)), on the centered window";
+    split["state_ar"] = id.noise.state_ar;
+    split["llf"] = id.noise.llf;
+    if (!id.noise.std_errors.empty()) {
+      const auto p = id.noise.state_ar.size();
+      split["std_errors"] = {
+          {"state_ar", std::vector<double>(id.noise.std_errors.begin(),
+                                           id.noise.std_errors.begin() + static_cast<long>(p))},
+          {"process_variance", id.noise.std_errors[p]},
+          {"measurement_variance", id.noise.std_errors[p + 1]}};
+    } else {
+      split["std_errors"] = nullptr;
+    }
+  }
+  if (!id.noise.note.empty()) out["noise_split"]["note"] = id.noise.note;
   return out;
 }
 

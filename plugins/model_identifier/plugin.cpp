@@ -141,11 +141,13 @@ class ModelIdentifier : public driftflow::Node {
       for (double t : best.ma) m.add_ma(t);
       m.set_constant(best.mean);
       m.set_innovation_variance(best.sigma2);
-      // Only a real AR(1) + white-noise split says something about q and r;
+      // Only a split the record supports says something about q and r;
       // otherwise both stay 0 ("not known") and ar_kalman estimates them.
-      if (id.noise.source == "arma11") {
+      if (id.noise.identifiable &&
+          (id.noise.source == "arma11" || id.noise.source == "ar_noise_ml")) {
         m.set_process_variance(id.noise.process_variance);
         m.set_measurement_variance(id.noise.measurement_variance);
+        for (double a : id.noise.state_ar) m.add_state_ar(a);
       }
       m.set_mean(id.mean);
       m.set_aic(best.aic);

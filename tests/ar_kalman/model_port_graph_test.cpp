@@ -70,9 +70,9 @@ TEST(ModelPortGraph, AnMaModelIsFilteredAsAWhiteStateWithANote) {
   for (std::size_t i = 0; i < z.size(); i += 7) ASSERT_EQ(out[i].value, z[i]) << i;
 }
 
-TEST(ModelPortGraph, Arma11IsFilteredWithItsArPartAndItsNoiseSplit) {
-  // AR(1) + white measurement noise is an ARMA(1,1); the identifier sends
-  // it with its q, r reading, which carries the MA(1) term.
+TEST(ModelPortGraph, Arma11IsFilteredWithTheArPlusNoiseModelOfItsNoiseSplit) {
+  // AR(1) + white measurement noise is an ARMA(1,1); the identifier fits
+  // that state model by exact likelihood and sends its phi, q and r.
   std::mt19937_64 rng(22);
   std::normal_distribution<double> w(0.0, 0.6), v(0.0, 1.0);
   std::vector<double> z(3000);
@@ -87,15 +87,25 @@ TEST(ModelPortGraph, Arma11IsFilteredWithItsArPartAndItsNoiseSplit) {
   const auto id = read_json(dir / "out/identify.json");
   ASSERT_EQ(id["best"]["p"], 1);
   ASSERT_EQ(id["best"]["q"], 1);
-  ASSERT_EQ(id["noise_split"]["source"], "arma11");
+  const auto& split = id["noise_split"];
+  ASSERT_EQ(split["source"], "ar_noise_ml");
+  ASSERT_TRUE(split["identifiable"].get<bool>()) << split;
+  // The simulated phi 0.8, q 0.36, r 1 within three standard errors.
+  const auto& se = split["std_errors"];
+  EXPECT_NEAR(split["state_ar"][0].get<double>(), 0.8, 3 * se["state_ar"][0].get<double>());
+  EXPECT_NEAR(split["process_variance"].get<double>(), 0.36,
+              3 * se["process_variance"].get<double>());
+  EXPECT_NEAR(split["measurement_variance"].get<double>(), 1.0,
+              3 * se["measurement_variance"].get<double>());
   const auto k = read_json(dir / "out/kalman.json");
-  EXPECT_EQ(k["model_received"]["form"], "ARMA(1,1): AR part AR(1)");
+  EXPECT_EQ(k["model_received"]["form"], "AR(1) + measurement noise");
   EXPECT_EQ(k["source"]["q"], "model");
   EXPECT_EQ(k["source"]["r"], "model");
-  EXPECT_DOUBLE_EQ(k["q"].get<double>(), id["noise_split"]["process_variance"].get<double>());
-  EXPECT_DOUBLE_EQ(k["r"].get<double>(), id["noise_split"]["measurement_variance"].get<double>());
+  EXPECT_DOUBLE_EQ(k["q"].get<double>(), split["process_variance"].get<double>());
+  EXPECT_DOUBLE_EQ(k["r"].get<double>(), split["measurement_variance"].get<double>());
+  EXPECT_DOUBLE_EQ(k["phi"][0].get<double>(), split["state_ar"][0].get<double>());
   ASSERT_TRUE(k.contains("notes"));
-  EXPECT_NE(k["notes"][0].get<std::string>().find("nothing is lost"), std::string::npos)
+  EXPECT_NE(k["notes"][0].get<std::string>().find("exact likelihood"), std::string::npos)
       << k["notes"];
 }
 

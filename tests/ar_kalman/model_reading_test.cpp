@@ -77,4 +77,25 @@ TEST(ModelReading, NonFiniteValuesAreRefused) {
   EXPECT_THROW(read_sent_model(s), std::invalid_argument);
 }
 
+TEST(ModelReading, TheStateModelOfTheNoiseSplitIsFilteredWhenItComesWithQAndR) {
+  SentModel s;
+  s.ar = {0.6, 0.1};  // the ARMA's AR part
+  s.ma = {-0.2};
+  s.state_ar = {0.75};  // the AR(1) + noise model q and r were fitted with
+  s.process_variance = 0.01;
+  s.measurement_variance = 0.02;
+  ModelReading m = read_sent_model(s);
+  EXPECT_EQ(m.phi, std::vector<double>({0.75}));
+  EXPECT_EQ(m.form, "AR(1) + measurement noise");
+  EXPECT_DOUBLE_EQ(m.q, 0.01);
+  EXPECT_DOUBLE_EQ(m.r, 0.02);
+  EXPECT_NE(m.note.find("exact likelihood"), std::string::npos) << m.note;
+  // Without q and r the state model means nothing: the ARMA's AR part it is.
+  s.process_variance = 0;
+  m = read_sent_model(s);
+  EXPECT_EQ(m.phi, std::vector<double>({0.6, 0.1}));
+  s.state_ar = {std::nan("")};
+  EXPECT_THROW(read_sent_model(s), std::invalid_argument);
+}
+
 }  // namespace

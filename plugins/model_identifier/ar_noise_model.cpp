@@ -1,0 +1,260 @@
+#include "ar_noise_model.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "arma_transform.hpp"
+#include "quasi_newton.hpp"
+
+namespace model_identifier {
+namespace {
+
+using Matrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxArNoiseOrder, kMaxArNoiseOrder>;
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArNoiseOrder, 1>;
+
+constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
+
+// Stationary covariance of the companion state: P = F P F' + Q, solved as
+// (I - F (x) F) vec P = vec Q (at most 9 unknowns).
+Matrix stationary_covariance(const Matrix& f, double q) {
+  const auto p = f.rows();
+  const auto p2 = p * p;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(p2, p2);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    for (Eigen::Index j = 0; j < p; ++j) {
+      for (Eigen::Index k = 0; k < p; ++k) {
+        for (Eigen::Index l = 0; l < p; ++l) a(i * p + j, k * p + l) -= f(i, k) * f(j, l);
+      }
+    }
+  }
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(p2);
+  b(0) = q;
+  const Eigen::VectorXd x = a.partialPivLu().solve(b);
+  Matrix cov(p, p);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    for (Eigen::Index j = 0; j < p; ++j) cov(i, j) = x(i * p + j);
+  }
+  return 0.5 * (cov + cov.transpose());
+}
+
+double variance_of(std::span<const double> z) {
+  double s = 0.0;
+  for (double v : z) s += v * v;
+  return s / static_cast<double>(z.size());
+}
+
+// A moment start: var(z) split into r = share * var and the state's
+// variance; phi from the Yule-Walker equations of the state's
+// autocovariances (those of z beyond lag 0), shrunk until stationary.
+std::vector<double> moment_start(std::span<const double> z, int p, double share) {
+  const std::size_t n = z.size();
+  std::vector<double> gamma(static_cast<std::size_t>(p) + 1, 0.0);
+  for (int k = 0; k <= p; ++k) {
+    for (std::size_t t = static_cast<std::size_t>(k); t < n; ++t) gamma[k] += z[t] * z[t - k];
+    gamma[k] /= static_cast<double>(n);
+  }
+  const double r = share * gamma[0];
+  const double state0 = gamma[0] - r;
+  Eigen::MatrixXd toeplitz(p, p);
+  Eigen::VectorXd rhs(p);
+  for (int i = 0; i < p; ++i) {
+    rhs(i) = gamma[i + 1];
+    for (int j = 0; j < p; ++j) toeplitz(i, j) = i == j ? state0 : gamma[std::abs(i - j)];
+  }
+  Eigen::VectorXd phi = toeplitz.partialPivLu().solve(rhs);
+  std::vector<double> c(phi.data(), phi.data() + p);
+  for (int tries = 0; tries < 200 && !is_stationary(c); ++tries) {
+    for (double& v : c) v *= 0.9;
+  }
+  double q = state0;
+  for (int k = 0; k < p; ++k) q -= c[k] * gamma[k + 1];
+  if (!(q > 0.0)) q = 0.1 * state0;
+  std::vector<double> x(static_cast<std::size_t>(p) + 2);
+  if (!unconstrain_stationary(c, std::span<double>(x.data(), static_cast<std::size_t>(p)))) {
+    for (int k = 0; k < p; ++k) x[k] = 0.0;
+  }
+  // Variances relative to var(z): the optimizer's steps and its bound then
+  // mean the same on a record in g and one in m/s^2.
+  x[p] = std::log(q / gamma[0]);
+  x[p + 1] = std::log(r / gamma[0]);
+  return x;
+}
+
+struct Natural {
+  std::vector<double> phi;
+  double q = 0.0, r = 0.0;
+};
+
+Natural natural(std::span<const double> x, int p, double var) {
+  Natural out;
+  out.phi.resize(static_cast<std::size_t>(p));
+  constrain_stationary(x.first(static_cast<std::size_t>(p)), out.phi);
+  out.q = var * std::exp(x[p]);
+  out.r = var * std::exp(x[p + 1]);
+  return out;
+}
+
+// Hessian of the log-likelihood in (phi, q, r) by central differences.
+Eigen::MatrixXd hessian(std::span<const double> z, const ArNoiseFit& fit, double var) {
+  const int k = fit.p + 2;
+  Eigen::VectorXd theta(k);
+  for (int i = 0; i < fit.p; ++i) theta(i) = fit.phi[i];
+  theta(fit.p) = fit.q;
+  theta(fit.p + 1) = fit.r;
+  // Steps of about eps^(1/4) of each parameter's scale, the balance of
+  // truncation and rounding for a second difference: phi lives on a scale
+  // of 1 whatever its value (a phi_2 near 0 must not get a step near 0),
+  // q and r on their own size, but not below a hundredth of var(z).
+  Eigen::VectorXd h(k);
+  for (int i = 0; i < k; ++i) {
+    h(i) = i < fit.p ? 1e-4 : 1e-4 * std::max(std::abs(theta(i)), 1e-2 * var);
+  }
+  auto f = [&](const Eigen::VectorXd& t) {
+    return ar_noise_loglike(z, std::span<const double>(t.data(), static_cast<std::size_t>(fit.p)),
+                            t(fit.p), t(fit.p + 1));
+  };
+  Eigen::MatrixXd out(k, k);
+  for (int i = 0; i < k; ++i) {
+    for (int j = i; j < k; ++j) {
+      auto at = [&](double si, double sj) {
+        Eigen::VectorXd t = theta;
+        t(i) += si * h(i);
+        t(j) += sj * h(j);
+        return f(t);
+      };
+      const double v = (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) / (4.0 * h(i) * h(j));
+      out(i, j) = out(j, i) = v;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+double ar_noise_loglike(std::span<const double> z, std::span<const double> phi, double q,
+                        double r) {
+  const auto p = static_cast<Eigen::Index>(phi.size());
+  if (p < 1 || p > kMaxArNoiseOrder || !(q > 0.0) || !(r >= 0.0) || !std::isfinite(q) ||
+      !std::isfinite(r) || !is_stationary(phi)) {
+    return kMinusInfinity;
+  }
+  Matrix f = Matrix::Zero(p, p);
+  for (Eigen::Index j = 0; j < p; ++j) f(0, j) = phi[j];
+  for (Eigen::Index i = 1; i < p; ++i) f(i, i - 1) = 1.0;
+  Matrix cov = stationary_covariance(f, q);
+  Vector state = Vector::Zero(p);
+  double sum = 0.0;
+  bool steady = false;
+  double steady_f = 0.0;
+  Vector steady_gain;
+  for (double zt : z) {
+    const double v = zt - state(0);
+    if (steady) {
+      sum += std::log(steady_f) + v * v / steady_f;
+      state = f * (state + steady_gain * v);
+      continue;
+    }
+    const double ft = cov(0, 0) + r;
+    if (!(ft > 0.0)) return kMinusInfinity;
+    const Vector gain = cov.col(0) / ft;
+    sum += std::log(ft) + v * v / ft;
+    state = f * (state + gain * v);
+    Matrix filtered = cov - gain * cov.row(0);
+    Matrix next = f * filtered * f.transpose();
+    next(0, 0) += q;
+    // Once the predicted covariance stops changing, so do the gain and
+    // the innovation variance: the rest costs O(p) per sample.
+    if ((next - cov).cwiseAbs().maxCoeff() <= 1e-14 * next(0, 0)) {
+      steady = true;
+      steady_f = next(0, 0) + r;
+      steady_gain = next.col(0) / steady_f;
+    }
+    cov = next;
+  }
+  const double n = static_cast<double>(z.size());
+  return -0.5 * (n * std::log(2.0 * std::numbers::pi) + sum);
+}
+
+ArNoiseFit fit_ar_noise(std::span<const double> z, int p) {
+  if (p < 1 || p > kMaxArNoiseOrder) {
+    throw std::invalid_argument("AR + noise fit: p must be in [1, " +
+                                std::to_string(kMaxArNoiseOrder) + "], got " + std::to_string(p));
+  }
+  if (z.size() < static_cast<std::size_t>(10 * (p + 2))) {
+    throw std::invalid_argument("AR + noise fit: " + std::to_string(z.size()) +
+                                " samples are too few for p = " + std::to_string(p));
+  }
+  const double var = variance_of(z);
+  const double n = static_cast<double>(z.size());
+  auto objective = [&](std::span<const double> x) {
+    const Natural m = natural(x, p, var);
+    return -ar_noise_loglike(z, m.phi, m.q, m.r) / n;
+  };
+  ArNoiseFit best;
+  best.p = p;
+  best.llf = kMinusInfinity;
+  QuasiNewtonOptions options;
+  options.bound = 30.0;  // log(r / var) -> -30 is r = 1e-13 var: the boundary r = 0
+  for (double share : {0.1, 0.5, 0.9}) {
+    ++best.starts_tried;
+    const QuasiNewtonResult result = minimize_bfgs(objective, moment_start(z, p, share), options);
+    const double llf = -result.value * n;
+    if (!(llf > best.llf)) continue;
+    const Natural m = natural(result.x, p, var);
+    best.phi = m.phi;
+    best.q = m.q;
+    best.r = m.r;
+    best.llf = llf;
+    best.converged = result.converged;
+    char name[32];
+    std::snprintf(name, sizeof name, "r=%.1f var", share);
+    best.start_won = name;
+  }
+  if (!std::isfinite(best.llf)) {
+    best.note = "no start reached a finite likelihood";
+    return best;
+  }
+  // Boundaries first: there the information matrix says nothing useful.
+  const double tiny = 1e-8 * var;
+  if (best.r < tiny) {
+    best.note =
+        "r is at zero: the record shows no measurement noise apart from the AR innovations, so "
+        "all of the noise is taken as process noise (q)";
+    return best;
+  }
+  if (best.q < tiny) {
+    best.note = "q is at zero: the record looks like measurement noise alone";
+    return best;
+  }
+  const Eigen::MatrixXd information = -hessian(z, best, var);
+  const Eigen::LLT<Eigen::MatrixXd> llt(information);
+  if (llt.info() != Eigen::Success || !information.allFinite()) {
+    best.note =
+        "the likelihood is flat in some direction at the optimum (information matrix not "
+        "positive definite): q and r cannot be told apart from this record";
+    return best;
+  }
+  const Eigen::MatrixXd covariance =
+      llt.solve(Eigen::MatrixXd::Identity(information.rows(), information.cols()));
+  for (Eigen::Index i = 0; i < covariance.rows(); ++i) {
+    best.std_errors.push_back(std::sqrt(covariance(i, i)));
+  }
+  const double se_q = best.std_errors[p], se_r = best.std_errors[p + 1];
+  best.identifiable = se_q < best.q && se_r < best.r;
+  if (!best.identifiable) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "q and r are not identifiable from this record: q = %.3g +- %.2g, r = %.3g +- "
+                  "%.2g (a standard error larger than its estimate)",
+                  best.q, se_q, best.r, se_r);
+    best.note = text;
+  }
+  return best;
+}
+
+}  // namespace model_identifier
