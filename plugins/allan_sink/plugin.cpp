@@ -131,6 +131,10 @@ class AllanSink : public driftflow::Node {
       s.rate = rate_override_.value_or(batch.sample_rate_hz());
       s.channels = batch.channels();
       s.series.resize(s.channels);
+      // A list shorter than the channels seen so far is wrong already: say
+      // so now, not after the whole capture (finish() checks the rest).
+      channels_seen_ += s.channels;
+      check_channel_lists(channels_seen_, /*complete=*/false);
     }
     const auto v = batch.values();
     if (stream->channels == 1) {
@@ -145,7 +149,7 @@ class AllanSink : public driftflow::Node {
   }
 
   void finish(driftflow::Context& ctx) override {
-    check_channel_lists();
+    check_channel_lists(channels_seen_, /*complete=*/true);
     std::vector<allan::StreamResult> results;
     for (std::size_t port = 0; port < kPorts.size(); ++port) {
       if (streams_[port]) add_results(port, *streams_[port], results);
@@ -207,18 +211,16 @@ class AllanSink : public driftflow::Node {
  private:
   // channel_names / channel_units list the channels of all connected
   // streams, in port order; a list of the wrong length would silently
-  // shift every name, so it is refused.
-  void check_channel_lists() const {
-    std::size_t total = 0;
-    for (const auto& s : streams_) {
-      if (s) total += s->channels;
-    }
+  // shift every name, so it is refused. Before every stream has started
+  // only a list that is already too short is known to be wrong.
+  void check_channel_lists(std::size_t channels, bool complete) const {
     for (const auto& [name, list] : {std::pair{"channel_names", &channel_names_},
                                      std::pair{"channel_units", &channel_units_}}) {
-      if (!list->empty() && list->size() != total) {
+      if (list->empty()) continue;
+      if (list->size() < channels || (complete && list->size() != channels)) {
         throw std::runtime_error("parameter " + std::string(name) + " has " +
                                  std::to_string(list->size()) + " entries for " +
-                                 std::to_string(total) +
+                                 std::to_string(channels) +
                                  " channels (one per channel of the connected streams, in the "
                                  "order raw, filtered, in)");
       }
@@ -292,6 +294,7 @@ class AllanSink : public driftflow::Node {
   allan::KalibrOptions kalibr_;
   std::array<std::optional<Stream>, kPorts.size()> streams_;  // by input index
   std::vector<ChannelKey> keys_;                              // where each result comes from
+  std::size_t channels_seen_ = 0;                             // of the streams started so far
 };
 
 driftflow::PluginInfo describe() {
