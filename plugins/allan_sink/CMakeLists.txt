@@ -4,6 +4,6 @@
 # the framework.
 driftflow_add_core(allan_sink_core
   SOURCES allan.cpp allan_ci.cpp allan_curve.cpp allan_summary.cpp allan_report.cpp
-          noise_fit.cpp noise_units.cpp noise_report.cpp kalibr_yaml.cpp
+          noise_fit.cpp noise_units.cpp noise_report.cpp kalibr_yaml.cpp csv_text.cpp
   LIBS svg_plot Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json)
 driftflow_add_plugin(allan_sink SOURCES plugin.cpp LIBS allan_sink_core nlohmann_json::nlohmann_json)

@@ -1,24 +1,17 @@
 #include "allan_report.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
 #include <utility>
 
+#include "csv_text.hpp"
 #include "noise_report.hpp"
 #include "noise_units.hpp"
 
 namespace allan {
 namespace {
-
-// Shortest text that reads back as the same double (0.01, not 0.01000000000000000021).
-std::string shortest(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
 
 nlohmann::ordered_json or_null(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
@@ -172,14 +165,8 @@ std::string report_csv(const std::vector<StreamResult>& results) {
       line += shortest(p.tau) + "," + std::to_string(p.m) + "," + std::to_string(p.terms) + "," +
               shortest(p.adev) + "," + shortest(p.adev_lo) + "," + shortest(p.adev_hi) + "," +
               shortest(p.edf) + "\n";
-      // Labels and units are free text: quote them as RFC 4180 asks.
-      auto quote = [](const std::string& s) {
-        if (s.find_first_of(",\"\n") == std::string::npos) return s;
-        std::string q = "\"";
-        for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-        return q + "\"";
-      };
-      out += quote(r.label) + "," + quote(r.unit) + line;
+      // Labels and units are free text: quoted as RFC 4180 asks.
+      out += csv_field(r.label) + "," + csv_field(r.unit) + line;
     }
   }
   return out;

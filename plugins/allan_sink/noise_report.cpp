@@ -1,28 +1,16 @@
 #include "noise_report.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
 #include "allan_summary.hpp"
+#include "csv_text.hpp"
 
 namespace allan {
 namespace {
 
-std::string shortest(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
-
-// RFC 4180: a field with a comma, quote or line break is quoted.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
+// A number that is not there (no standard error, no bound) is an empty field.
+std::string number_field(double v) { return std::isfinite(v) ? shortest(v) : std::string(); }
 
 nlohmann::ordered_json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -110,9 +98,9 @@ std::string noise_table_csv(const std::vector<StreamResult>& results, double g) 
         out += csv_field(r.label) + "," + csv_field(r.unit) + "," +
                quantity_name(rate_unit.quantity) + "," +
                csv_field(term_name(t, rate_unit.quantity)) + "," + term_symbol(t) + "," +
-               csv_field(method) + "," + (resolved ? "1" : "0") + "," + shortest(values[k].value) +
-               "," + shortest(errors[k].value) + "," + shortest(bounds[k].value) + "," +
-               csv_field(values[k].unit) + "\n";
+               csv_field(method) + "," + (resolved ? "1" : "0") + "," +
+               number_field(values[k].value) + "," + number_field(errors[k].value) + "," +
+               number_field(bounds[k].value) + "," + csv_field(values[k].unit) + "\n";
       }
     };
     for (NoiseTerm t : kNoiseTerms) {

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,21 +21,14 @@ const nlohmann::json& noise_reference() {
   return j;
 }
 
-// The series as the fixture fitted it: centered by its mean.
+// The series as the fixture fitted it: centered by its mean. Samples are
+// stored here, or are statsmodels_reference.json's series of the same name
+// (stored there, or read from shared/data as that fixture says).
 std::optional<std::vector<double>> centered(const std::string& name) {
   const auto& s = noise_reference()["series"][name];
-  std::optional<std::vector<double>> values;
-  if (s.contains("values")) {
-    values = s["values"].get<std::vector<double>>();
-  } else if (s.contains("values_from")) {
-    values = series_values(name);
-  } else {
-    const std::string path =
-        std::string(DRIFTFLOW_SHARED_DATA_DIR) + "/" + s["data_file"].get<std::string>();
-    if (!std::filesystem::exists(path)) return std::nullopt;
-    values = driftflow::testing::read_csv(path, {.delimiter = ';', .header_lines = 2})
-                 .column(s["column"].get<std::size_t>() - 1);
-  }
+  auto values = s.contains("values") ? std::optional(s["values"].get<std::vector<double>>())
+                                     : series_values(name);
+  if (!values) return std::nullopt;
   double mean = 0.0;
   for (double v : *values) mean += v;
   mean /= static_cast<double>(values->size());
