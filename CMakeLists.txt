@@ -36,6 +36,13 @@ endif()
 if(DRIFTFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # A Debug build is -O0, where every Eigen expression is a chain of calls
+  # and the identifier runs ~200x slower than at -O2 (the regression graph
+  # took over 300 s). -O1 is what ASan's own documentation recommends: the
+  # same reports, assertions still on, a few times the speed of -O0.
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    add_compile_options(-O1)
+  endif()
 endif()
 if(DRIFTFLOW_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

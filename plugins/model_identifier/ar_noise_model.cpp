@@ -13,15 +13,12 @@
 namespace model_identifier {
 namespace {
 
-using Matrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxArNoiseOrder, kMaxArNoiseOrder>;
-using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArNoiseOrder, 1>;
-
 constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
 
 // Stationary covariance of the companion state: P = F P F' + Q, solved as
 // (I - F (x) F) vec P = vec Q (at most 9 unknowns).
-Matrix stationary_covariance(const Matrix& f, double q) {
+template <class Square>
+Square stationary_covariance(const Square& f, double q) {
   const auto p = f.rows();
   const auto p2 = p * p;
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(p2, p2);
@@ -35,7 +32,7 @@ Matrix stationary_covariance(const Matrix& f, double q) {
   Eigen::VectorXd b = Eigen::VectorXd::Zero(p2);
   b(0) = q;
   const Eigen::VectorXd x = a.partialPivLu().solve(b);
-  Matrix cov(p, p);
+  Square cov(p, p);
   for (Eigen::Index i = 0; i < p; ++i) {
     for (Eigen::Index j = 0; j < p; ++j) cov(i, j) = x(i * p + j);
   }
@@ -134,48 +131,89 @@ Eigen::MatrixXd hessian(std::span<const double> z, const ArNoiseFit& fit, double
   return out;
 }
 
+// Sum over the record of log f_t + v_t^2 / f_t (innovation v_t, its
+// variance f_t) by the Kalman filter of the companion form, the state drawn
+// from its stationary distribution; +inf when an innovation variance is not
+// positive. The order is a template parameter so that the state lives in
+// registers: this loop is nearly all of an identification's time.
+template <int P>
+double innovation_sum(std::span<const double> z, std::span<const double> phi_in, double q,
+                      double r) {
+  using Fixed = Eigen::Matrix<double, P, P>;
+  using FixedVector = Eigen::Matrix<double, P, 1>;
+  Fixed f = Fixed::Zero();
+  for (int j = 0; j < P; ++j) f(0, j) = phi_in[j];
+  for (int i = 1; i < P; ++i) f(i, i - 1) = 1.0;
+  Fixed cov = stationary_covariance(f, q);
+  FixedVector state = FixedVector::Zero();
+  double sum = 0.0;
+  std::size_t t = 0;
+  const std::size_t n = z.size();
+  for (; t < n; ++t) {
+    const double v = z[t] - state(0);
+    const double ft = cov(0, 0) + r;
+    if (!(ft > 0.0)) return std::numeric_limits<double>::infinity();
+    const FixedVector gain = cov.col(0) / ft;
+    sum += std::log(ft) + v * v / ft;
+    state = f * (state + gain * v);
+    const Fixed filtered = cov - gain * cov.row(0);
+    Fixed next = f * filtered * f.transpose();
+    next(0, 0) += q;
+    // Once the predicted covariance stops changing, so do the gain and
+    // the innovation variance: the rest costs O(P) per sample.
+    const bool steady = (next - cov).cwiseAbs().maxCoeff() <= 1e-14 * next(0, 0);
+    cov = next;
+    if (steady) {
+      ++t;
+      break;
+    }
+  }
+  if (t == n) return sum;
+  const double steady_f = cov(0, 0) + r;
+  const double log_f = std::log(steady_f);
+  double gain[P], phi[P], x[P];
+  for (int i = 0; i < P; ++i) {
+    gain[i] = cov(i, 0) / steady_f;
+    phi[i] = phi_in[i];
+    x[i] = state(i);
+  }
+  for (; t < n; ++t) {
+    const double v = z[t] - x[0];
+    sum += log_f + v * v / steady_f;
+    // x <- F (x + K v), F the companion matrix: the first row is phi, the
+    // others shift the state down by one.
+    double filtered[P];
+    for (int i = 0; i < P; ++i) filtered[i] = x[i] + gain[i] * v;
+    double top = 0.0;
+    for (int j = 0; j < P; ++j) top += phi[j] * filtered[j];
+    for (int i = P - 1; i > 0; --i) x[i] = filtered[i - 1];
+    x[0] = top;
+  }
+  return sum;
+}
+
 }  // namespace
 
 double ar_noise_loglike(std::span<const double> z, std::span<const double> phi, double q,
                         double r) {
-  const auto p = static_cast<Eigen::Index>(phi.size());
+  const auto p = static_cast<int>(phi.size());
   if (p < 1 || p > kMaxArNoiseOrder || !(q > 0.0) || !(r >= 0.0) || !std::isfinite(q) ||
       !std::isfinite(r) || !is_stationary(phi)) {
     return kMinusInfinity;
   }
-  Matrix f = Matrix::Zero(p, p);
-  for (Eigen::Index j = 0; j < p; ++j) f(0, j) = phi[j];
-  for (Eigen::Index i = 1; i < p; ++i) f(i, i - 1) = 1.0;
-  Matrix cov = stationary_covariance(f, q);
-  Vector state = Vector::Zero(p);
   double sum = 0.0;
-  bool steady = false;
-  double steady_f = 0.0;
-  Vector steady_gain;
-  for (double zt : z) {
-    const double v = zt - state(0);
-    if (steady) {
-      sum += std::log(steady_f) + v * v / steady_f;
-      state = f * (state + steady_gain * v);
-      continue;
-    }
-    const double ft = cov(0, 0) + r;
-    if (!(ft > 0.0)) return kMinusInfinity;
-    const Vector gain = cov.col(0) / ft;
-    sum += std::log(ft) + v * v / ft;
-    state = f * (state + gain * v);
-    Matrix filtered = cov - gain * cov.row(0);
-    Matrix next = f * filtered * f.transpose();
-    next(0, 0) += q;
-    // Once the predicted covariance stops changing, so do the gain and
-    // the innovation variance: the rest costs O(p) per sample.
-    if ((next - cov).cwiseAbs().maxCoeff() <= 1e-14 * next(0, 0)) {
-      steady = true;
-      steady_f = next(0, 0) + r;
-      steady_gain = next.col(0) / steady_f;
-    }
-    cov = next;
+  switch (p) {
+    case 1:
+      sum = innovation_sum<1>(z, phi, q, r);
+      break;
+    case 2:
+      sum = innovation_sum<2>(z, phi, q, r);
+      break;
+    default:
+      sum = innovation_sum<3>(z, phi, q, r);
+      break;
   }
+  if (!std::isfinite(sum)) return kMinusInfinity;
   const double n = static_cast<double>(z.size());
   return -0.5 * (n * std::log(2.0 * std::numbers::pi) + sum);
 }
