@@ -6,11 +6,14 @@
 #include <tuple>
 #include <utility>
 
-#include "csv_text.hpp"
+#include "driftflow/text.hpp"
 #include "noise_report.hpp"
 #include "noise_units.hpp"
 
 namespace allan {
+
+using driftflow::csv_field;
+using driftflow::shortest_text;
 namespace {
 
 nlohmann::ordered_json or_null(const std::optional<double>& v) {
@@ -162,9 +165,9 @@ std::string report_csv(const std::vector<StreamResult>& results) {
       // Built from a string, not `"," + std::string&&`: at -O3 GCC 12 reports
       // a false -Wrestrict overlap in that operator+, a known GCC 12 bug.
       std::string line = ",";
-      line += shortest(p.tau) + "," + std::to_string(p.m) + "," + std::to_string(p.terms) + "," +
-              shortest(p.adev) + "," + shortest(p.adev_lo) + "," + shortest(p.adev_hi) + "," +
-              shortest(p.edf) + "\n";
+      line += shortest_text(p.tau) + "," + std::to_string(p.m) + "," + std::to_string(p.terms) +
+              "," + shortest_text(p.adev) + "," + shortest_text(p.adev_lo) + "," +
+              shortest_text(p.adev_hi) + "," + shortest_text(p.edf) + "\n";
       // Labels and units are free text: quoted as RFC 4180 asks.
       out += csv_field(r.label) + "," + csv_field(r.unit) + line;
     }

@@ -4,13 +4,16 @@
 #include <cstdio>
 
 #include "allan_summary.hpp"
-#include "csv_text.hpp"
+#include "driftflow/text.hpp"
 
 namespace allan {
+
+using driftflow::csv_field;
+using driftflow::shortest_text;
 namespace {
 
 // A number that is not there (no standard error, no bound) is an empty field.
-std::string number_field(double v) { return std::isfinite(v) ? shortest(v) : std::string(); }
+std::string number_field(double v) { return std::isfinite(v) ? shortest_text(v) : std::string(); }
 
 nlohmann::ordered_json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);

@@ -455,15 +455,19 @@ driftflow::PluginInfo describe() {
       port(kOut, "filtered estimate of x"),
       port(kInnovation, "innovations z - x^- (optional)"),
   };
+  // Variances up to 1e100: the Riccati step squares P (at least q) and adds
+  // r, which stays finite there; a variance of 1e308 would make the gain
+  // inf/inf. No sensor's variance, in any unit, comes near the bound.
+  constexpr double kMaxVariance = 1e100;
   info.params = {
       param("phi", ParamType::kDoubleList, "",
             "AR coefficients phi_1..phi_p (empty: from 'model', else AR(1) estimated as "
             "c(2)/c(1))")
           .range(-10, 10),
       param("q", ParamType::kDouble, "", "process variance (empty: from 'model' or estimated)")
-          .range(0, {}),
+          .range(0, kMaxVariance),
       param("r", ParamType::kDouble, "", "measurement variance (empty: from 'model' or estimated)")
-          .range(0, {}),
+          .range(0, kMaxVariance),
       param("covariance", ParamType::kString, "textbook",
             "textbook: P- = Phi P Phi' + Q; paper: the study's P- = P + Q")
           .one_of({"textbook", "paper"}),
@@ -472,7 +476,7 @@ driftflow::PluginInfo describe() {
           .one_of({"adaptive", "steady"}),
       param("p0", ParamType::kDouble, "",
             "initial covariance p0 * I (empty: the model's stationary state covariance)")
-          .range(0, {}),
+          .range(0, kMaxVariance),
       param("estimate_samples", ParamType::kInt, "0",
             "samples used to estimate missing phi/q/r (0: the whole stream, buffered)")
           .range(0, {}),

@@ -38,8 +38,9 @@ Centering::Centering(Config config) : config_(std::move(config)) {
   if (nch == 0) throw std::invalid_argument("channels must be >= 1");
   sum_.assign(nch, 0.0);
   compensation_.assign(nch, 0.0);
+  sum_exponent_.assign(nch, 0);
   mean_.assign(nch, 0.0);
-  removed_sum_.assign(nch, 0.0);
+  average_removed_.assign(nch, 0.0);
   switch (config_.mode) {
     case Mode::kAll:
       break;
@@ -87,22 +88,38 @@ std::size_t Centering::observe(std::span<const double> values) {
     n = static_cast<std::size_t>(std::min<std::uint64_t>(n, config_.first_samples - observed_));
   }
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t c = 0; c < nch; ++c) {
-      // Neumaier summation: the sum of 10^7 values near -9.8 keeps its digits.
-      const double x = values[i * nch + c];
-      const double t = sum_[c] + x;
-      compensation_[c] += std::abs(sum_[c]) >= std::abs(x) ? (sum_[c] - t) + x : (x - t) + sum_[c];
-      sum_[c] = t;
-    }
+    for (std::size_t c = 0; c < nch; ++c) add(c, values[i * nch + c]);
   }
   observed_ += n;
   if (config_.mode == Mode::kFirst && observed_ == config_.first_samples) compute_mean();
   return n;
 }
 
+void Centering::add(std::size_t c, double x) {
+  // Below 2^1000 two more terms of at most the largest double, scaled, cannot
+  // overflow the sum; above it, sum and compensation are halved 64 times
+  // over (exactly) and so is every value added after.
+  constexpr double kLimit = 0x1p1000;
+  constexpr int kStep = 64;
+  double scaled = sum_exponent_[c] == 0 ? x : std::ldexp(x, -sum_exponent_[c]);
+  double t = sum_[c] + scaled;
+  while (!(std::abs(t) <= kLimit)) {
+    sum_exponent_[c] += kStep;
+    sum_[c] = std::ldexp(sum_[c], -kStep);
+    compensation_[c] = std::ldexp(compensation_[c], -kStep);
+    scaled = std::ldexp(x, -sum_exponent_[c]);
+    t = sum_[c] + scaled;
+  }
+  // Neumaier summation: the sum of 10^7 values near -9.8 keeps its digits.
+  compensation_[c] +=
+      std::abs(sum_[c]) >= std::abs(scaled) ? (sum_[c] - t) + scaled : (scaled - t) + sum_[c];
+  sum_[c] = t;
+}
+
 void Centering::compute_mean() {
   for (std::size_t c = 0; c < config_.channels; ++c) {
     mean_[c] = (sum_[c] + compensation_[c]) / static_cast<double>(observed_);
+    if (sum_exponent_[c] != 0) mean_[c] = std::ldexp(mean_[c], sum_exponent_[c]);
   }
   ready_ = true;
 }
@@ -139,7 +156,11 @@ void Centering::apply(std::span<double> values) {
           for (std::size_t c = 0; c < nch; ++c) values[i * nch + c] -= mean_[c];
         }
       }
-      for (std::size_t c = 0; c < nch; ++c) removed_sum_[c] += static_cast<double>(n) * mean_[c];
+      if (n > 0) {
+        const double share = static_cast<double>(n) / static_cast<double>(applied_ + n);
+        for (std::size_t c = 0; c < nch; ++c)
+          average_removed_[c] += (mean_[c] - average_removed_[c]) * share;
+      }
       break;
     case Mode::kRunningCumulative:
       for (std::size_t i = 0; i < n; ++i) {
@@ -147,7 +168,7 @@ void Centering::apply(std::span<double> values) {
         for (std::size_t c = 0; c < nch; ++c) {
           double& x = values[i * nch + c];
           mean_[c] += (x - mean_[c]) * inv_k;  // Welford update, includes x
-          removed_sum_[c] += mean_[c];
+          average_removed_[c] += (mean_[c] - average_removed_[c]) * inv_k;
           x -= mean_[c];
         }
       }
@@ -155,10 +176,11 @@ void Centering::apply(std::span<double> values) {
     case Mode::kRunningExponential:
       for (std::size_t i = 0; i < n; ++i) {
         const double a = (applied_ + i == 0) ? 1.0 : alpha_;  // m_0 = x_0
+        const double inv_k = 1.0 / static_cast<double>(applied_ + i + 1);
         for (std::size_t c = 0; c < nch; ++c) {
           double& x = values[i * nch + c];
           mean_[c] += a * (x - mean_[c]);
-          removed_sum_[c] += mean_[c];
+          average_removed_[c] += (mean_[c] - average_removed_[c]) * inv_k;
           x -= mean_[c];
         }
       }
@@ -173,12 +195,7 @@ Report Centering::report() const {
   r.samples = applied_;
   r.samples_in_mean = (config_.mode == Mode::kAll || config_.mode == Mode::kFirst) ? observed_ : 0;
   r.mean = mean_;
-  r.average_removed.assign(config_.channels, 0.0);
-  if (applied_ > 0) {
-    for (std::size_t c = 0; c < config_.channels; ++c) {
-      r.average_removed[c] = removed_sum_[c] / static_cast<double>(applied_);
-    }
-  }
+  r.average_removed = average_removed_;
   return r;
 }
 

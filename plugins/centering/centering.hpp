@@ -70,9 +70,16 @@ class Centering {
   bool ready_ = false;
   std::uint64_t observed_ = 0;
   std::uint64_t applied_ = 0;
-  std::vector<double> sum_, compensation_;  // Neumaier-compensated sums
+  void add(std::size_t channel, double x);
+  // Neumaier-compensated sums of x * 2^-sum_exponent_: the exponent grows
+  // (by exact powers of two) only when a sum would overflow, so records of
+  // values near 1e305 have a finite mean and ordinary ones the same bits.
+  std::vector<double> sum_, compensation_;
+  std::vector<int> sum_exponent_;
   std::vector<double> mean_;
-  std::vector<double> removed_sum_;
+  // Running mean of the removed values (a sum of them overflows where the
+  // mean is near the largest double).
+  std::vector<double> average_removed_;
   double alpha_ = 0.0;
 };
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <driftflow/plugin.hpp>
+#include <driftflow/text.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -100,13 +101,15 @@ class CsvSink : public Node {
       const std::string base = label.empty() ? "value" : label;
       for (std::size_t c = 0; c < channels_; ++c) {
         if (index_and_time_ || c > 0) pending_ += ',';
-        pending_ += base;
         // Appended piecewise, not `"_" + std::string&&`: at -O3 GCC 12 reports a
         // false -Wrestrict overlap in that operator+, a known GCC 12 bug.
+        std::string name = base;
         if (channels_ > 1) {
-          pending_ += '_';
-          pending_ += std::to_string(c + 1);
+          name += '_';
+          name += std::to_string(c + 1);
         }
+        // A label with a comma, quote or line break stays one field (RFC 4180).
+        pending_ += driftflow::csv_field(name);
       }
       pending_ += '\n';
     }

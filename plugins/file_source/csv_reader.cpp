@@ -45,12 +45,28 @@ CsvReader::CsvReader(std::istream& in, std::string name, CsvOptions options)
   }
 }
 
+// Spreadsheet tools on Windows start UTF-8 text with a byte-order mark; left
+// in place it makes the first number (or the first header name) unreadable.
+// UTF-16 text would read as numbers interleaved with NUL bytes: refused.
+void CsvReader::strip_byte_order_mark(std::string& text) const {
+  if (text.starts_with("\xEF\xBB\xBF")) {
+    text.erase(0, 3);
+    return;
+  }
+  if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+    throw std::runtime_error(where() + "the file is UTF-16 text (byte-order mark " +
+                             (text[0] == '\xFF' ? "FF FE" : "FE FF") +
+                             "); save it as UTF-8 or ASCII text");
+  }
+}
+
 std::string CsvReader::where() const { return name_ + ":" + std::to_string(line_) + ": "; }
 
 bool CsvReader::next_data_line(std::string& text) {
   while (std::getline(in_, text)) {
     ++line_;
     if (!text.empty() && text.back() == '\r') text.pop_back();  // CRLF files
+    if (line_ == 1) strip_byte_order_mark(text);
     if (line_ <= options_.skip_lines) {
       if (line_ == options_.header_line) header_text_ = text;
       continue;

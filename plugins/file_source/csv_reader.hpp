@@ -43,6 +43,7 @@ class CsvReader {
 
  private:
   bool next_data_line(std::string& text);
+  void strip_byte_order_mark(std::string& text) const;
   bool is_header(const std::string& text) const;
   void split(const std::string& text, std::vector<std::string>& fields) const;
   void resolve_columns(const std::vector<std::string>& header);

@@ -3,6 +3,7 @@
 // real T-stick record against numpy (skipped where ../shared/data is absent).
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,46 @@ TEST_F(AllanCli, VerbRejectsABadTauGridAndAMissingRate) {
   r = run({"allan", (dir_ / "missing.csv").string(), "--rate", "100"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.csv"), std::string::npos) << r.err;
+}
+
+// Two interleaved channels of raw float32 (--format f32 --channels 2) give
+// the curves of the same values written as two text columns; --column on a
+// binary record is refused, since all of its channels are analysed.
+TEST_F(AllanCli, VerbReadsABinaryRecordAsItsTextTwin) {
+  const auto a = allan_test::white(4000, 2e-3, 5), b = allan_test::white(4000, 3e-3, 6);
+  // Each float as the decimal text of its own (double) value: the two files
+  // then hold the same numbers, not merely close ones.
+  auto exact = [](float v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, static_cast<double>(v)).ptr);
+  };
+  std::vector<float> interleaved;
+  std::string text;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
+    interleaved.insert(interleaved.end(), {fa, fb});
+    text += exact(fa) + "," + exact(fb) + "\n";
+  }
+  driftflow::testing::write_text(dir_ / "two.csv", text);
+  std::ofstream(dir_ / "two.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(interleaved.data()),
+             static_cast<std::streamsize>(interleaved.size() * sizeof(float)));
+  const auto from_text =
+      run({"allan", (dir_ / "two.csv").string(), "--rate", "100", "--column", "1,2"});
+  const auto from_binary = run({"allan", (dir_ / "two.bin").string(), "--rate", "100", "--format",
+                                "f32", "--channels", "2"});
+  ASSERT_EQ(from_text.exit_code, 0) << from_text.err;
+  ASSERT_EQ(from_binary.exit_code, 0) << from_binary.err;
+  const auto t = nlohmann::json::parse(from_text.out), bin = nlohmann::json::parse(from_binary.out);
+  ASSERT_EQ(bin["streams"].size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(bin["streams"][c]["n"], 4000);
+    EXPECT_EQ(bin["streams"][c]["adev"], t["streams"][c]["adev"]) << "channel " << c;
+  }
+  const auto refused = run(
+      {"allan", (dir_ / "two.bin").string(), "--rate", "100", "--format", "f32", "--column", "2"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--column applies to text records"), std::string::npos) << refused.err;
 }
 
 TEST_F(AllanCli, GraphWithRawAndFilteredPortsWritesJsonCsvAndSvg) {

@@ -38,12 +38,13 @@ class CsvSinkFormat : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs file_source(input) -> csv_sink and returns the exit code.
-  int run(const fs::path& input, const std::string& sink_params) {
+  // `label` as written in the graph file (pbtxt escapes).
+  int run(const fs::path& input, const std::string& sink_params, const std::string& label = "x") {
     const auto graph = dir_ / "g.pbtxt";
     std::ofstream(graph) << "name: \"csv\"\n"
                          << "node { name: \"src\" plugin: \"file_source\" output_stream: \"x\"\n"
                          << "  param { key: \"path\" value: \"" << input.string() << "\" }\n"
-                         << "  param { key: \"label\" value: \"x\" } }\n"
+                         << "  param { key: \"label\" value: \"" << label << "\" } }\n"
                          << "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"x\"\n"
                          << "  param { key: \"report_file\" value: \"out.csv\" }" << sink_params
                          << " }\n";
@@ -117,6 +118,19 @@ TEST_F(CsvSinkFormat, ValuesOnlyWithoutHeader) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(), "1.5\n-0\n");
+}
+
+// A label with a comma, a quote or a line break is one header field, quoted
+// as RFC 4180 asks (quotes doubled), so a CSV reader still sees 3 columns.
+TEST_F(CsvSinkFormat, AHeaderLabelWithCommaQuoteOrLineBreakIsQuoted) {
+  const auto input = dir_ / "in.csv";
+  std::ofstream(input) << "1.5\n";
+  ASSERT_EQ(run(input, "", "accel, \\\"z\\\"\\nm/s^2"), 0)
+      << std::ifstream(dir_ / "log.txt").rdbuf();
+  std::ifstream in(dir_ / "out" / "out.csv");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "index,time_s,\"accel, \"\"z\"\"\nm/s^2\"\n0,0,1.5\n");
 }
 
 }  // namespace

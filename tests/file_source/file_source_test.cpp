@@ -175,3 +175,36 @@ TEST(CsvReader, AFirstLineWithoutNumbersIsTheHeader) {
 
 }  // namespace
 }  // namespace driftflow
+
+namespace driftflow {
+namespace {
+
+// A UTF-8 byte-order mark (what spreadsheet tools on Windows write first)
+// is not part of the first number or of the first header name; UTF-16 text
+// is refused with what it is, never read as numbers.
+TEST(CsvReader, AUtf8ByteOrderMarkIsSkippedAndUtf16IsRefused) {
+  const std::string bom = "\xEF\xBB\xBF";
+  CsvOptions o;
+  EXPECT_EQ(read_all(bom + "1.5\n2.5\n", o), (std::vector<double>{1.5, 2.5}));
+  o.columns = {"accel"};
+  EXPECT_EQ(read_all(bom + "accel,t\n1.5,0\n2.5,1\n", o), (std::vector<double>{1.5, 2.5}));
+  o.skip_lines = 1;
+  o.header_line = 1;
+  EXPECT_EQ(read_all(bom + "accel;t\n1.5;0\n", o), (std::vector<double>{1.5}));
+  EXPECT_THROW(read_all("1,2\n" + bom + "3,4\n", CsvOptions{}), std::runtime_error)
+      << "a mark inside the file is not skipped";
+  try {
+    read_all(std::string("\xFF\xFE"
+                         "1\0\n\0",
+                         6),
+             CsvOptions{});
+    FAIL() << "UTF-16 read as text";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.csv:1: the file is UTF-16 text (byte-order mark FF FE); save it as UTF-8 or "
+                 "ASCII text");
+  }
+}
+
+}  // namespace
+}  // namespace driftflow

@@ -99,6 +99,9 @@ node { name: "sink" plugin: "null_sink" input_stream: "a" })");
   EXPECT_EQ(dot.exit_code, 0);
   EXPECT_NE(dot.out.find("\"src\" -> \"sink\" [label=\"out -> a -> in\"]"), std::string::npos)
       << dot.out;
+  // Graphviz's line break between node name and plugin, not a literal "\n".
+  EXPECT_NE(dot.out.find("\"src\" [label=\"src\\n(test_counter)\"]"), std::string::npos) << dot.out;
+  EXPECT_EQ(dot.out.find("\\\\n"), std::string::npos) << dot.out;
 }
 
 TEST(Cli, PassthroughGraphOutputEqualsItsInput) {

@@ -2,6 +2,8 @@
 // prints identify.json whose best order and ADF agree with statsmodels.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "reference_fixture.hpp"
@@ -29,6 +31,60 @@ TEST(CliIdentify, Arma11SeriesMatchesStatsmodels) {
   EXPECT_NEAR(j["adf"][1]["statistic"].get<double>(), ref["adf"][1]["statistic"].get<double>(),
               1e-6 * std::abs(ref["adf"][1]["statistic"].get<double>()));
   EXPECT_EQ(j["candidates"].size(), 32u);
+}
+
+// The same series as raw float64 (what a logger writes) gives the same
+// identification as its text, with --format or by the .f64 extension; a
+// binary record of two interleaved channels gives its second channel by
+// --column 2; text-only and binary-only options are refused with the option.
+TEST(CliIdentify, BinaryRecordsByFormatOrExtensionGiveTheTextResult) {
+  const auto& ref = reference()["series"]["arma11"];
+  const auto x = ref["values"].get<std::vector<double>>();
+  const driftflow::testing::ScratchDir dir("cli_binary");
+  driftflow::testing::write_column(dir / "x.csv", x);
+  auto write_binary = [](const std::filesystem::path& path, const std::vector<double>& v) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.data()),
+              static_cast<std::streamsize>(v.size() * sizeof(double)));
+  };
+  write_binary(dir / "x.raw", x);
+  write_binary(dir / "x.f64", x);
+  std::vector<double> two;
+  for (double v : x) two.insert(two.end(), {-v, v});
+  write_binary(dir / "two.f64", two);
+  auto identify = [](std::vector<std::string> args) {
+    args.insert(args.begin(), "identify");
+    const auto r = driftflow::testing::run_cli(args, {.merge_stderr = false});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  };
+  const auto text = identify({(dir / "x.csv").string()});
+  for (const auto& binary :
+       {identify({(dir / "x.raw").string(), "--format", "f64"}),
+        identify({(dir / "x.f64").string()}),
+        identify({(dir / "two.f64").string(), "--channels", "2", "--column", "2"})}) {
+    ASSERT_TRUE(binary.is_object());
+    EXPECT_EQ(binary["n"], text["n"]);
+    EXPECT_EQ(binary["best"], text["best"]);
+    EXPECT_EQ(binary["adf"], text["adf"]);
+  }
+  const auto wrong = driftflow::testing::run_cli(
+      {"identify", (dir / "x.f64").string(), "--channels", "2", "--column", "3"});
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.out.find("--column 3: a binary record of 2 channel(s) takes a channel number in "
+                           "[1, 2]"),
+            std::string::npos)
+      << wrong.out;
+  const auto text_channels =
+      driftflow::testing::run_cli({"identify", (dir / "x.csv").string(), "--channels", "2"});
+  EXPECT_EQ(text_channels.exit_code, 2);
+  EXPECT_NE(text_channels.out.find("--channels applies to binary records"), std::string::npos)
+      << text_channels.out;
+  const auto bad =
+      driftflow::testing::run_cli({"identify", (dir / "x.raw").string(), "--format", "f16"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("--format: expected csv, f32 or f64, got 'f16'"), std::string::npos)
+      << bad.out;
 }
 
 }  // namespace

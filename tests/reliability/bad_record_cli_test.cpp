@@ -17,10 +17,6 @@ void write_f32(const std::filesystem::path& path, const std::vector<float>& valu
   testing::write_text(path, bytes);
 }
 
-bool plugin_built(const std::string& name) {
-  return std::filesystem::exists(std::string(DRIFTFLOW_PLUGIN_DIR) + "/" + name + ".so");
-}
-
 TEST(BadRecordCli, NanAndInfInACsvAreRefusedWithTheLine) {
   const testing::ScratchDir dir("rel_nan_csv");
   testing::write_text(dir / "nan.csv", "1\n2\nnan\n3\n");

@@ -29,6 +29,12 @@ inline testing::ProcessResult run_graph_text(const std::filesystem::path& dir,
   return cli_with_test_plugins(args);
 }
 
+// Whether the plugin NAME was built in this tree (a DRIFTFLOW_ONLY build
+// may leave it out; tests of its graphs skip then).
+inline bool plugin_built(const std::string& name) {
+  return std::filesystem::exists(std::string(DRIFTFLOW_PLUGIN_DIR) + "/" + name + ".so");
+}
+
 inline bool has(const testing::ProcessResult& r, const std::string& text) {
   return r.out.find(text) != std::string::npos;
 }

@@ -4,9 +4,10 @@
 // refuses a library whose number differs: any change to a type that crosses
 // the boundary (PluginInfo, Node, Context, Params, Batch, the messages) bumps it.
 // Version 2: typed ports, span batches from engine pools, role from ports.
+// Version 3: an output port says whether it may carry non-finite values.
 #include <cstdint>
 
-#define DRIFTFLOW_ABI_VERSION 2u
+#define DRIFTFLOW_ABI_VERSION 3u
 
 namespace driftflow {
 inline constexpr std::uint32_t kAbiVersion = DRIFTFLOW_ABI_VERSION;

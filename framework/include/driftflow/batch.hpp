@@ -69,7 +69,9 @@ class OutputBatch {
   OutputBatch& operator=(const OutputBatch&) = delete;
 
   std::span<double> values() { return batch_->values_; }
+  std::span<const double> values() const { return batch_->values_; }
   std::uint32_t channels() const { return batch_->channels_; }
+  std::uint64_t first_index() const { return batch_->first_index_; }
   std::size_t samples() const { return batch_->samples(); }
   // Fewer samples than allocated (a filter that emits part of a batch).
   void shrink(std::size_t samples);

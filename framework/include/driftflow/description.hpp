@@ -23,6 +23,16 @@ struct PortSpec {
   bool optional = false;
   std::string help;
   PortIndex index = 0;  // among the inputs, or among the outputs
+  // Every stream is finite where it enters a graph (sources refuse NaN and
+  // infinity), so the engine stops a run when a node emits a non-finite
+  // value on an output: an overflow or a 0/0 in that node, named there
+  // rather than found as NaN rows in a result. An output whose values may
+  // be non-finite by design (a gap marker, say) declares it.
+  bool may_emit_non_finite = false;
+  PortSpec& allow_non_finite() {
+    may_emit_non_finite = true;
+    return *this;
+  }
 };
 
 struct ParamSpec {

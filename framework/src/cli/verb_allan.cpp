@@ -4,7 +4,6 @@
 // implementation) and prints its allan.json.
 #include <unistd.h>
 
-#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,35 +11,16 @@
 #include <string>
 
 #include "cli/graph_session.hpp"
+#include "cli/quoted.hpp"
+#include "cli/record_source.hpp"
 #include "cli/verb.hpp"
+#include "driftflow/text.hpp"
 
 namespace driftflow::cli {
 namespace {
 
-// A string literal of protobuf text format.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + '"';
-}
-
-// A number as text that reads back as the same double (std::to_string
-// would round 1/3 Hz to 0.333333 and 1e-7 Hz to 0).
-std::string exact(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
-
 struct AllanArgs {
-  std::string file;
+  RecordOptions record;
   double rate = 0.0;
   std::string column = "1";
   std::string unit;
@@ -63,15 +43,16 @@ std::string graph_text(const AllanArgs& a) {
   };
   g << "name: \"allan\"\nnode {\n  name: \"source\"\n  plugin: \"file_source\"\n"
     << "  output_stream: \"samples\"\n";
-  param("path", a.file);
-  param("columns", a.column);
-  param("sample_rate_hz", exact(a.rate));
+  g << record_params(a.record);
+  param("sample_rate_hz", shortest_text(a.rate));
   // Several units (one per column) go to the sink; the source carries one.
   const bool per_column_units = a.unit.find(',') != std::string::npos;
   param("unit", per_column_units ? "" : a.unit);
   param("label", a.label);
-  param("delimiter", a.delimiter);
-  param("skip_lines", std::to_string(a.skip_lines));
+  if (record_format(a.record) == "csv") {
+    param("delimiter", a.delimiter);
+    param("skip_lines", std::to_string(a.skip_lines));
+  }
   g << "}\nnode {\n  name: \"allan\"\n  plugin: \"allan_sink\"\n  input_stream: \"in:samples\"\n";
   param("tau", a.tau);
   param("ci", a.ci);
@@ -80,7 +61,7 @@ std::string graph_text(const AllanArgs& a) {
   param("fit_terms", a.fit_terms);
   if (!a.kalibr.empty()) {
     param("kalibr_file", "imu.yaml");
-    param("kalibr_inflation", exact(a.kalibr_inflation));
+    param("kalibr_inflation", shortest_text(a.kalibr_inflation));
   }
   param("title", "Allan deviation of " + a.label);
   g << "}\n";
@@ -92,12 +73,17 @@ int allan_verb(const std::vector<std::string>& args) {
   GraphOptions options;
   AllanArgs a;
   po::options_description description("allan options");
-  description.add_options()("file", po::value(&a.file)->required(), "recorded series (CSV/text)")(
+  description.add_options()("file", po::value(&a.record.path)->required(),
+                            "recorded series (text, or raw f32/f64)")(
+      "format", po::value(&a.record.format),
+      "csv, f32 or f64 (raw little-endian, interleaved); default: from the extension "
+      "(.f32, .f64, else csv)")("channels", po::value(&a.record.channels),
+                                "binary: interleaved channels, each analysed (default 1)")(
       "rate", po::value(&a.rate)->required(), "sample rate in Hz")(
-      "column", po::value(&a.column),
+      "column", po::value(&a.record.columns),
       "1-based column number or header name (default 1); several, comma-separated, "
-      "analyse each (e.g. 6,7,8,9,10,11 for accel and gyro x/y/z)")("columns", po::value(&a.column),
-                                                                    "the same as --column")(
+      "analyse each (e.g. 6,7,8,9,10,11 for accel and gyro x/y/z)")(
+      "columns", po::value(&a.record.columns), "the same as --column")(
       "unit", po::value(&a.unit),
       "unit of the values, e.g. m/s^2 (enables the mg values), or one per column, "
       "comma-separated (e.g. m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s)")(
@@ -128,7 +114,20 @@ int allan_verb(const std::vector<std::string>& args) {
               << "'\nusage: " << usage << '\n';
     return kExitUsage;
   }
-  if (a.label.empty()) a.label = std::filesystem::path(a.file).filename().string();
+  try {
+    const bool binary = record_format(a.record) != "csv";
+    for (const char* text_only : {"column", "columns", "delimiter", "skip-lines"}) {
+      if (binary && vm.count(text_only)) {
+        throw std::invalid_argument(std::string("--") + text_only +
+                                    " applies to text records; a binary record's " +
+                                    "channels are all analysed (--channels)");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "driftflow allan: " << e.what() << "\nusage: " << usage << '\n';
+    return kExitUsage;
+  }
+  if (a.label.empty()) a.label = std::filesystem::path(a.record.path).filename().string();
 
   // Results go to a private folder unless --out keeps them.
   namespace fs = std::filesystem;

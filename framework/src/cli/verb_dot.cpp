@@ -2,19 +2,14 @@
 #include <iostream>
 
 #include "cli/graph_session.hpp"
+#include "cli/quoted.hpp"
 #include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {
 
-std::string dot_id(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
+// A Graphviz quoted string; a line break in the text becomes Graphviz's \n.
+std::string dot_id(const std::string& text) { return quoted(text); }
 
 int dot_verb(const std::vector<std::string>& args) {
   GraphOptions options;
@@ -24,8 +19,7 @@ int dot_verb(const std::vector<std::string>& args) {
   std::cout << "digraph " << dot_id(graph->name) << " {\n  rankdir=LR;\n  node [shape=box];\n";
   for (const auto& node : graph->nodes) {
     std::cout << "  " << dot_id(node.name)
-              << " [label=" << dot_id(node.name + "\\n(" + node.plugin->info().name + ")")
-              << "];\n";
+              << " [label=" << dot_id(node.name + "\n(" + node.plugin->info().name + ")") << "];\n";
   }
   for (const auto& [name, stream] : graph->streams) {
     for (const auto& consumer : stream.consumers) {

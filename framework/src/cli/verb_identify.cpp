@@ -3,34 +3,35 @@
 // other; identify.json is printed to stdout. No second code path.
 #include <unistd.h>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "cli/graph_session.hpp"
+#include "cli/quoted.hpp"
+#include "cli/record_source.hpp"
 #include "cli/verb.hpp"
 
 namespace driftflow::cli {
 namespace {
 
-std::string pbtxt_string(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 int identify_verb(const std::vector<std::string>& args) {
   namespace po = boost::program_options;
   GraphOptions options;
-  std::string file, column = "1", criterion = "aic";
+  RecordOptions record;
+  std::string criterion = "aic";
   int max_p = 3, max_q = 3;
   po::options_description description("identify options");
-  description.add_options()("file", po::value(&file)->required(), "data file (csv, f32, f64)")(
-      "column", po::value(&column), "column: 1-based index or header name (default 1)")(
+  description.add_options()("file", po::value(&record.path)->required(),
+                            "data file (csv, f32, f64)")(
+      "format", po::value(&record.format),
+      "csv, f32 or f64 (raw little-endian, interleaved); default: from the extension "
+      "(.f32, .f64, else csv)")(
+      "column", po::value(&record.columns),
+      "column: 1-based index or header name (default 1); of a binary record, the channel")(
+      "channels", po::value(&record.channels), "binary: interleaved channels (default 1)")(
       "max-p", po::value(&max_p), "largest AR order (default 3)")("max-q", po::value(&max_q),
                                                                   "largest MA order (default 3)")(
       "criterion", po::value(&criterion), "aic or bic (default aic)")(
@@ -40,10 +41,30 @@ int identify_verb(const std::vector<std::string>& args) {
   positional.add("file", 1);
   po::variables_map vm;
   if (auto code = parse_verb_args(args,
-                                  "driftflow identify FILE [--column K] [--max-p 3] [--max-q 3] "
-                                  "[--criterion aic|bic] [--center]",
+                                  "driftflow identify FILE [--format csv|f32|f64] [--column K] "
+                                  "[--max-p 3] [--max-q 3] [--criterion aic|bic] [--center]",
                                   description, positional, vm)) {
     return *code;
+  }
+  // Of a binary record, --column picks one of its interleaved channels.
+  std::string channel = "0";
+  try {
+    if (record_format(record) != "csv") {
+      int k = 0;
+      const auto [end, ec] =
+          std::from_chars(record.columns.data(), record.columns.data() + record.columns.size(), k);
+      if (ec != std::errc() || end != record.columns.data() + record.columns.size() || k < 1 ||
+          k > record.channels) {
+        throw std::invalid_argument("--column " + record.columns + ": a binary record of " +
+                                    std::to_string(record.channels) +
+                                    " channel(s) takes a channel number in [1, " +
+                                    std::to_string(record.channels) + "]");
+      }
+      channel = std::to_string(k - 1);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "driftflow identify: " << e.what() << '\n';
+    return kExitUsage;
   }
   const std::filesystem::path out_dir =
       std::filesystem::temp_directory_path() /
@@ -52,13 +73,13 @@ int identify_verb(const std::vector<std::string>& args) {
   std::ostringstream graph;
   graph << "name: \"identify\"\n"
         << "node { name: \"source\" plugin: \"file_source\" output_stream: \"raw\"\n"
-        << "  param { key: \"path\" value: " << pbtxt_string(file) << " }\n"
-        << "  param { key: \"columns\" value: " << pbtxt_string(column) << " } }\n"
+        << record_params(record) << "}\n"
         << "node { name: \"identifier\" plugin: \"model_identifier\" input_stream: \"in:raw\"\n"
         << "  output_stream: \"out:passed\"\n"
+        << "  param { key: \"channel\" value: \"" << channel << "\" }\n"
         << "  param { key: \"max_p\" value: \"" << max_p << "\" }\n"
         << "  param { key: \"max_q\" value: \"" << max_q << "\" }\n"
-        << "  param { key: \"criterion\" value: " << pbtxt_string(criterion) << " }\n"
+        << "  param { key: \"criterion\" value: " << quoted(criterion) << " }\n"
         << "  param { key: \"center\" value: \"" << (vm.count("center") ? "true" : "false")
         << "\" } }\n"
         << "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"passed\"\n"

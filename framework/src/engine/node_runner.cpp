@@ -1,18 +1,11 @@
 #include "engine/node_runner.hpp"
 
-#include <charconv>
+#include <cmath>
+
+#include "driftflow/text.hpp"
+#include "engine/finite_scan.hpp"
 
 namespace driftflow {
-namespace {
-
-// Shortest text that reads back as the same double.
-std::string format_double(double value) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-  return std::string(text, end);
-}
-
-}  // namespace
 
 NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShared& shared)
     : name_(node.name), instance_(std::move(instance)), shared_(shared) {
@@ -25,6 +18,7 @@ NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShare
       if (outputs_.size() <= spec.index) outputs_.resize(spec.index + 1);
       outputs_[spec.index].name = spec.name;
       outputs_[spec.index].kind = spec.kind;
+      outputs_[spec.index].may_emit_non_finite = spec.may_emit_non_finite;
     }
   }
 }
@@ -147,8 +141,8 @@ void NodeRunner::check_stream_constants(InputState& in, const Batch& batch) {
     changed =
         "channels from " + std::to_string(in.channels) + " to " + std::to_string(batch.channels());
   } else if (batch.sample_rate_hz() != in.sample_rate_hz) {
-    changed = "sample rate from " + format_double(in.sample_rate_hz) + " Hz to " +
-              format_double(batch.sample_rate_hz()) + " Hz";
+    changed = "sample rate from " + shortest_text(in.sample_rate_hz) + " Hz to " +
+              shortest_text(batch.sample_rate_hz()) + " Hz";
   } else if (batch.unit() != in.unit) {
     changed = "unit from '" + in.unit + "' to '" + batch.unit() + "'";
   }
@@ -241,7 +235,24 @@ void NodeRunner::emit(const Output<Samples>& port, OutputBatch batch) {
   auto& out = output(port.index, MessageKind::kBatch);
   if (!batch) throw std::logic_error("emit on '" + out.name + "' of an empty OutputBatch");
   if (out.links.empty()) return;
+  if (!out.may_emit_non_finite && !all_finite(batch.values())) refuse_non_finite(out, batch);
   send(out, batch.release());
+}
+
+void NodeRunner::refuse_non_finite(const OutputState& out, const OutputBatch& batch) const {
+  const std::span<const double> values = batch.values();
+  const std::size_t at = first_non_finite(values);
+  const double v = values[at];
+  const std::size_t channels = batch.channels();
+  throw std::runtime_error(
+      "output '" + out.name + "' emitted " +
+      (std::isnan(v) ? "NaN"
+       : v > 0       ? "+inf"
+                     : "-inf") +
+      " at sample " + std::to_string(batch.first_index() + at / channels) +
+      (channels > 1 ? " channel " + std::to_string(at % channels + 1) : std::string()) +
+      ", but every stream is finite where it enters the graph: this node's arithmetic "
+      "overflowed or divided zero by zero (check its parameters against the data's scale)");
 }
 
 void NodeRunner::forward(const Output<Samples>& port, const Batch& batch) {

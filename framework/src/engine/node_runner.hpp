@@ -104,6 +104,7 @@ class NodeRunner final : public Context {
     std::vector<std::unique_ptr<Link>> links;
     std::uint64_t sequence = 0;
     std::uint64_t samples = 0;
+    bool may_emit_non_finite = false;  // PortSpec::may_emit_non_finite
     std::unique_ptr<BatchPool> pool = std::make_unique<BatchPool>();
   };
 
@@ -113,6 +114,7 @@ class NodeRunner final : public Context {
   void check_sequence(InputState& input, std::uint64_t sequence);
   void check_stream_constants(InputState& input, const Batch& batch);
   void send(OutputState& output, BatchPtr&& batch);
+  void refuse_non_finite(const OutputState& output, const OutputBatch& batch) const;
   void end_outputs();
   void input_ended(InputState& input, PortIndex port);
   // Runs one call into the node; its exceptions become this node's failure.

@@ -1,0 +1,37 @@
+#include "cli/record_source.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "cli/quoted.hpp"
+
+namespace driftflow::cli {
+
+std::string record_format(const RecordOptions& record) {
+  std::string format = record.format;
+  if (format.empty()) {
+    const std::string extension = std::filesystem::path(record.path).extension().string();
+    format = extension == ".f32" ? "f32" : extension == ".f64" ? "f64" : "csv";
+  }
+  if (format != "csv" && format != "f32" && format != "f64") {
+    throw std::invalid_argument("--format: expected csv, f32 or f64, got '" + format + "'");
+  }
+  if (format == "csv" && record.channels != 1) {
+    throw std::invalid_argument("--channels applies to binary records (f32, f64); '" + record.path +
+                                "' is read as text: give --column instead");
+  }
+  return format;
+}
+
+std::string record_params(const RecordOptions& record) {
+  const std::string format = record_format(record);
+  auto param = [](const std::string& key, const std::string& value) {
+    return "  param { key: " + quoted(key) + " value: " + quoted(value) + " }\n";
+  };
+  std::string out = param("path", record.path) + param("format", format);
+  out += format == "csv" ? param("columns", record.columns)
+                         : param("channels", std::to_string(record.channels));
+  return out;
+}
+
+}  // namespace driftflow::cli

@@ -1,0 +1,25 @@
+#pragma once
+// What the verbs that analyse one recorded file (identify, allan) share:
+// the file_source node they put in front of their graph, with the record's
+// format from --format or the file's extension.
+#include <string>
+
+namespace driftflow::cli {
+
+struct RecordOptions {
+  std::string path;
+  std::string format;         // csv, f32, f64; empty: from the extension (.f32, .f64, else csv)
+  std::string columns = "1";  // text: file_source columns
+  int channels = 1;           // binary: interleaved channels
+};
+
+// The record's format: `format` when given, else from the extension.
+// Throws std::invalid_argument naming the option for a format that is none
+// of csv, f32, f64, or --channels given with a text record.
+std::string record_format(const RecordOptions& record);
+
+// `param { ... }` lines of the file_source node for the record: path,
+// format and columns (text) or channels (binary).
+std::string record_params(const RecordOptions& record);
+
+}  // namespace driftflow::cli
