@@ -42,6 +42,11 @@ if(DRIFTFLOW_SANITIZE)
   # same reports, assertions still on, a few times the speed of -O0.
   if(CMAKE_BUILD_TYPE STREQUAL "Debug")
     add_compile_options(-O1)
+    # At -O1 with ASan's instrumentation GCC 12 reports uninitialized reads
+    # inside libstdc++'s <regex> and std::function that are not there (known
+    # false positives of -Wmaybe-uninitialized, which depend on the optimizer);
+    # the normal build keeps the warning as an error.
+    add_compile_options(-Wno-error=maybe-uninitialized)
   endif()
 endif()
 if(DRIFTFLOW_TSAN)

@@ -43,10 +43,25 @@ char delimiter_of(const std::string& name) {
   return 0;
 }
 
+// A batch holds batch_size x channels doubles: both in range still make
+// 2^30 of them (8 GiB for a file of a few bytes). 2^24 values (128 MiB)
+// is far above what any batch needs to reach full speed.
+constexpr std::int64_t kMaxBatchValues = std::int64_t{1} << 24;
+
+std::string check_params(const Params& p) {
+  const std::int64_t batch = p.get<std::int64_t>("batch_size");
+  const std::int64_t channels =
+      p.get<std::string>("format") == "csv" ? 1 : p.get<std::int64_t>("channels");
+  if (batch * channels <= kMaxBatchValues) return {};
+  return "batch_size " + std::to_string(batch) + " x channels " + std::to_string(channels) + " = " +
+         std::to_string(batch * channels) + " values per batch, more than " +
+         std::to_string(kMaxBatchValues) + " (128 MiB): lower batch_size";
+}
+
 class FileSource : public Node {
  public:
   explicit FileSource(const Params& p)
-      : path_(p.get<std::string>("path")),
+      : path_(checked(p).get<std::string>("path")),
         rate_(p.get<double>("sample_rate_hz")),
         unit_(p.get<std::string>("unit")),
         label_(p.get<std::string>("label")),
@@ -106,13 +121,28 @@ class FileSource : public Node {
     batch.set_first_timestamp_ns(static_cast<std::int64_t>(std::llround(t0 * 1e9)));
     batch.set_unit(unit_);
     batch.set_label(label_);
-    if (realtime_) pace(got);
+    if (realtime_) {
+      const std::size_t due = pace(got, ctx);
+      if (due < got) {
+        if (due > 0) {
+          batch.shrink(due);
+          ctx.emit(kOut, std::move(batch));
+          next_index_ += due;
+        }
+        return false;
+      }
+    }
     ctx.emit(kOut, std::move(batch));
     next_index_ += got;
     return true;
   }
 
   void finish(Context& ctx) override {
+    if (stopped_) {
+      ctx.log(path_ + ": replay stopped after " + std::to_string(next_index_) +
+              " samples (stop requested before the end of the file)");
+      return;
+    }
     if (next_index_ == 0 && !allow_empty_) {
       throw std::runtime_error(path_ +
                                ": no samples (empty file or header only); "
@@ -157,13 +187,30 @@ class FileSource : public Node {
     }
   }
 
-  // Replays at the declared rate: sleeps until the batch's last sample is due.
-  void pace(std::size_t count) {
-    if (!start_) start_ = std::chrono::steady_clock::now();
-    const auto due =
-        *start_ + std::chrono::duration<double>(static_cast<double>(next_index_ + count) / rate_);
-    std::this_thread::sleep_until(
-        std::chrono::time_point_cast<std::chrono::steady_clock::duration>(due));
+  // Replays at the declared rate: sleeps until the batch's last sample is
+  // due, in slices of at most 50 ms so that a stop request (Ctrl-C) takes
+  // effect at once even when a batch spans minutes (1024 samples at 10 Hz).
+  // Returns how many of the batch's `count` samples are due: all of them,
+  // or, when stopped first, those whose time had come.
+  std::size_t pace(std::size_t count, const Context& ctx) {
+    using Clock = std::chrono::steady_clock;
+    if (!start_) start_ = Clock::now();
+    auto due_at = [&](std::size_t samples) {
+      return std::chrono::time_point_cast<Clock::duration>(
+          *start_ +
+          std::chrono::duration<double>(static_cast<double>(next_index_ + samples) / rate_));
+    };
+    const auto due = due_at(count);
+    while (Clock::now() < due) {
+      if (ctx.stop_requested()) {
+        stopped_ = true;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - *start_).count();
+        const double done = std::floor(elapsed * rate_) - static_cast<double>(next_index_);
+        return static_cast<std::size_t>(std::clamp(done, 0.0, static_cast<double>(count)));
+      }
+      std::this_thread::sleep_until(std::min(due, Clock::now() + std::chrono::milliseconds(50)));
+    }
+    return count;
   }
 
   std::string path_;
@@ -172,6 +219,7 @@ class FileSource : public Node {
   std::string label_;
   std::size_t batch_size_;
   bool realtime_;
+  bool stopped_ = false;  // a stop request ended a paced replay early
   bool allow_empty_;
   double time_tolerance_;
   bool nonuniform_is_error_;
@@ -183,6 +231,11 @@ class FileSource : public Node {
   std::vector<CsvRow> rows_;
   std::uint64_t next_index_ = 0;
   bool time_column_given_ = false;
+  static const Params& checked(const Params& p) {
+    if (const std::string why = check_params(p); !why.empty()) throw std::invalid_argument(why);
+    return p;
+  }
+
   bool have_previous_time_ = false;
   double previous_time_ = 0;
   std::uint64_t nonuniform_steps_ = 0;
@@ -193,6 +246,7 @@ PluginInfo describe() {
   PluginInfo info;
   info.name = "file_source";
   info.version = "2.0.0";
+  info.check_params = check_params;
   info.summary = "Replays a recorded file (CSV/text or raw f32/f64) as a sample stream";
   info.ports = {port(kOut, "the selected columns, one channel each")};
   info.params = {

@@ -269,6 +269,11 @@ driftflow::PluginInfo describe() {
       "m/s^2,m/s^2,m/s^2,rad/s,rad/s,rad/s), which allan_sink reads as per-channel units. The "
       "pendulum moves the accelerometer channels only. The full model and the Allan signature "
       "of each term: docs/noise_model.md.";
+  // The same checks as creating the node, so that `validate` refuses them.
+  info.check_params = [](const Params& p) -> std::string {
+    config_from(p);
+    return {};
+  };
   return info;
 }
 

@@ -218,15 +218,17 @@ driftflow::PluginInfo describe() {
           .range(0, {}),
       param("adf_autolag", ParamType::kString, "aic", "ADF lag selection (none = adf_maxlag)")
           .one_of({"aic", "bic", "t-stat", "none"}),
+      // Lags and the channel are held as int / uint32: bounded so that no
+      // value in range wraps when narrowed.
       param("adf_maxlag", ParamType::kInt, "-1", "largest ADF lag; -1 = 12 (n/100)^(1/4)")
-          .range(-1, {}),
-      param("acf_lags", ParamType::kInt, "40", "ACF/PACF lags (at most n/2 - 1)").range(1, {}),
+          .range(-1, 1e6),
+      param("acf_lags", ParamType::kInt, "40", "ACF/PACF lags (at most n/2 - 1)").range(1, 1e6),
       param("pacf_method", ParamType::kString, "yw",
             "yw: Yule-Walker, adjusted autocovariances (statsmodels default); ywm: biased; ols")
           .one_of({"yw", "ywm", "ols"}),
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
       param("channel", ParamType::kInt, "0", "0-based channel of a multi-channel stream")
-          .range(0, {}),
+          .range(0, 65535),
       param("report_file", ParamType::kString, "identify.json", "result file in the output folder"),
       param("reference_ar1", ParamType::kDouble, "",
             "published least-squares AR(1) coefficient to compare ar1_ls with; written to "

@@ -101,6 +101,13 @@ driftflow::PluginInfo describe_serial_source() {
       "Binary framing: [sync][counter][fields][checksum]; resynchronizes on the sync word.\n"
       "A frame-counter jump is a gap: logged, listed in serial_stats.json, and visible as a jump\n"
       "of Batch.first_index. Writes serial_stats.json at end of stream, on error and on Ctrl-C.";
+  // Creating the node reads the parameters and builds the frame parser,
+  // which refuse what cannot work (an unsupported baud rate, an empty
+  // checksum range): the same checks at validation, before any device opens.
+  info.check_params = [](const Params& p) -> std::string {
+    make_parser(source_config_from(p));
+    return {};
+  };
   return info;
 }
 

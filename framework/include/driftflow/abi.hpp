@@ -4,7 +4,8 @@
 // refuses a library whose number differs: any change to a type that crosses
 // the boundary (PluginInfo, Node, Context, Params, Batch, the messages) bumps it.
 // Version 2: typed ports, span batches from engine pools, role from ports.
-// Version 3: an output port says whether it may carry non-finite values.
+// Version 3: an output port says whether it may carry non-finite values;
+// a plugin may check its parameters jointly (PluginInfo::check_params).
 #include <cstdint>
 
 #define DRIFTFLOW_ABI_VERSION 3u

@@ -12,6 +12,8 @@
 
 namespace driftflow {
 
+class Params;
+
 enum class NodeRole { kSource, kFilter, kSink };
 enum class PortDirection { kInput, kOutput };
 enum class ParamType { kInt, kDouble, kString, kBool, kDoubleList };
@@ -83,6 +85,11 @@ struct PluginInfo {
   std::vector<ParamSpec> params;
   // Extra text for `driftflow plugins NAME` (what is reported, modes, files).
   std::string description;
+  // Joint checks of the parameters, each already valid on its own (a size
+  // that is a product of two, a bound that depends on another parameter):
+  // "" when the set can work, else what cannot, naming the parameters.
+  // Validation calls it, so `validate` refuses what creating the node would.
+  std::string (*check_params)(const Params& params) = nullptr;
 
   NodeRole role() const;
 };

@@ -1,4 +1,6 @@
 // driftflow: the command line. `driftflow VERB --help` explains each verb.
+#include <unistd.h>
+
 #include <csignal>
 #include <cstring>
 #include <iostream>
@@ -21,12 +23,17 @@ std::atomic<int>& stop_signal() {
 
 namespace {
 
+// Exit code of a run ended by a second stop signal, without draining: apart
+// from 128 + signal, which says the results were written.
+constexpr int kExitStoppedHard = 3;
+
 void on_signal(int signal) {
   auto& stop = driftflow::cli::stop_signal();
   if (stop.load() != 0) {
     // Second Ctrl-C: the user does not want to wait for the drain.
-    std::signal(signal, SIG_DFL);
-    std::raise(signal);
+    constexpr char kMessage[] = "driftflow: stopped at once by a second signal; nothing drained\n";
+    [[maybe_unused]] const auto written = ::write(2, kMessage, sizeof kMessage - 1);
+    ::_exit(kExitStoppedHard);
   }
   stop.store(signal);
 }
@@ -40,7 +47,8 @@ void print_usage(std::ostream& out) {
         << verb.summary << '\n';
   }
   out << "\nexit codes: 0 success, 1 runtime failure, 2 usage or graph error,\n"
-         "            130/143 stopped by SIGINT/SIGTERM after draining\n";
+         "            129/130/143 stopped by SIGHUP/SIGINT/SIGTERM after draining,\n"
+         "            3 stopped at once by a second signal\n";
 }
 
 }  // namespace
@@ -51,6 +59,11 @@ int main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A dropped ssh session is a request to stop, as SIGTERM is.
+  sigaction(SIGHUP, &action, nullptr);
+  // A reader that goes away (`driftflow identify x | head`) makes writes
+  // fail with EPIPE instead of killing the process before it cleans up.
+  std::signal(SIGPIPE, SIG_IGN);
 
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     print_usage(argc < 2 ? std::cerr : std::cout);

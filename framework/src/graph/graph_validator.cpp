@@ -4,6 +4,7 @@
 #include <functional>
 #include <set>
 
+#include "driftflow/params.hpp"
 #include "graph/graph_model.hpp"
 #include "host/close_matches.hpp"
 #include "net/stream_binding.hpp"
@@ -79,6 +80,7 @@ void bind_streams(const graph::Node& config, const PluginInfo& info, PortDirecti
 void check_params(const graph::Node& config, const ParsedNode& parsed, const PluginInfo& info,
                   std::map<std::string, std::string>& out, Problems& problems) {
   const std::string node = "node " + in_quotes(config.name()) + ": ";
+  const std::size_t before = problems.lines.size();
   std::vector<std::string> names;
   for (const auto& spec : info.params) names.push_back(spec.name);
   for (const auto& param : config.param()) {
@@ -105,6 +107,16 @@ void check_params(const graph::Node& config, const ParsedNode& parsed, const Plu
       problems.add(parsed.where, node + "required parameter " + in_quotes(spec.name) +
                                      " of plugin " + info.name + " is not given");
     }
+  }
+  // The plugin's joint checks (a product of sizes, one bound that depends on
+  // another parameter) once every value is valid on its own: what the node
+  // would refuse when created, refused here with the node's line.
+  if (info.check_params == nullptr || problems.lines.size() != before) return;
+  try {
+    const std::string why = info.check_params(Params(config.name(), info.params, out));
+    if (!why.empty()) problems.add(parsed.where, node + why);
+  } catch (const std::exception& e) {
+    problems.add(parsed.where, node + e.what());
   }
 }
 
