@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "driftflow/text.hpp"
+
 namespace allan {
 
 GridKind parse_grid_kind(const std::string& text) {
@@ -62,7 +64,7 @@ std::vector<std::size_t> averaging_factors(const TauGrid& grid, std::size_t n, d
       for (double tau : grid.values) {
         if (!(std::isfinite(tau) && tau > 0.0)) {
           throw std::invalid_argument("tau list: values must be positive and finite, got " +
-                                      std::to_string(tau));
+                                      driftflow::shortest_text(tau));
         }
         const double k = std::round(tau * scale);
         if (k >= 1.0 && k <= static_cast<double>(max_m)) m.push_back(static_cast<std::size_t>(k));

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <driftflow/text.hpp>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -83,6 +84,12 @@ class AllanSink : public driftflow::Node {
       const auto taus = p.optional<std::vector<double>>("taus");
       if (!taus) {
         throw std::runtime_error("parameter taus: tau=list needs a list of taus, e.g. 0.1,1,10");
+      }
+      for (double tau : *taus) {
+        if (!(tau > 0.0)) {
+          throw std::runtime_error("parameter taus: every tau must be > 0, got " +
+                                   driftflow::shortest_text(tau));
+        }
       }
       options_.grid.values = *taus;
       if (p.get<std::string>("taus_in") == "tau0")
@@ -379,6 +386,8 @@ driftflow::PluginInfo describe() {
       "(default allan.json) and, beside it with the same stem, .csv (the curves), .svg "
       "(log-log, error bars, minima marked, fitted model) and _noise.csv (the terms, one row "
       "per channel, term and unit); with kalibr_file also Kalibr's imu.yaml. See docs/allan.md.";
+  // The constructor cross-checks the tau grid and its list, the fit terms, ...
+  info.check_params = driftflow::check_by_constructing<AllanSink>;
   return info;
 }
 

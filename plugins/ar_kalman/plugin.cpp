@@ -444,6 +444,8 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "ar_kalman";
+  // The constructor refuses the AR order.
+  info.check_params = driftflow::check_by_constructing<ArKalmanNode>;
   info.version = "2.0.0";
   info.summary = "Kalman filter for an AR(p) drift model plus white measurement noise";
   info.ports = {

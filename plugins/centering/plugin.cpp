@@ -164,6 +164,8 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "centering";
+  // The constructor refuses a fixed mode without values.
+  info.check_params = driftflow::check_by_constructing<CenteringNode>;
   info.version = "2.0.0";
   info.summary = "Removes the mean per channel: whole record, first N, running, or fixed";
   info.ports = {port(kIn, "samples"), port(kOut, "centered samples (same batches)")};

@@ -199,6 +199,8 @@ driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "model_identifier";
+  // The constructor refuses the window against the orders.
+  info.check_params = driftflow::check_by_constructing<ModelIdentifier>;
   info.version = "2.0.0";
   info.summary =
       "ADF (n/c/ct), ACF/PACF and ARMA(p,q) order selection by exact MLE, as statsmodels";

@@ -98,6 +98,31 @@ TEST(BadGraphCli, BadNetworkEndpointIsFoundAtValidationWithItsLine) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "nothing ran";
 }
 
+// Numbers of a binding that would wrap where they are narrowed for ZeroMQ
+// (int milliseconds), or are not numbers, are refused at validation.
+TEST(BadGraphCli, NetworkTimesThatWouldWrapAreRefusedAtValidation) {
+  const testing::ScratchDir dir("rel_bad_binding_numbers");
+  const std::string binding =
+      "network { stream: \"a\" endpoint: \"tcp://127.0.0.1:5\" insecure: true";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" heartbeat_ms: 1000000000 }",
+       "g.pbtxt:5:1: network stream 'a': heartbeat_ms 1000000000 is more than 2000000 (the peer is "
+       "declared dead after 3 heartbeats; ZeroMQ's limit)"},
+      {" drain_timeout_ms: 4000000000 }",
+       "g.pbtxt:5:1: network stream 'a': drain_timeout_ms 4000000000 is more than 86400000 (a "
+       "day)"},
+      {" replay_seconds: nan }",
+       "g.pbtxt:5:1: network stream 'a': replay_seconds must be positive and finite"},
+  };
+  for (const auto& [fields, expected] : cases) {
+    testing::write_text(dir / "g.pbtxt",
+                        "name: \"x\"\n" + kCounterAndSink + binding + fields + "\n");
+    const auto r = cli_with_test_plugins({"validate", (dir / "g.pbtxt").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_TRUE(has(r, expected)) << r.out;
+  }
+}
+
 // `validate` finds the same problems as `run`, each with its line.
 TEST(BadGraphCli, ValidateNamesEveryBadNetworkBinding) {
   const testing::ScratchDir dir("rel_bad_bindings");

@@ -10,6 +10,7 @@
 #include <boost/dll/alias.hpp>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "driftflow/abi.hpp"
 #include "driftflow/description.hpp"
@@ -20,6 +21,17 @@ namespace driftflow {
 
 using DescribeFn = PluginInfo();
 using CreateFn = std::unique_ptr<Node>(const Params&);
+
+// PluginInfo::check_params for a node whose constructor reads and
+// cross-checks its parameters and touches nothing else (no file, no
+// device, no thread): constructing one is the joint check, so validation
+// refuses what creating the node would.
+//   info.check_params = driftflow::check_by_constructing<Gain>;
+template <class NodeType>
+std::string check_by_constructing(const Params& params) {
+  [[maybe_unused]] const NodeType node(params);
+  return {};
+}
 
 }  // namespace driftflow
 

@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -23,16 +26,33 @@ std::string expand_environment(const std::string& text, const std::string& what)
   while (true) {
     const auto open = text.find("${", at);
     if (open == std::string::npos) break;
-    const auto close = text.find('}', open);
-    if (close == std::string::npos) {
+    // The matching brace: a default may hold ${...} of its own.
+    std::size_t close = open + 2;
+    for (int depth = 1; close < text.size(); ++close) {
+      if (text.compare(close, 2, "${") == 0) {
+        ++depth;
+        ++close;
+      } else if (text[close] == '}' && --depth == 0) {
+        break;
+      }
+    }
+    if (close >= text.size()) {
       throw std::runtime_error(what + ": unterminated ${ in '" + text + "'");
     }
     out += text.substr(at, open - at);
     std::string name = text.substr(open + 2, close - open - 2);
     std::optional<std::string> fallback;
     if (const auto dash = name.find(":-"); dash != std::string::npos) {
-      fallback = name.substr(dash + 2);
+      fallback = expand_environment(name.substr(dash + 2), what);
       name = name.substr(0, dash);
+    }
+    const bool valid_name = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+                            std::all_of(name.begin(), name.end(), [](char c) {
+                              return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                            });
+    if (!valid_name) {
+      throw std::runtime_error(what + ": '" + name + "' in '" + text +
+                               "' is not an environment variable name (letters, digits, _)");
     }
     const char* value = std::getenv(name.c_str());
     if (value != nullptr && *value != '\0') {
@@ -82,8 +102,23 @@ StreamConfig resolve_binding(const graph::StreamBinding& binding, bool is_output
     throw std::runtime_error(where + ": backpressure '" + bp +
                              "' is not one of: block, drop_oldest");
   }
-  if (binding.replay_seconds() < 0) {
-    throw std::runtime_error(where + ": replay_seconds must be positive");
+  if (!(binding.replay_seconds() >= 0) || !std::isfinite(binding.replay_seconds())) {
+    throw std::runtime_error(where + ": replay_seconds must be positive and finite");
+  }
+  // ZeroMQ takes the heartbeat's interval, timeout (3 intervals) and TTL as
+  // int milliseconds, and a TTL above 6553.5 s is refused by the protocol
+  // (16 bits of deciseconds): bounded here so none of them wraps.
+  constexpr std::uint32_t kMaxHeartbeatMs = 2'000'000;
+  constexpr std::uint32_t kMaxDrainTimeoutMs = 86'400'000;
+  if (binding.heartbeat_ms() > kMaxHeartbeatMs) {
+    throw std::runtime_error(where + ": heartbeat_ms " + std::to_string(binding.heartbeat_ms()) +
+                             " is more than " + std::to_string(kMaxHeartbeatMs) +
+                             " (the peer is declared dead after 3 heartbeats; ZeroMQ's limit)");
+  }
+  if (binding.drain_timeout_ms() > kMaxDrainTimeoutMs) {
+    throw std::runtime_error(where + ": drain_timeout_ms " +
+                             std::to_string(binding.drain_timeout_ms()) + " is more than " +
+                             std::to_string(kMaxDrainTimeoutMs) + " (a day)");
   }
   if (binding.replay_seconds() > 0) c.replay_seconds = binding.replay_seconds();
   if (binding.replay_bytes() > 0) c.replay_bytes = binding.replay_bytes();
