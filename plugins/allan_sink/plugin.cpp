@@ -340,7 +340,8 @@ driftflow::PluginInfo describe() {
       param("title", ParamType::kString, "Allan deviation", "plot title"),
       param("report_file", ParamType::kString, "allan.json",
             "JSON result file in the output folder; the table and the plot are written beside "
-            "it with the same stem and .csv / .svg (allan.csv, allan.svg)"),
+            "it with the same stem and .csv / .svg (allan.csv, allan.svg)")
+          .writes_file(),
       param("sample_rate_hz", ParamType::kDouble, "",
             "override the streams' sample rate (for sources that do not know it)")
           .range(1e-12, std::nullopt),
@@ -368,7 +369,8 @@ driftflow::PluginInfo describe() {
           .range(0.0, 10.0),
       param("kalibr_file", ParamType::kString, "",
             "also write Kalibr's IMU noise file (e.g. imu.yaml) to the output folder: N and K of "
-            "the acceleration and angular-rate channels, in SI units"),
+            "the acceleration and angular-rate channels, in SI units")
+          .writes_file(),
       param("kalibr_inflation", ParamType::kDouble, "1",
             "factor applied to the four Kalibr noise values (1: as fitted)")
           .range(1e-6, 1e6),

@@ -483,7 +483,8 @@ driftflow::PluginInfo describe() {
             "samples used to estimate missing phi/q/r (0: the whole stream, buffered)")
           .range(0, {}),
       param("report_file", ParamType::kString, "kalman.json",
-            "file in the output folder with the model used (empty: none)"),
+            "file in the output folder with the model used (empty: none)")
+          .writes_file(),
   };
   info.description =
       "Estimation of missing q, r: autocovariances c(h) of z; with g(h) the AR autocovariance "

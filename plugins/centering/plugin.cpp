@@ -184,7 +184,8 @@ driftflow::PluginInfo describe() {
       param("value", ParamType::kDoubleList, "",
             "mode 'fixed': value to subtract (one, or one per channel)"),
       param("report_file", ParamType::kString, "centering.json",
-            "file in the output folder for the removed mean (empty: none)"),
+            "file in the output folder for the removed mean (empty: none)")
+          .writes_file(),
   };
   info.description =
       "Writes report_file (centering.json) with mode, samples, the removed mean per channel "

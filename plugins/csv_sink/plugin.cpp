@@ -140,7 +140,8 @@ PluginInfo describe() {
   info.ports = {port(kIn, "stream to write")};
   info.params = {
       param("report_file", ParamType::kString, "",
-            "output file, relative to the output folder (default <node name>.csv)"),
+            "output file, relative to the output folder (default <node name>.csv)")
+          .writes_file(),
       param("header", ParamType::kBool, "true", "write a header row"),
       param("index_and_time", ParamType::kBool, "true",
             "write the index and time_s columns before the values"),

@@ -250,7 +250,7 @@ PluginInfo describe() {
   info.summary = "Replays a recorded file (CSV/text or raw f32/f64) as a sample stream";
   info.ports = {port(kOut, "the selected columns, one channel each")};
   info.params = {
-      param("path", ParamType::kString, "", "file to read").require(),
+      param("path", ParamType::kString, "", "file to read").require().reads_file(),
       param("format", ParamType::kString, "csv",
             "csv: delimiter-separated text; f32/f64: raw little-endian binary, interleaved")
           .one_of({"csv", "f32", "f64"}),

@@ -231,7 +231,8 @@ driftflow::PluginInfo describe() {
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
       param("channel", ParamType::kInt, "0", "0-based channel of a multi-channel stream")
           .range(0, 65535),
-      param("report_file", ParamType::kString, "identify.json", "result file in the output folder"),
+      param("report_file", ParamType::kString, "identify.json", "result file in the output folder")
+          .writes_file(),
       param("reference_ar1", ParamType::kDouble, "",
             "published least-squares AR(1) coefficient to compare ar1_ls with; written to "
             "identify.json as study_reference")

@@ -140,7 +140,8 @@ PluginInfo describe() {
       port(kTruth, "the true noise-free motion (simulation): enables the error report"),
   };
   info.params = {
-      param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder"),
+      param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder")
+          .writes_file(),
       param("errors_file", ParamType::kString, "pendulum_errors.json",
             "with 'truth': RMS errors of raw, model and filtered against it"),
       param("title", ParamType::kString, "Damped pendulum: measurement, model, filtered",

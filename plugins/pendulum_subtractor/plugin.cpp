@@ -265,7 +265,8 @@ PluginInfo describe() {
             "refuse a fit whose model explains less of the variance than this")
           .range(0, 1),
       param("report_file", ParamType::kString, "pendulum.json",
-            "result file in the output folder; empty = none"),
+            "result file in the output folder; empty = none")
+          .writes_file(),
   };
   info.description =
       "Initial estimates as in the study: omega from zero crossings of the mean-removed signal "

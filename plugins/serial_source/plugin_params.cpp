@@ -27,7 +27,8 @@ driftflow::PluginInfo describe_serial_source() {
   info.ports = {port(kOut, "samples of the selected channels")};
   info.params = {
       param("device", ParamType::kString, "", "serial device, pty, FIFO or file, e.g. /dev/ttyUSB0")
-          .require(),
+          .require()
+          .reads_file(),
       param("baud", ParamType::kInt, "115200", "baud rate (50 .. 4000000, termios rates)")
           .range(50, 4000000),
       param("data_bits", ParamType::kInt, "8", "data bits").range(5, 8),
@@ -91,7 +92,8 @@ driftflow::PluginInfo describe_serial_source() {
       param("bad_window_bytes", ParamType::kInt, "1024", "window for max_bad_fraction")
           .range(64, 1 << 24),
       param("report_file", ParamType::kString, "serial_stats.json",
-            "statistics file in the output folder (empty: none)"),
+            "statistics file in the output folder (empty: none)")
+          .writes_file(),
       param("poll_ms", ParamType::kInt, "50", "longest wait per produce() call (stop latency)")
           .range(1, 1000),
   };

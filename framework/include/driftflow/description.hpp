@@ -17,6 +17,11 @@ class Params;
 enum class NodeRole { kSource, kFilter, kSink };
 enum class PortDirection { kInput, kOutput };
 enum class ParamType { kInt, kDouble, kString, kBool, kDoubleList };
+// A string parameter that names a file: read from (relative to the working
+// folder), or written (relative to the run's output folder). Validation
+// refuses two nodes that would write one file, and a node that would write
+// a file the graph reads.
+enum class FileUse { kNone, kReads, kWrites };
 
 struct PortSpec {
   std::string name;
@@ -50,6 +55,7 @@ struct ParamSpec {
   // Allowed values of a string parameter; Params::get_enum returns the
   // position of the given one, so list them in the order of the enum.
   std::vector<std::string> choices;
+  FileUse file = FileUse::kNone;
 
   // Fluent refinements: param("phi", ParamType::kDouble, "0.9", "...").range(-1, 1)
   ParamSpec& range(std::optional<double> lo, std::optional<double> hi) {
@@ -63,6 +69,14 @@ struct ParamSpec {
   }
   ParamSpec& require() {
     required = true;
+    return *this;
+  }
+  ParamSpec& reads_file() {
+    file = FileUse::kReads;
+    return *this;
+  }
+  ParamSpec& writes_file() {
+    file = FileUse::kWrites;
     return *this;
   }
 };

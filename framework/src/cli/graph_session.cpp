@@ -7,6 +7,7 @@
 
 #include "cli/verb.hpp"
 #include "engine/engine.hpp"
+#include "graph/file_uses.hpp"
 
 namespace driftflow::cli {
 namespace po = boost::program_options;
@@ -74,11 +75,23 @@ Registry make_registry(const GraphOptions& options) {
   return Registry(std::move(dirs));
 }
 
+std::filesystem::path output_folder(const ResolvedGraph& graph, const GraphOptions& options) {
+  return options.out_dir.empty() ? std::filesystem::path("out") / graph.name
+                                 : std::filesystem::path(options.out_dir);
+}
+
 std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& registry,
                                            const GraphOptions& options) {
   try {
     for (const auto& assignment : options.sets) apply_override(parsed, assignment);
-    return resolve_graph(parsed, registry);
+    ResolvedGraph graph = resolve_graph(parsed, registry);
+    const auto conflicts = file_use_conflicts(graph, output_folder(graph, options));
+    if (!conflicts.empty()) {
+      std::string text;
+      for (const auto& line : conflicts) text += (text.empty() ? "" : "\n") + line;
+      throw GraphError(text);
+    }
+    return graph;
   } catch (const GraphError& e) {
     std::cerr << e.what() << '\n';
     return std::nullopt;
@@ -106,8 +119,7 @@ std::optional<std::string> unusable_output_folder(const std::filesystem::path& d
 
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
   RunOptions run;
-  run.output_dir = options.out_dir.empty() ? std::filesystem::path("out") / graph.name
-                                           : std::filesystem::path(options.out_dir);
+  run.output_dir = output_folder(graph, options);
   run.stop_signal = &stop_signal();
   if (const auto problem = unusable_output_folder(run.output_dir)) {
     std::cerr << "driftflow: output folder " << run.output_dir.string() << ": " << *problem

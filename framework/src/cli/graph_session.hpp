@@ -36,6 +36,9 @@ Registry make_registry(const GraphOptions& options);
 
 // Applies --set and validates; prints every problem to stderr and returns
 // std::nullopt on a graph error.
+// Where a run of the graph writes its results: --out, or out/<graph name>.
+std::filesystem::path output_folder(const ResolvedGraph& graph, const GraphOptions& options);
+
 std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& registry,
                                            const GraphOptions& options);
 

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -86,11 +87,29 @@ std::pair<std::filesystem::path, std::filesystem::path> write_key_pair(
 }
 
 KeyPair read_secret_key_file(const std::filesystem::path& path) {
+  // As ssh does with a private key: one that others can read or write is
+  // no longer secret (or may have been replaced), so it is not used.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && (info.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
+    throw std::runtime_error(path.string() + ": the secret key is open to other users (mode " +
+                             mode + "); make it private with: chmod 600 " + path.string());
+  }
   return {key_from_file(path, "public-key"), key_from_file(path, "secret-key")};
 }
 
 std::string read_public_key_file(const std::filesystem::path& path) {
-  return key_from_file(path, "public-key");
+  const std::string key = key_from_file(path, "public-key");
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("secret-key") != std::string::npos) {
+      throw std::runtime_error(path.string() +
+                               " holds a secret key: a trusted_key_file is the peer's public "
+                               "key (its .pub file); the .key file stays with its owner");
+    }
+  }
+  return key;
 }
 
 ZapHandler::ZapHandler(zmq::context_t& context, std::function<void(const std::string&)> log)
