@@ -47,3 +47,7 @@ if(TARGET serial_source_core)
   target_compile_definitions(fuzz_serial PRIVATE SERIAL_LIBFUZZER)
   target_include_directories(fuzz_serial PRIVATE ${CMAKE_SOURCE_DIR}/tests/serial_source)
 endif()
+# Every plugin of the build tree on parameter sets drawn from the input
+# (scripts/fuzz.sh builds the plugins it runs for this target).
+driftflow_add_fuzzer(fuzz_plugin_params SOURCES fuzz_plugin_params.cpp LIBS driftflow::host)
+target_include_directories(fuzz_plugin_params PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)

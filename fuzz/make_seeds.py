@@ -106,6 +106,13 @@ def main():
     write("serial", "binary_int16", bytes([1, 7]) + frame * 8)
     frame = b"\xaa" + struct.pack("<fi", -9.81, 12345)
     write("serial", "binary_f32_i32", bytes([1 | 2 | 4, 11]) + frame * 6)
+    # plugin_params: byte 0 the plugin (of 13), then per parameter a choice
+    # byte and 8 placing bytes (fuzz/fuzz_plugin_params.cpp): the defaults,
+    # and the first parameters at their ends and in between.
+    for i in range(13):
+        write("plugin_params", "plugin_%d" % i, bytes([i]))
+        write("plugin_params", "plugin_%d_ends" % i,
+              bytes([i, 1, 2, 3, 4, 3, 0x80, 0, 0, 0, 0, 0, 0, 0]))
 
 
 if __name__ == "__main__":

@@ -12,12 +12,14 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 build=${FUZZ_BUILD:-build-fuzz}
 jobs=${JOBS:-2}
-all="fuzz_graph fuzz_wire_header fuzz_envelope fuzz_csv fuzz_serial"
-# The plugins fuzz_graph validates against (it resolves graphs with the
-# registry of this build tree): a source and two sinks, enough for the wiring,
-# parameter and kind checks. serial_source is configured for its core only.
-plugins="file_source null_sink csv_sink"
-folders="$plugins serial_source"
+all="fuzz_graph fuzz_wire_header fuzz_envelope fuzz_csv fuzz_serial fuzz_plugin_params"
+# The plugins of this build tree's registry: fuzz_graph validates graphs
+# against them, fuzz_plugin_params runs each of them on parameter sets drawn
+# from its input (serial_source among them, its core fuzz_serial's too).
+plugins="file_source null_sink csv_sink mems_sim_source centering ar_kalman allan_sink
+model_identifier combine resample pendulum_subtractor pendulum_plot serial_source"
+plugins=$(echo $plugins)
+folders="$plugins"
 
 if [ "${1:-}" = "--ci" ]; then
   seconds=12

@@ -89,8 +89,9 @@ namespace {
 // theta) is a valid start for either trend.
 class CandidateSearch {
  public:
-  CandidateSearch(std::span<const double> y, int p, int q, bool constant)
-      : likelihood_(y, p, q, constant),
+  CandidateSearch(std::span<const double> y, int p, int q, bool constant, const StopCheck& stop)
+      : stop_(stop),
+        likelihood_(y, p, q, constant),
         n_(static_cast<double>(y.size())),
         p_(p),
         q_(q),
@@ -110,6 +111,7 @@ class CandidateSearch {
   }
 
   double value(std::span<const double> x) {
+    if (stop_ && stop_()) throw FitStopped();
     unpack(x);
     return -likelihood_.profile(phi_, theta_).llf / n_;
   }
@@ -159,6 +161,7 @@ class CandidateSearch {
     for (double& v : theta_) v = -v;
   }
 
+  const StopCheck& stop_;
   ArmaLikelihood likelihood_;
   double n_;
   int p_, q_;
@@ -168,11 +171,12 @@ class CandidateSearch {
 
 }  // namespace
 
-ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros) {
+ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros,
+                 const StopCheck& stop) {
   if (p + q > kMaxTransformOrder * 2 || p > kMaxArmaOrder || q > kMaxArmaOrder) {
     throw std::invalid_argument("fit_arma: orders above " + std::to_string(kMaxArmaOrder));
   }
-  CandidateSearch search(y, p, q, constant);
+  CandidateSearch search(y, p, q, constant, stop);
   std::vector<double> ar, ma;
   arma_start_values(y, p, q, constant, ar, ma);
   // Unconstrained start; a part that cannot be inverted starts at zero.
@@ -205,8 +209,9 @@ ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool fr
 }
 
 bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
-                 std::span<const double> ma, const std::string& label, bool only_if_better) {
-  CandidateSearch search(y, fit.p, fit.q, fit.constant);
+                 std::span<const double> ma, const std::string& label, bool only_if_better,
+                 const StopCheck& stop) {
+  CandidateSearch search(y, fit.p, fit.q, fit.constant, stop);
   std::vector<double> x0;
   if (!search.unconstrained(ar, ma, x0)) return false;
   const double current = -fit.llf / search.n();
@@ -228,7 +233,7 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
 }
 
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
-                                   std::span<const bool> trends) {
+                                   std::span<const bool> trends, const StopCheck& stop) {
   const std::size_t per_trend = static_cast<std::size_t>((max_p + 1) * (max_q + 1));
   auto slot = [&](std::size_t trend_index, int p, int q) {
     return trend_index * per_trend + static_cast<std::size_t>(p * (max_q + 1) + q);
@@ -254,7 +259,7 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     const Task& t = tasks[order[i]];
     // No cold start from zeros: the warm start from ARMA(0,0) is that start
     // for p + q = 1, and the neighbours' optima are better ones above.
-    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false);
+    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false, stop);
   });
 
   // Warm starts: a candidate that nests a neighbour ((p-1, q) with
@@ -271,17 +276,17 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
       const ArmaFit& from = before[slot(t.trend_index, t.p - 1, t.q)];
       std::vector<double> ar = from.ar;
       ar.push_back(0.0);
-      refine_arma(y, fit, ar, from.ma, "warm from ARMA(p-1,q)", false);
+      refine_arma(y, fit, ar, from.ma, "warm from ARMA(p-1,q)", false, stop);
     }
     if (neighbours && t.q > 0) {
       const ArmaFit& from = before[slot(t.trend_index, t.p, t.q - 1)];
       std::vector<double> ma = from.ma;
       ma.push_back(0.0);
-      refine_arma(y, fit, from.ar, ma, "warm from ARMA(p,q-1)", false);
+      refine_arma(y, fit, from.ar, ma, "warm from ARMA(p,q-1)", false, stop);
     }
     if (other) {
       const ArmaFit& from = before[slot(1 - t.trend_index, t.p, t.q)];
-      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", false);
+      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", false, stop);
     }
   };
   for (int wave = 1; wave <= max_p + max_q; ++wave) {

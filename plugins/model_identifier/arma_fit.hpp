@@ -2,7 +2,9 @@
 // ARMA(p, q) by exact Gaussian maximum likelihood, with or without a mean,
 // stationarity and invertibility enforced by statsmodels' transform, and
 // the order search over a (p, q, trend) grid.
+#include <functional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,16 +47,26 @@ struct ArmaFit {
 void arma_start_values(std::span<const double> y, int p, int q, bool constant,
                        std::vector<double>& ar, std::vector<double>& ma);
 
+// Asked before every likelihood evaluation of a search; true abandons the
+// fits by throwing FitStopped (the graph was asked to stop: Ctrl-C). An
+// ARMA(8,3) grid takes seconds, a stop must not wait for it.
+using StopCheck = std::function<bool()>;
+struct FitStopped : std::runtime_error {
+  FitStopped() : std::runtime_error("stopped during the ARMA fits") {}
+};
+
 // Local searches from statsmodels' start and (from_zeros) from zeros; the
 // better wins.
-ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros = true);
+ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros = true,
+                 const StopCheck& stop = {});
 
 // One more local search of `fit`'s candidate, from (ar, ma) (the orders of
 // fit); with only_if_better, run only when that start's likelihood beats
 // fit's optimum by more than 1e-6. Replaces fit (start_won = label) when it
 // ends higher, and then returns true.
 bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
-                 std::span<const double> ma, const std::string& label, bool only_if_better);
+                 std::span<const double> ma, const std::string& label, bool only_if_better,
+                 const StopCheck& stop = {});
 
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
@@ -62,7 +74,7 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
 // optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend.
 // The fits run on every core; the result does not depend on how many.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
-                                   std::span<const bool> trends);
+                                   std::span<const bool> trends, const StopCheck& stop = {});
 
 // Index of the smallest criterion (first one on ties).
 std::size_t best_fit(std::span<const ArmaFit> fits, Criterion criterion);

@@ -24,6 +24,7 @@ struct IdentifyOptions {
   PacfMethod pacf_method = PacfMethod::kYuleWalker;
   bool fit_without_constant = true;  // trend "n" candidates
   bool fit_with_constant = true;     // trend "c" candidates
+  StopCheck stop;                    // asked during the fits (empty: never stop)
 };
 
 // Kalman split of the noise for x_k = phi x_{k-1} + w_k (var q),

@@ -55,7 +55,8 @@ class ModelIdentifier : public driftflow::Node {
         channel_(static_cast<std::uint32_t>(p.get<std::int64_t>("channel"))),
         file_(p.get<std::string>("report_file")),
         reference_ar1_(p.optional<double>("reference_ar1")),
-        reference_source_(p.get<std::string>("reference_source")) {
+        reference_source_(p.get<std::string>("reference_source")),
+        abandon_on_stop_(p.get<std::string>("on_stop") == "abandon") {
     if (window_ != 0 && window_ < minimum_samples(options_.max_p, options_.max_q)) {
       throw std::runtime_error("parameter window: " + std::to_string(window_) +
                                " samples is fewer than ARMA(" + std::to_string(options_.max_p) +
@@ -124,8 +125,17 @@ class ModelIdentifier : public driftflow::Node {
     const std::size_t count = window_ == 0 ? series_.size() : window_;
     const std::span<const double> x(series_.data() + (begin - dropped_), count);
     Identification id;
+    IdentifyOptions options = options_;
+    if (abandon_on_stop_) options.stop = [&ctx] { return ctx.stop_requested(); };
     try {
-      id = identify(x, options_);
+      id = identify(x, options);
+    } catch (const FitStopped&) {
+      // Ctrl-C while the grid is fitted: no model rather than a wait of
+      // seconds (or minutes for a large grid); the log says so.
+      ctx.log("stop requested during the ARMA fits of the window of samples " +
+              std::to_string(first_index_ + begin) + ".." +
+              std::to_string(first_index_ + begin + count - 1) + ": no model identified");
+      return;
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string(e.what()) + " (window of samples " +
                                std::to_string(first_index_ + begin) + ".." +
@@ -187,6 +197,10 @@ class ModelIdentifier : public driftflow::Node {
   std::string file_;
   std::optional<double> reference_ar1_;
   std::string reference_source_;
+  // A stop request (Ctrl-C) ends a live capture, and its record is then
+  // identified as a whole ("finish"); where the record is a file the user
+  // no longer wants analysed (driftflow identify), it abandons the fits.
+  bool abandon_on_stop_;
   std::vector<double> series_;  // channel values from sample `dropped_` on
   std::size_t dropped_ = 0;
   std::deque<driftflow::BatchPtr> held_;
@@ -229,6 +243,10 @@ driftflow::PluginInfo describe() {
             "yw: Yule-Walker, adjusted autocovariances (statsmodels default); ywm: biased; ols")
           .one_of({"yw", "ywm", "ols"}),
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
+      param("on_stop", ParamType::kString, "finish",
+            "on a stop request (Ctrl-C): finish identifies what arrived (the end of a live "
+            "capture); abandon gives up the fits at once, without a result")
+          .one_of({"finish", "abandon"}),
       param("channel", ParamType::kInt, "0", "0-based channel of a multi-channel stream")
           .range(0, 65535),
       param("report_file", ParamType::kString, "identify.json", "result file in the output folder")

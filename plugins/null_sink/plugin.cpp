@@ -101,7 +101,7 @@ driftflow::PluginInfo describe() {
       param("latency_warmup_s", ParamType::kDouble, "0",
             "with latency: do not measure batches that arrive within this many seconds of the "
             "first (connection set-up and start-up backlog)")
-          .range(0, {})};
+          .range(0, 1e6)};  // in nanoseconds it must fit the clock's 64 bits
   return info;
 }
 

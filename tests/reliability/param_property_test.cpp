@@ -10,9 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <random>
 #include <string>
 #include <thread>
@@ -21,6 +19,7 @@
 #include "driftflow/description.hpp"
 #include "driftflow/text.hpp"
 #include "host/registry.hpp"
+#include "plugin_harness.hpp"
 #include "reliability_cli.hpp"
 
 namespace driftflow::reliability {
@@ -34,75 +33,16 @@ const std::vector<std::string> kBundled = {
     "pendulum_subtractor", "resample",        "serial_source"};
 constexpr int kSetsPerPlugin = 5;
 
-// A value of `spec` drawn from its declared range: an end, or a point
-// spread evenly in magnitude between them; empty to keep the default.
-std::string draw(const ParamSpec& spec, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  if (spec.type == ParamType::kBool) return unit(rng) < 0.5 ? "true" : "false";
-  if (!spec.choices.empty()) {
-    return spec
-        .choices[static_cast<std::size_t>(unit(rng) * spec.choices.size()) % spec.choices.size()];
-  }
-  if (spec.type != ParamType::kInt && spec.type != ParamType::kDouble) return {};
-  const double lo = spec.min.value_or(spec.type == ParamType::kInt ? -1e9 : -1e12);
-  const double hi = spec.max.value_or(spec.type == ParamType::kInt ? 1e12 : 1e12);
-  double v = 0.0;
-  const double pick = unit(rng);
-  if (pick < 0.25) {
-    v = lo;
-  } else if (pick < 0.5) {
-    v = hi;
-  } else if (lo > 0.0) {  // log-uniform
-    v = std::exp(std::log(lo) + unit(rng) * (std::log(hi) - std::log(lo)));
-  } else {
-    v = lo + unit(rng) * (hi - lo);
-  }
-  if (spec.type == ParamType::kInt) {
-    v = std::clamp(std::round(v), std::ceil(lo), std::floor(hi));
-    return std::to_string(static_cast<long long>(v));
-  }
-  return shortest_text(std::clamp(v, lo, hi));
-}
-
-std::string param_line(const std::string& key, const std::string& value) {
-  return " param { key: \"" + key + "\" value: \"" + value + "\" }";
-}
-
-// The plugin as node "x" with random parameters, fed by a short simulated
-// stream on every sample input, its sample outputs into null sinks.
+// The plugin with random parameters: each kept at its default half of the
+// time, else drawn toward the ends of its range.
 std::string graph_for(const PluginInfo& info, const std::filesystem::path& record,
                       std::mt19937_64& rng) {
-  std::string node = "node { name: \"x\" plugin: \"" + info.name + "\"";
-  std::string rest;
-  bool feeds = false;
-  for (const auto& port : info.ports) {
-    if (port.kind != MessageKind::kBatch) continue;
-    if (port.direction == PortDirection::kInput) {
-      node += " input_stream: \"" + port.name + ":sim\"";
-      feeds = true;
-    } else {
-      node += " output_stream: \"" + port.name + ":out_" + port.name + "\"";
-      rest += "node { name: \"sink_" + port.name + "\" plugin: \"null_sink\" input_stream: \"out_" +
-              port.name + "\"" + param_line("quiet", "true") + " }\n";
-    }
-  }
-  for (const auto& spec : info.params) {
-    std::string value;
-    if (spec.name == "path" || spec.name == "device") {
-      value = record.string();  // serial_source reads a plain file like a port
-    } else if (std::uniform_real_distribution<double>(0, 1)(rng) < 0.5) {
-      value = draw(spec, rng);
-    }
-    if (!value.empty()) node += param_line(spec.name, value);
-  }
-  node += " }\n";
-  if (feeds) {
-    rest += "node { name: \"sim\" plugin: \"mems_sim_source\" output_stream: \"sim\"" +
-            param_line("samples", "4000") + param_line("batch_size", "256") +
-            param_line("white_density", "0.002") + param_line("ar_phi", "0.9") +
-            param_line("ar_sigma", "0.001") + param_line("seed", "3") + " }\n";
-  }
-  return "name: \"property\"\n" + node + rest;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  return testing::graph_around(info, record.string(), 4000, [&](const ParamSpec& spec) {
+    if (unit(rng) < 0.5) return std::string();
+    const double u = unit(rng);
+    return testing::value_in_range(spec, u < 0.25 ? 1 : u < 0.5 ? 2 : 3, unit(rng));
+  });
 }
 
 class ParamProperty : public ::testing::TestWithParam<std::string> {};
@@ -135,8 +75,6 @@ TEST_P(ParamProperty, RandomInRangeParametersRunOrAreRefusedNeverCrashOrHang) {
       status = testing::wait_status(child, 10s);
     }
     const std::string log = testing::read_text(dir / "log.txt");
-    if (std::getenv("DRIFTFLOW_PROPERTY_LOG"))
-      std::cerr << graph << log << "exit " << status.exit_code << "\n\n";
     SCOPED_TRACE("set " + std::to_string(set) + "\n" + graph + log);
     ASSERT_FALSE(status.timed_out) << "still running 10 s after SIGINT";
     ASSERT_EQ(status.signal, 0) << "ended by signal " << status.signal;

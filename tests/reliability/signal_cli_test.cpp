@@ -111,6 +111,29 @@ node { name: "sink" plugin: "null_sink" input_stream: "passed" param { key: "qui
   EXPECT_FALSE(fs::exists(dir / "out" / "identify.json"));
 }
 
+// The identify verb analyses a file the user no longer wants analysed once
+// Ctrl-C is pressed: its fits (seconds for the ARMA(3,3) grid) are given up
+// at once. In a graph the identifier finishes instead (on_stop: finish):
+// there Ctrl-C ends a live capture, whose record is then identified.
+TEST(SignalCli, CtrlCStopsTheIdentifyVerbsFitsAtOnce) {
+  const testing::ScratchDir dir("rel_signal_identify");
+  fs::create_directories(dir / "tmp");
+  testing::Child child = testing::spawn_cli(
+      {"identify", std::string(DRIFTFLOW_SOURCE_DIR) + "/data/static_sim_100hz.csv"},
+      dir / "log.txt");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(testing::running(child)) << testing::read_text(dir / "log.txt");
+  ::kill(child.pid, SIGINT);
+  const testing::ExitStatus status = testing::wait_status(child, 5s);
+  const std::string log = testing::read_text(dir / "log.txt");
+  ASSERT_FALSE(status.timed_out) << "still fitting 5 s after Ctrl-C";
+  EXPECT_EQ(status.exit_code, 130) << log;
+  EXPECT_NE(log.find("stop requested during the ARMA fits of the window of samples 0..11999: no "
+                     "model identified"),
+            std::string::npos)
+      << log;
+}
+
 TEST(SignalCli, AVerbWhoseReaderGoesAwayStillRemovesItsTemporaryFolder) {
   const testing::ScratchDir dir("rel_signal_pipe");
   fs::create_directories(dir / "tmp");

@@ -77,6 +77,7 @@ int identify_verb(const std::vector<std::string>& args) {
         << "node { name: \"identifier\" plugin: \"model_identifier\" input_stream: \"in:raw\"\n"
         << "  output_stream: \"out:passed\"\n"
         << "  param { key: \"channel\" value: \"" << channel << "\" }\n"
+        << "  param { key: \"on_stop\" value: \"abandon\" }\n"
         << "  param { key: \"max_p\" value: \"" << max_p << "\" }\n"
         << "  param { key: \"max_q\" value: \"" << max_q << "\" }\n"
         << "  param { key: \"criterion\" value: " << quoted(criterion) << " }\n"
