@@ -4,6 +4,7 @@ add_executable(bench_make_f32 make_f32.cpp)
 driftflow_warnings(bench_make_f32)
 
 driftflow_add_bench(bench_codec SOURCES codec_bench.cpp LIBS driftflow::driftflow)
+driftflow_add_bench(bench_finite_scan SOURCES finite_scan_bench.cpp LIBS driftflow::host)
 
 # The graphs load these plugins at run time; build them first when present.
 set(_graph_plugins file_source centering ar_kalman null_sink)
