@@ -102,7 +102,10 @@ class FileSource : public Node {
       values_.clear();
       rows_.clear();
       got = csv_->read(batch_size_, values_, &rows_);
-      if (got == 0) return false;
+      if (got == 0) {
+        at_end_ = true;
+        return false;
+      }
       batch = ctx.allocate(kOut, got, static_cast<std::uint32_t>(csv_->channels()));
       std::copy(values_.begin(), values_.end(), batch.values().begin());
       if (time_column_given_) check_uniform(ctx);
@@ -110,7 +113,10 @@ class FileSource : public Node {
       // Binary samples are read straight into the batch.
       batch = ctx.allocate(kOut, batch_size_, channels_);
       got = binary_->read(batch.values());
-      if (got == 0) return false;
+      if (got == 0) {
+        at_end_ = true;
+        return false;
+      }
       batch.shrink(got);
     }
     batch.set_sample_rate_hz(rate_);
@@ -138,8 +144,11 @@ class FileSource : public Node {
   }
 
   void finish(Context& ctx) override {
-    if (stopped_) {
+    // Stopped before the end of the file (Ctrl-C, SIGTERM): said, so that
+    // no one takes the results for those of the whole record.
+    if (stopped_ || (!at_end_ && ctx.stop_requested())) {
       ctx.log(path_ + ": replay stopped after " + std::to_string(next_index_) +
+              (binary_ ? " of " + std::to_string(binary_->total_samples()) : std::string()) +
               " samples (stop requested before the end of the file)");
       return;
     }
@@ -220,6 +229,7 @@ class FileSource : public Node {
   std::size_t batch_size_;
   bool realtime_;
   bool stopped_ = false;  // a stop request ended a paced replay early
+  bool at_end_ = false;   // the whole file was read
   bool allow_empty_;
   double time_tolerance_;
   bool nonuniform_is_error_;

@@ -8,8 +8,10 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "reliability_cli.hpp"
 
@@ -66,6 +68,36 @@ TEST(SignalCli, CtrlCStopsAPacedReplayAtOnceEvenWhenABatchSpansMinutes) {
   RecordProperty(
       "stop_ms",
       std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(took).count()));
+}
+
+// A replay at full speed stopped by SIGTERM says how much of the file it
+// read, so its results are not taken for those of the whole record.
+TEST(SignalCli, AReplayStoppedBeforeTheEndSaysHowMuchItRead) {
+  const testing::ScratchDir dir("rel_signal_replay");
+  constexpr std::size_t kSamples = 20'000'000;
+  {
+    std::vector<float> values(kSamples, 1.5f);
+    std::ofstream out(dir / "x.f32", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(values.data()),
+              static_cast<std::streamsize>(values.size() * sizeof(float)));
+  }
+  // csv_sink writes text: seconds for 2e7 rows, long enough to interrupt.
+  testing::Child child = start(dir, R"(name: "replay"
+node { name: "source" plugin: "file_source" output_stream: "raw"
+  param { key: "path" value: ")" + (dir / "x.f32").string() +
+                                        R"(" } param { key: "format" value: "f32" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "r.csv" } }
+)");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(testing::running(child)) << testing::read_text(dir / "log.txt");
+  ::kill(child.pid, SIGTERM);
+  const testing::ExitStatus status = testing::wait_status(child, 30s);
+  const std::string log = testing::read_text(dir / "log.txt");
+  ASSERT_FALSE(status.timed_out) << log;
+  EXPECT_EQ(status.exit_code, 143) << log;
+  EXPECT_NE(log.find(" of 20000000 samples (stop requested before the end of the file)"),
+            std::string::npos)
+      << log;
 }
 
 TEST(SignalCli, SighupDrainsLikeSigtermAndWritesTheResult) {
