@@ -204,12 +204,8 @@ class FileSource : public Node {
   std::size_t pace(std::size_t count, const Context& ctx) {
     using Clock = std::chrono::steady_clock;
     if (!start_) start_ = Clock::now();
-    auto due_at = [&](std::size_t samples) {
-      return std::chrono::time_point_cast<Clock::duration>(
-          *start_ +
-          std::chrono::duration<double>(static_cast<double>(next_index_ + samples) / rate_));
-    };
-    const auto due = due_at(count);
+    const auto due = std::chrono::time_point_cast<Clock::duration>(
+        *start_ + std::chrono::duration<double>(static_cast<double>(next_index_ + count) / rate_));
     while (Clock::now() < due) {
       if (ctx.stop_requested()) {
         stopped_ = true;

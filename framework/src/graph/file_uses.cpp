@@ -10,8 +10,13 @@ namespace {
 struct FileUseAt {
   std::string node;
   std::string param;
-  std::string as_given;
 };
+
+// The parameter's value as the node gets it: given, or its default.
+std::string value_of(const ResolvedNode& node, const ParamSpec& spec) {
+  const auto given = node.params.find(spec.name);
+  return given != node.params.end() ? given->second : spec.default_value;
+}
 
 std::filesystem::path resolved(const std::filesystem::path& base, const std::string& value) {
   const std::filesystem::path path(value);
@@ -31,10 +36,9 @@ std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
   for (const auto& node : graph.nodes) {
     for (const auto& spec : node.plugin->info().params) {
       if (spec.file == FileUse::kNone) continue;
-      const auto given = node.params.find(spec.name);
-      const std::string value = given != node.params.end() ? given->second : spec.default_value;
+      const std::string value = value_of(node, spec);
       if (value.empty()) continue;
-      const FileUseAt use{node.name, spec.name, value};
+      const FileUseAt use{node.name, spec.name};
       if (spec.file == FileUse::kReads) {
         reads.emplace(resolved(cwd, value), use);
         continue;
@@ -52,8 +56,7 @@ std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
   for (const auto& node : graph.nodes) {
     for (const auto& spec : node.plugin->info().params) {
       if (spec.file != FileUse::kWrites) continue;
-      const auto given = node.params.find(spec.name);
-      const std::string value = given != node.params.end() ? given->second : spec.default_value;
+      const std::string value = value_of(node, spec);
       if (value.empty()) continue;
       const auto read = reads.find(resolved(output_dir, value));
       if (read == reads.end()) continue;
