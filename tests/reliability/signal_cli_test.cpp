@@ -117,6 +117,7 @@ TEST(SignalCli, SighupDrainsLikeSigtermAndWritesTheResult) {
 }
 
 TEST(SignalCli, ASecondCtrlCExitsAtOnceWithItsOwnCode) {
+  if (!plugin_built("model_identifier")) GTEST_SKIP() << "model_identifier not built in this tree";
   const testing::ScratchDir dir("rel_signal_twice");
   // The identifier fits the whole ARMA(3,3) grid at the end of the stream:
   // seconds of draining after the first Ctrl-C.
@@ -148,6 +149,7 @@ node { name: "sink" plugin: "null_sink" input_stream: "passed" param { key: "qui
 // at once. In a graph the identifier finishes instead (on_stop: finish):
 // there Ctrl-C ends a live capture, whose record is then identified.
 TEST(SignalCli, CtrlCStopsTheIdentifyVerbsFitsAtOnce) {
+  if (!plugin_built("model_identifier")) GTEST_SKIP() << "model_identifier not built in this tree";
   const testing::ScratchDir dir("rel_signal_identify");
   fs::create_directories(dir / "tmp");
   testing::Child child = testing::spawn_cli(
@@ -167,6 +169,7 @@ TEST(SignalCli, CtrlCStopsTheIdentifyVerbsFitsAtOnce) {
 }
 
 TEST(SignalCli, AVerbWhoseReaderGoesAwayStillRemovesItsTemporaryFolder) {
+  if (!plugin_built("model_identifier")) GTEST_SKIP() << "model_identifier not built in this tree";
   const testing::ScratchDir dir("rel_signal_pipe");
   fs::create_directories(dir / "tmp");
   // `true` exits without reading: identify's JSON goes into a closed pipe.
