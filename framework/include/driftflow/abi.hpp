@@ -6,7 +6,7 @@
 // Version 2: typed ports, span batches from engine pools, role from ports.
 // Version 3: an output port says whether it may carry non-finite values;
 // a plugin may check its parameters jointly (PluginInfo::check_params) and
-// say which name files it reads or writes (ParamSpec::file).
+// say which parameters name files it reads or writes (ParamSpec::file).
 #include <cstdint>
 
 #define DRIFTFLOW_ABI_VERSION 3u
