@@ -22,7 +22,6 @@ namespace {
 struct AllanArgs {
   RecordOptions record;
   double rate = 0.0;
-  std::string column = "1";
   std::string unit;
   std::string names;
   std::string kalibr;  // --kalibr: write Kalibr's imu.yaml here
