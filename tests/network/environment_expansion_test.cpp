@@ -25,6 +25,7 @@ std::string refusal(const std::string& text) {
 TEST(EnvironmentExpansion, NestedDefaultsExpandInsideOut) {
   ::unsetenv("DRIFTFLOW_TEST_A");
   ::unsetenv("DRIFTFLOW_TEST_B");
+  ::unsetenv("DRIFTFLOW_TEST_UNSET");
   EXPECT_EQ(expand_environment("tcp://h:${DRIFTFLOW_TEST_A:-${DRIFTFLOW_TEST_B:-5599}}", "e"),
             "tcp://h:5599");
   ::setenv("DRIFTFLOW_TEST_B", "6000", 1);
@@ -34,6 +35,8 @@ TEST(EnvironmentExpansion, NestedDefaultsExpandInsideOut) {
   EXPECT_EQ(expand_environment("tcp://h:${DRIFTFLOW_TEST_A:-${DRIFTFLOW_TEST_B:-5599}}/x", "e"),
             "tcp://h:7000/x");
   EXPECT_EQ(expand_environment("${DRIFTFLOW_TEST_A}${DRIFTFLOW_TEST_B}", "e"), "70006000");
+  // A default that is not used is not expanded: its variable need not be set.
+  EXPECT_EQ(expand_environment("${DRIFTFLOW_TEST_A:-${DRIFTFLOW_TEST_UNSET}}", "e"), "7000");
   ::unsetenv("DRIFTFLOW_TEST_A");
   ::unsetenv("DRIFTFLOW_TEST_B");
 }

@@ -41,9 +41,11 @@ std::string expand_environment(const std::string& text, const std::string& what)
     }
     out += text.substr(at, open - at);
     std::string name = text.substr(open + 2, close - open - 2);
+    // The default is expanded only when it is used: ${A:-${B}} with A set
+    // needs no B.
     std::optional<std::string> fallback;
     if (const auto dash = name.find(":-"); dash != std::string::npos) {
-      fallback = expand_environment(name.substr(dash + 2), what);
+      fallback = name.substr(dash + 2);
       name = name.substr(0, dash);
     }
     const bool valid_name = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
@@ -58,7 +60,7 @@ std::string expand_environment(const std::string& text, const std::string& what)
     if (value != nullptr && *value != '\0') {
       out += value;
     } else if (fallback) {
-      out += *fallback;
+      out += expand_environment(*fallback, what);
     } else {
       throw std::runtime_error(what + ": environment variable " + name + " is not set (write ${" +
                                name + ":-default} for a default)");
