@@ -30,7 +30,15 @@ std::filesystem::path resolved(const std::filesystem::path& base, const std::str
 
 std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
                                             const std::filesystem::path& output_dir) {
-  std::map<std::filesystem::path, FileUseAt> reads, writes;
+  // One pass resolves every file parameter; the writes are then checked
+  // against each other (as they come) and against the reads (all known).
+  struct Write {
+    std::filesystem::path path;
+    const ResolvedNode* node;
+    std::string param;
+  };
+  std::map<std::filesystem::path, FileUseAt> reads, written;
+  std::vector<Write> writes;
   std::vector<std::string> problems;
   const auto cwd = std::filesystem::current_path();
   for (const auto& node : graph.nodes) {
@@ -38,13 +46,13 @@ std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
       if (spec.file == FileUse::kNone) continue;
       const std::string value = value_of(node, spec);
       if (value.empty()) continue;
-      const FileUseAt use{node.name, spec.name};
       if (spec.file == FileUse::kReads) {
-        reads.emplace(resolved(cwd, value), use);
+        reads.emplace(resolved(cwd, value), FileUseAt{node.name, spec.name});
         continue;
       }
       const auto path = resolved(output_dir, value);
-      const auto [earlier, inserted] = writes.emplace(path, use);
+      writes.push_back({path, &node, spec.name});
+      const auto [earlier, inserted] = written.emplace(path, FileUseAt{node.name, spec.name});
       if (!inserted) {
         problems.push_back(node.where.prefix() + "node '" + node.name + "': parameter '" +
                            spec.name + "' writes " + path.string() + ", which node '" +
@@ -53,18 +61,13 @@ std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
       }
     }
   }
-  for (const auto& node : graph.nodes) {
-    for (const auto& spec : node.plugin->info().params) {
-      if (spec.file != FileUse::kWrites) continue;
-      const std::string value = value_of(node, spec);
-      if (value.empty()) continue;
-      const auto read = reads.find(resolved(output_dir, value));
-      if (read == reads.end()) continue;
-      problems.push_back(node.where.prefix() + "node '" + node.name + "': parameter '" + spec.name +
-                         "' would write " + read->first.string() + ", the file node '" +
-                         read->second.node + "' reads (parameter '" + read->second.param +
-                         "'): the record would be replaced by a result");
-    }
+  for (const auto& write : writes) {
+    const auto read = reads.find(write.path);
+    if (read == reads.end()) continue;
+    problems.push_back(write.node->where.prefix() + "node '" + write.node->name + "': parameter '" +
+                       write.param + "' would write " + read->first.string() + ", the file node '" +
+                       read->second.node + "' reads (parameter '" + read->second.param +
+                       "'): the record would be replaced by a result");
   }
   return problems;
 }
