@@ -62,6 +62,8 @@ pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
 find_package(Threads REQUIRED)
 # JSON results (identify.json, allan.json, ...): see README "Dependencies".
 find_package(nlohmann_json 3.11 REQUIRED)
+# SHA-256 of published result files (run.json): see README "Dependencies".
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # Every plugin lands in one folder of the build tree so the registry finds
 # them without configuration (search order: --plugin-path, env, build, prefix).

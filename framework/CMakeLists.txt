@@ -40,6 +40,7 @@ set_source_files_properties(${api_srcs} PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_
 # The host side, one static library per folder of src/, each linking only
 # the layers below it (src/<folder>/README.md says what each owns):
 #   runtime  <-  net  <-  graph (binding resolution only)  <-  engine  <-  cli
+#   runtime  <-  results (publishing a run's folder)  <-  cli
 #   host (registry)  <-  graph
 # Plugins never see any of it.
 function(driftflow_host_layer name folder)
@@ -54,10 +55,12 @@ driftflow_host_layer(driftflow_net net driftflow_runtime nlohmann_json::nlohmann
 driftflow_host_layer(driftflow_registry host driftflow Boost::filesystem ${CMAKE_DL_LIBS})
 driftflow_host_layer(driftflow_graph graph driftflow_registry driftflow_net)
 driftflow_host_layer(driftflow_engine engine driftflow_graph driftflow_net driftflow_runtime)
+driftflow_host_layer(driftflow_results results driftflow_runtime nlohmann_json::nlohmann_json
+  OpenSSL::Crypto)
 # Everything the CLI, the tests and the benchmarks use of the host side.
 add_library(driftflow_host INTERFACE)
 add_library(driftflow::host ALIAS driftflow_host)
-target_link_libraries(driftflow_host INTERFACE driftflow_engine)
+target_link_libraries(driftflow_host INTERFACE driftflow_engine driftflow_results)
 
 # The command-line tool: one file per verb under src/cli.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

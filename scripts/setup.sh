@@ -5,7 +5,7 @@ set -eu
 packages="cmake ninja-build g++ pkg-config make
 libeigen3-dev libboost-dev libboost-program-options-dev libboost-filesystem-dev
 libprotobuf-dev protobuf-compiler libzmq3-dev cppzmq-dev
-libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev valgrind
+libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libssl-dev valgrind
 python3-yaml"
 # `setup.sh fuzz`: only the compiler and runtime of the libFuzzer targets
 # (scripts/fuzz.sh, docs/reliability.md).

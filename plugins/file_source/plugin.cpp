@@ -147,9 +147,12 @@ class FileSource : public Node {
     // Stopped before the end of the file (Ctrl-C, SIGTERM): said, so that
     // no one takes the results for those of the whole record.
     if (stopped_ || (!at_end_ && ctx.stop_requested())) {
-      ctx.log(path_ + ": replay stopped after " + std::to_string(next_index_) +
-              (binary_ ? " of " + std::to_string(binary_->total_samples()) : std::string()) +
-              " samples (stop requested before the end of the file)");
+      const std::string stopped =
+          "replay stopped after " + std::to_string(next_index_) +
+          (binary_ ? " of " + std::to_string(binary_->total_samples()) : std::string()) +
+          " samples";
+      ctx.log(path_ + ": " + stopped + " (stop requested before the end of the file)");
+      ctx.mark_partial(path_ + ": " + stopped);
       return;
     }
     if (next_index_ == 0 && !allow_empty_) {

@@ -118,7 +118,11 @@ class MemsSimSource : public driftflow::Node {
         batch_size_(static_cast<std::size_t>(p.get<std::int64_t>("batch_size"))),
         unit_(unit_from(sim_.config(), p)),
         label_(p.get<std::string>("label")),
-        realtime_(p.get<bool>("realtime")) {}
+        realtime_(p.get<bool>("realtime")),
+        // Paced without a length of its own it stands in for a live sensor,
+        // which Ctrl-C ends normally; a record of a given length (or one
+        // computed at full speed) stopped short of it is partial.
+        live_(realtime_ && !p.given("duration_s") && !p.given("samples")) {}
 
   bool produce(driftflow::Context& ctx) override {
     if (ctx.stop_requested() || sim_.remaining() == 0) return false;
@@ -153,12 +157,23 @@ class MemsSimSource : public driftflow::Node {
     return sim_.remaining() > 0;
   }
 
+  void finish(driftflow::Context& ctx) override {
+    // Stopped short of the record's length: the results cover part of it
+    // and say so.
+    if (sim_.remaining() == 0 || live_) return;
+    const std::string stopped = "simulation stopped after " + std::to_string(sim_.produced()) +
+                                " of " + std::to_string(sim_.config().samples) + " samples";
+    ctx.log(stopped + " (stop requested)");
+    ctx.mark_partial(stopped);
+  }
+
  private:
   mems_sim::Simulator sim_;
   std::size_t batch_size_;
   std::string unit_;
   std::string label_;
   bool realtime_;
+  bool live_;
   std::optional<std::chrono::steady_clock::time_point> start_;
 };
 

@@ -132,9 +132,12 @@ class ModelIdentifier : public driftflow::Node {
     } catch (const FitStopped&) {
       // Ctrl-C while the grid is fitted: no model rather than a wait of
       // seconds (or minutes for a large grid); the log says so.
-      ctx.log("stop requested during the ARMA fits of the window of samples " +
-              std::to_string(first_index_ + begin) + ".." +
-              std::to_string(first_index_ + begin + count - 1) + ": no model identified");
+      const std::string stopped = "stop requested during the ARMA fits of the window of samples " +
+                                  std::to_string(first_index_ + begin) + ".." +
+                                  std::to_string(first_index_ + begin + count - 1) +
+                                  ": no model identified";
+      ctx.log(stopped);
+      ctx.mark_partial(stopped);
       return;
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string(e.what()) + " (window of samples " +

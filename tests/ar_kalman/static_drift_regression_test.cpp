@@ -1,6 +1,7 @@
 // graphs/static_drift.pbtxt gives the results the previous version gave
 // (tests/fixtures/static_drift_regression, README there): every number of
-// every result file within 1e-12, every string and every key the same.
+// every result file within 1e-12, every string and every key the same
+// (but the per-run "run" block publishing adds).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,8 +56,12 @@ TEST(StaticDriftRegression, ResultsEqualThePreviousVersionsWithin1e12) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
   for (const char* file : {"allan.json", "kalman.json", "identify.json", "centering.json"}) {
     SCOPED_TRACE(file);
-    expect_same(driftflow::testing::read_json(dir / file),
-                driftflow::testing::read_json(kFixture / file), file);
+    auto now = driftflow::testing::read_json(dir / file);
+    // The "run" block (run id, status) differs from run to run by design:
+    // publishing adds it to every JSON result (docs/reliability.md).
+    EXPECT_EQ(now["run"]["status"], "complete");
+    now.erase("run");
+    expect_same(now, driftflow::testing::read_json(kFixture / file), file);
   }
   const auto now = driftflow::testing::read_csv(dir / "filtered.csv");
   const auto before = driftflow::testing::read_csv(kFixture / "filtered.csv");

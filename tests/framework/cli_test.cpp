@@ -130,8 +130,9 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
   testing::Child child = testing::spawn_cli(
       {"run", graph, "--plugin-path", TEST_PLUGIN_DIR, "--out", dir.string()}, dir / "run.log");
   // The sink has opened its file: the graph is running.
-  ASSERT_TRUE(testing::wait_until([&] { return std::filesystem::exists(dir / "a.csv.tmp"); }))
-      << testing::read_text(child.log);
+  ASSERT_TRUE(testing::wait_until([&] {
+    return std::filesystem::exists(testing::staged_path(dir, "a.csv.tmp"));
+  })) << testing::read_text(child.log);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ::kill(child.pid, SIGTERM);
   const auto status = testing::wait_status(child);

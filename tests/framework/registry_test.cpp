@@ -112,6 +112,7 @@ TEST(Registry, NodeKeepsItsLibraryLoadedAfterRegistryAndPluginAreGone) {
     bool connected(const Output<Model>&) const override { return true; }
     const std::filesystem::path& output_dir() override { return dir; }
     bool stop_requested() const override { return false; }
+    void mark_partial(const std::string&) override {}
     void log(const std::string&) override {}
     const std::string& node_name() const override { return name; }
     BatchPool pool;

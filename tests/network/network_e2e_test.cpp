@@ -32,7 +32,9 @@ TEST(NetworkEndToEnd, ReceiverKilledTwiceStillGetsEverySampleOnceInOrder) {
     Child receiver =
         run_graph(dir / "process.pbtxt", out, dir / ("process" + std::to_string(run) + ".log"));
     // Kill once samples have reached the sink (its first 64 KiB flush).
-    ASSERT_TRUE(wait_for_file(out / "out.csv.tmp", &receiver)) << read_text(receiver.log);
+    ASSERT_TRUE(wait_until([&] {
+      return std::filesystem::exists(staged_path(out, "out.csv.tmp"));
+    })) << read_text(receiver.log);
     if (running(sender)) ++mid_stream_kills;
     kill_hard(receiver);
   }

@@ -56,7 +56,8 @@ TEST(PendulumGraph, TooShortRecordIsRefusedWithAReport) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("fewer than two periods"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("pendulum"), std::string::npos);
-  const auto report = read_json(out / "pendulum.json");
+  // A failed run publishes nothing; its report is among the files set aside.
+  const auto report = read_json(out / "failed-run" / "pendulum.json");
   EXPECT_EQ(report["status"], "refused");
 }
 

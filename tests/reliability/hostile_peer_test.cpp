@@ -212,7 +212,7 @@ TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
             std::string::npos)
       << log;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv"));
-  const auto rows = read_sink_samples(dir / "out" / "r.csv.partial");
+  const auto rows = read_sink_samples(dir / "out" / "failed-run" / "r.csv.partial");
   EXPECT_EQ(rows.size(), 100u) << "the first, good message is kept";
 }
 

@@ -24,9 +24,10 @@ std::string ramp_to_csv(const std::filesystem::path& dir) {
 void expect_write_failed_and_earlier_result_kept(const testing::ProcessResult& r,
                                                  const std::filesystem::path& out) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(
-      has(r, "failed: node 'sink': cannot write " + (out / "r.csv.tmp").string() + " (disk full?)"))
-      << r.out;
+  // The sink writes in the run's staging folder inside OUT (published only
+  // when the run ends well).
+  EXPECT_TRUE(has(r, "failed: node 'sink': cannot write " + (out / ".staging-").string())) << r.out;
+  EXPECT_TRUE(has(r, "/r.csv.tmp (disk full?)")) << r.out;
   EXPECT_EQ(testing::read_text(out / "r.csv"), "earlier result\n");
   EXPECT_FALSE(std::filesystem::exists(out / "r.csv.tmp"));
 }
@@ -42,7 +43,7 @@ TEST(OutputFaultCli, FullFileSystemStopsTheSinkAndKeepsTheEarlierResult) {
   testing::write_text(out / "r.csv", "earlier result\n");
   const auto r = run_graph_text(dir, ramp_to_csv(dir));
   expect_write_failed_and_earlier_result_kept(r, out);
-  EXPECT_TRUE(std::filesystem::exists(out / "r.csv.partial"));
+  EXPECT_TRUE(std::filesystem::exists(out / "failed-run" / "r.csv.partial"));
   ::umount(out.c_str());
 }
 
@@ -60,7 +61,7 @@ TEST(OutputFaultCli, FileSizeLimitActsAsAFullDisk) {
   expect_write_failed_and_earlier_result_kept(r, out);
   // What was written before the fault is kept, marked as partial: a prefix
   // of the rows, each complete up to the limit.
-  const std::string partial = testing::read_text(out / "r.csv.partial");
+  const std::string partial = testing::read_text(out / "failed-run" / "r.csv.partial");
   EXPECT_EQ(partial.size(), 32768u);
   EXPECT_EQ(partial.rfind("index,", 0), 0u) << partial.substr(0, 40);
 }

@@ -1,7 +1,8 @@
 // Plugins that fail, through `driftflow run`: a throw in the constructor,
 // in processing and at end of stream stops the graph with exit code 1 and
 // the node's name; a result file from an earlier run is never touched, and
-// what a sink had when the graph failed is kept as FILE.partial.
+// what a sink had when the graph failed is kept as FILE.partial among the
+// failed run's files (OUT/failed-run/, never published).
 // In-process versions: tests/framework/engine_test.cpp (Engine.*).
 #include "driftflow/abi.hpp"
 #include "reliability_cli.hpp"
@@ -49,7 +50,7 @@ TEST_F(PluginFaultCli, ThrowInConstructorStopsBeforeAnyThreadAndLeavesNoFile) {
                   "fault in constructor"))
       << r.out;
   expect_earlier_result_intact();
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "r.csv.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "failed-run" / "r.csv.partial"));
 }
 
 TEST_F(PluginFaultCli, ThrowInProcessingKeepsWhatArrivedAsPartial) {
@@ -64,8 +65,8 @@ TEST_F(PluginFaultCli, ThrowInProcessingKeepsWhatArrivedAsPartial) {
   // mid passed on 500 samples before it threw; the sink keeps a gapless
   // prefix of those it had taken off the link when the graph stopped (it
   // may have taken none: then there is no file at all).
-  if (std::filesystem::exists(dir_ / "out" / "r.csv.partial")) {
-    EXPECT_LE(gapless_rows(dir_ / "out" / "r.csv.partial"), 500u);
+  if (std::filesystem::exists(dir_ / "out" / "failed-run" / "r.csv.partial")) {
+    EXPECT_LE(gapless_rows(dir_ / "out" / "failed-run" / "r.csv.partial"), 500u);
   }
 }
 
@@ -78,8 +79,8 @@ TEST_F(PluginFaultCli, ThrowAtEndOfStreamNeverPublishesTheResult) {
   expect_earlier_result_intact();
   // Every sample was sent to the sink, but not the end of stream: whatever
   // it had taken off the link when the graph stopped is only a partial.
-  if (std::filesystem::exists(dir_ / "out" / "r.csv.partial")) {
-    EXPECT_LE(gapless_rows(dir_ / "out" / "r.csv.partial"), 1000u);
+  if (std::filesystem::exists(dir_ / "out" / "failed-run" / "r.csv.partial")) {
+    EXPECT_LE(gapless_rows(dir_ / "out" / "failed-run" / "r.csv.partial"), 1000u);
   }
 }
 

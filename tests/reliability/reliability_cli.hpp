@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ inline testing::ProcessResult run_graph_text(const std::filesystem::path& dir,
 // may leave it out; tests of its graphs skip then).
 inline bool plugin_built(const std::string& name) {
   return std::filesystem::exists(std::string(DRIFTFLOW_PLUGIN_DIR) + "/" + name + ".so");
+}
+
+// `samples` float32 values 1.5, a raw f32 record file_source reads.
+inline void write_constant_f32(const std::filesystem::path& path, std::size_t samples) {
+  const std::vector<float> values(samples, 1.5f);
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(values.data()),
+            static_cast<std::streamsize>(values.size() * sizeof(float)));
 }
 
 inline bool has(const testing::ProcessResult& r, const std::string& text) {

@@ -75,12 +75,7 @@ TEST(SignalCli, CtrlCStopsAPacedReplayAtOnceEvenWhenABatchSpansMinutes) {
 TEST(SignalCli, AReplayStoppedBeforeTheEndSaysHowMuchItRead) {
   const testing::ScratchDir dir("rel_signal_replay");
   constexpr std::size_t kSamples = 20'000'000;
-  {
-    std::vector<float> values(kSamples, 1.5f);
-    std::ofstream out(dir / "x.f32", std::ios::binary);
-    out.write(reinterpret_cast<const char*>(values.data()),
-              static_cast<std::streamsize>(values.size() * sizeof(float)));
-  }
+  write_constant_f32(dir / "x.f32", kSamples);
   // csv_sink writes text: seconds for 2e7 rows, long enough to interrupt.
   testing::Child child = start(dir, R"(name: "replay"
 node { name: "source" plugin: "file_source" output_stream: "raw"

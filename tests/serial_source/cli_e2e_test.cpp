@@ -89,7 +89,8 @@ TEST(SerialSourceGraph, GarbageStreamFailsWithTheWrongBaudMessage) {
   const auto r = run_graph(binary_sets(dir / "noise.bin"), dir / "out");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("wrong baud rate"), std::string::npos) << r.out;
-  EXPECT_TRUE(fs::exists(dir / "out" / "serial_stats.json"));  // evidence survives the failure
+  // The evidence survives the failure, among the failed run's files.
+  EXPECT_TRUE(fs::exists(dir / "out" / "failed-run" / "serial_stats.json"));
 }
 
 TEST(SerialSourceGraph, MissingDeviceFailsWithErrnoText) {

@@ -18,6 +18,11 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 void write_column(const std::filesystem::path& path, const std::vector<double>& values,
                   const std::string& header = "");
 
+// Where a running graph writes NAME: in the staging folder of its output
+// folder OUT (OUT/.staging-RUN/NAME, published into OUT when the run ends);
+// OUT/.staging-/NAME, which does not exist, while there is none.
+std::filesystem::path staged_path(const std::filesystem::path& out, const std::string& name);
+
 // Throws std::runtime_error naming the file when it is absent or not JSON.
 nlohmann::json read_json(const std::filesystem::path& path);
 

@@ -7,9 +7,11 @@
 // Version 3: an output port says whether it may carry non-finite values;
 // a plugin may check its parameters jointly (PluginInfo::check_params) and
 // say which parameters name files it reads or writes (ParamSpec::file).
+// Version 4: a node may say that its results cover less than its input
+// (Context::mark_partial), so a run stopped early is published as partial.
 #include <cstdint>
 
-#define DRIFTFLOW_ABI_VERSION 3u
+#define DRIFTFLOW_ABI_VERSION 4u
 
 namespace driftflow {
 inline constexpr std::uint32_t kAbiVersion = DRIFTFLOW_ABI_VERSION;

@@ -60,6 +60,11 @@ class Context {
   virtual const std::filesystem::path& output_dir() = 0;
   // Set by Ctrl-C / SIGTERM: a source should return false from produce().
   virtual bool stop_requested() const = 0;
+  // The run's results cover less than this node's input, e.g. "replay
+  // stopped after 3000 of 12000 samples": the run is then published as
+  // partial, with `why` in run.json and in every JSON result. A live source
+  // that a stop ends has nothing to report (that is its normal end).
+  virtual void mark_partial(const std::string& why) = 0;
   // One line on stderr, prefixed with the node name.
   virtual void log(const std::string& line) = 0;
   virtual const std::string& node_name() const = 0;

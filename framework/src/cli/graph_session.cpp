@@ -8,6 +8,7 @@
 #include "cli/verb.hpp"
 #include "engine/engine.hpp"
 #include "graph/file_uses.hpp"
+#include "results/run_folder.hpp"
 
 namespace driftflow::cli {
 namespace po = boost::program_options;
@@ -118,18 +119,36 @@ std::optional<std::string> unusable_output_folder(const std::filesystem::path& d
 }  // namespace
 
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
-  RunOptions run;
-  run.output_dir = output_folder(graph, options);
-  run.stop_signal = &stop_signal();
-  if (const auto problem = unusable_output_folder(run.output_dir)) {
-    std::cerr << "driftflow: output folder " << run.output_dir.string() << ": " << *problem
+  const auto out_dir = output_folder(graph, options);
+  if (const auto problem = unusable_output_folder(out_dir)) {
+    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << *problem
               << " (give another with --out)\n";
     return kExitUsage;
   }
+  const auto log = [](const std::string& line) { std::cerr << line << '\n'; };
+  std::optional<results::RunFolder> folder;
+  try {
+    folder.emplace(out_dir, graph.name, log);
+  } catch (const std::exception& e) {
+    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << e.what()
+              << " (give another with --out)\n";
+    return kExitUsage;
+  }
+  RunOptions run;
+  run.output_dir = folder->staging();
+  run.stop_signal = &stop_signal();
   const RunResult result = run_graph(graph, run);
   if (result.exit_code == 1) {
     std::cerr << "driftflow: graph '" << graph.name << "' failed: " << result.error << '\n';
-  } else if (result.exit_code > 128) {
+  }
+  try {
+    folder->finish(result);
+  } catch (const std::exception& e) {
+    std::cerr << "driftflow: cannot publish the results in " << out_dir.string() << ": " << e.what()
+              << '\n';
+    return kExitFailure;
+  }
+  if (result.exit_code > 128) {
     std::cerr << "driftflow: stopped by signal " << result.exit_code - 128
               << "; sources stopped, results written\n";
   }

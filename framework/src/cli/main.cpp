@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   // A reader that goes away (`driftflow identify x | head`) makes writes
   // fail with EPIPE instead of killing the process before it cleans up.
   std::signal(SIGPIPE, SIG_IGN);
+  // A file size limit (ulimit -f) reached is an error a write reports
+  // (EFBIG), so the run fails naming the file instead of dumping core.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     print_usage(argc < 2 ? std::cerr : std::cout);

@@ -1,8 +1,9 @@
 // driftflow report DIR: the tables of a finished run, read back from the
 // result files its sinks wrote (centering.json, identify.json, kalman.json,
-// allan.json). Prints what it finds; computes nothing of its own beyond ratios.
-// Published values to compare with are whatever the files carry as
-// "study_reference" (set by the graph): the framework knows no study.
+// allan.json), after checking them against the run's manifest (run.json):
+// a folder whose files are not all those one run published is refused. Prints what it finds;
+// computes nothing of its own beyond ratios. Published values to compare with are whatever the
+// files carry as "study_reference" (set by the graph): the framework knows no study.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,10 +11,12 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "cli/graph_session.hpp"
 #include "cli/verb.hpp"
+#include "results/run_manifest.hpp"
 
 namespace driftflow::cli {
 namespace {
@@ -120,6 +123,13 @@ void print_allan(const json& a) {
   }
 }
 
+void print_run(const results::RunManifest& m) {
+  std::printf("run              %s of graph '%s', %s to %s: %s\n", m.id.c_str(), m.graph.c_str(),
+              m.started_utc.c_str(), m.ended_utc.c_str(), m.status.c_str());
+  for (const auto& why : m.partial) std::printf("  PARTIAL: %s\n", why.c_str());
+  if (!m.error.empty()) std::printf("  FAILED: %s\n", m.error.c_str());
+}
+
 int report_verb(const std::vector<std::string>& args) {
   namespace po = boost::program_options;
   std::string dir;
@@ -136,14 +146,57 @@ int report_verb(const std::vector<std::string>& args) {
     std::cerr << "driftflow report: " << dir << ": no such folder\n";
     return kExitUsage;
   }
+  std::optional<results::RunManifest> manifest;
+  try {
+    manifest = results::read_manifest(root);
+  } catch (const std::exception& e) {
+    std::cerr << "driftflow report: " << e.what() << '\n';
+    return kExitFailure;
+  }
+  if (!manifest) {
+    bool has_results = false;
+    for (const auto& entry : std::filesystem::directory_iterator(root)) {
+      has_results |= entry.is_regular_file() && entry.path().filename().string()[0] != '.';
+    }
+    std::cerr << "driftflow report: " << dir << ": "
+              << (has_results ? "result files but no run.json, so nothing says they come from "
+                                "one run (its publishing was cut short, or driftflow run did not "
+                                "write them); run the graph again"
+                              : "no run.json: not the output folder of a driftflow run")
+              << '\n';
+    return kExitFailure;
+  }
+  const auto mismatches = results::manifest_mismatches(root, *manifest);
+  if (!mismatches.empty()) {
+    for (const auto& line : mismatches) std::cerr << "driftflow report: " << line << '\n';
+    std::cerr << "driftflow report: " << dir << " no longer holds what run " << manifest->id
+              << " published (the folder mixes runs); run the graph again\n";
+    return kExitFailure;
+  }
+  print_run(*manifest);
+  std::set<std::string> listed;
+  for (const auto& f : manifest->files) listed.insert(f.path);
+  // Only files the manifest lists are shown: anything else in the folder
+  // is not known to belong to this run.
+  auto from_run = [&](const std::string& name) -> std::optional<json> {
+    if (!listed.count(name)) {
+      if (std::filesystem::exists(root / name)) {
+        std::cerr << "note: " << (root / name).string() << " is not from run " << manifest->id
+                  << " (run.json does not list it); not shown\n";
+      }
+      return std::nullopt;
+    }
+    return load(root / name);
+  };
   bool any = false;
-  if (auto c = load(root / "centering.json")) print_centering(*c), any = true;
-  if (auto id = load(root / "identify.json")) print_identify(*id), any = true;
-  if (auto k = load(root / "kalman.json")) print_kalman(*k), any = true;
-  if (auto a = load(root / "allan.json")) print_allan(*a), any = true;
+  if (auto c = from_run("centering.json")) print_centering(*c), any = true;
+  if (auto id = from_run("identify.json")) print_identify(*id), any = true;
+  if (auto k = from_run("kalman.json")) print_kalman(*k), any = true;
+  if (auto a = from_run("allan.json")) print_allan(*a), any = true;
   if (!any) {
-    std::cerr << "driftflow report: " << dir << ": no result files (centering.json, "
-              << "identify.json, kalman.json, allan.json)\n";
+    std::cerr << "driftflow report: " << dir << ": run " << manifest->id
+              << " has no result files report reads (centering.json, identify.json, "
+              << "kalman.json, allan.json)\n";
     return kExitFailure;
   }
   return kExitOk;

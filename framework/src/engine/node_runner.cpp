@@ -304,6 +304,10 @@ const std::filesystem::path& NodeRunner::output_dir() {
 
 bool NodeRunner::stop_requested() const { return shared_.stopping(); }
 
+void NodeRunner::mark_partial(const std::string& why) {
+  shared_.mark_partial("node '" + name_ + "': " + why);
+}
+
 void NodeRunner::log(const std::string& line) { shared_.log("[" + name_ + "] " + line); }
 
 QueuedMessage QueueLink::message(QueuedMessage::Kind kind, std::uint64_t sequence) const {

@@ -79,6 +79,7 @@ class NodeRunner final : public Context {
   bool connected(const Output<Model>& port) const override;
   const std::filesystem::path& output_dir() override;
   bool stop_requested() const override;
+  void mark_partial(const std::string& why) override;
   void log(const std::string& line) override;
   const std::string& node_name() const override { return name_; }
 

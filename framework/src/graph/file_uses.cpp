@@ -1,6 +1,7 @@
 #include "graph/file_uses.hpp"
 
 #include <map>
+#include <optional>
 
 #include "host/registry.hpp"
 
@@ -26,6 +27,26 @@ std::filesystem::path resolved(const std::filesystem::path& base, const std::str
   return ec ? full.lexically_normal() : canonical;
 }
 
+// A run's files are staged in a folder inside the output folder and
+// published from there as a whole (results/run_folder.hpp): a relative name
+// must stay inside it and keep clear of the names publishing uses.
+std::optional<std::string> unpublishable(const std::string& value) {
+  const std::filesystem::path path(value);
+  if (path.is_absolute()) return std::nullopt;  // written in place, outside the run's folder
+  const auto normal = path.lexically_normal();
+  if (normal.empty() || *normal.begin() == "..") {
+    return std::string(
+        "leads out of the output folder; a run's results are published from it "
+        "as a whole: give a name inside it, or an absolute path");
+  }
+  const std::string first = normal.begin()->string();
+  if (first == "run.json" || first == "failed-run" || first.rfind(".staging-", 0) == 0) {
+    return "is a name driftflow keeps for the run's manifest (run.json, failed-run/, "
+           ".staging-*): give another";
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
@@ -48,6 +69,11 @@ std::vector<std::string> file_use_conflicts(const ResolvedGraph& graph,
       if (value.empty()) continue;
       if (spec.file == FileUse::kReads) {
         reads.emplace(resolved(cwd, value), FileUseAt{node.name, spec.name});
+        continue;
+      }
+      if (const auto problem = unpublishable(value)) {
+        problems.push_back(node.where.prefix() + "node '" + node.name + "': parameter '" +
+                           spec.name + "' (" + value + ") " + *problem);
         continue;
       }
       const auto path = resolved(output_dir, value);

@@ -2,7 +2,9 @@
 // The files a graph's nodes read and write, by the parameters that declare
 // them (ParamSpec::file): two nodes that would write one file (the second
 // silently replaces the first's result), or a node that would write a file
-// the graph reads (the record is lost while it is being replayed).
+// the graph reads (the record is lost while it is being replayed), and a
+// relative name that leaves the output folder or takes a name publishing
+// keeps for itself (run.json, failed-run/).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -5,6 +5,10 @@
 namespace driftflow::net {
 
 std::string to_json(const std::string& stream, const std::string& direction, const LinkStats& s) {
+  nlohmann::ordered_json breaks = nlohmann::ordered_json::array();
+  for (const auto& b : s.session_breaks) {
+    breaks.push_back({{"producer", b.producer}, {"end", b.end}});
+  }
   nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
   for (const auto& g : s.gap_ranges) {
     ranges.push_back({{"producer", g.producer}, {"first", g.first}, {"end", g.end}});
@@ -23,7 +27,8 @@ std::string to_json(const std::string& stream, const std::string& direction, con
                                       {"dropped_oldest_messages", s.dropped_messages},
                                       {"dropped_oldest_samples", s.dropped_samples},
                                       {"dropped_oldest_unsent_samples", s.dropped_unsent_samples},
-                                      {"reconnects", s.reconnects}};
+                                      {"reconnects", s.reconnects},
+                                      {"session_breaks", breaks}};
   return out.dump();
 }
 
@@ -33,7 +38,11 @@ std::string summary(const LinkStats& s) {
          " retransmitted, " + std::to_string(s.duplicates) + " duplicates dropped, " +
          std::to_string(s.gaps) + " gaps (" + std::to_string(s.lost_samples) + " samples lost), " +
          std::to_string(s.dropped_samples) + " samples dropped (drop_oldest), " +
-         std::to_string(s.reconnects) + " reconnects";
+         std::to_string(s.reconnects) + " reconnects" +
+         (s.session_breaks.empty()
+              ? std::string()
+              : ", " + std::to_string(s.session_breaks.size()) +
+                    " new sessions not mixed in (the stream ends at the break)");
 }
 
 }  // namespace driftflow::net

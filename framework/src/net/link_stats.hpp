@@ -35,6 +35,14 @@ struct LinkStats {
   };
   static constexpr std::size_t kMaxGapRanges = 1000;
   std::vector<GapRange> gap_ranges;
+  // Receiver: a producer that came back with a new session (a restarted
+  // sender) after this run had taken samples of its earlier one. Never
+  // spliced into the stream: that producer's part ends at `end`.
+  struct SessionBreak {
+    std::string producer;
+    std::uint64_t end = 0;  // samples [0, end) of the earlier session are in this run
+  };
+  std::vector<SessionBreak> session_breaks;
 };
 
 std::string to_json(const std::string& stream, const std::string& direction,

@@ -1,5 +1,7 @@
 #include "net/protocol.hpp"
 
+#include <random>
+
 namespace driftflow::net {
 
 zmq::message_t header_frame(const wire::WireHeader& header) {
@@ -41,6 +43,20 @@ void set_common_options(zmq::socket_t& socket, const StreamConfig& config) {
   // connection of a peer that announces a bigger frame than this. 64 MiB is
   // thousands of times a normal batch.
   socket.set(zmq::sockopt::maxmsgsize, std::int64_t{64} << 20);
+}
+
+std::string peer_id_taken(const std::string& role, const std::string& peer_id,
+                          const std::string& stream) {
+  return "a " + role + " with peer_id '" + peer_id + "' is already connected to stream '" + stream +
+         "' (two " + (role == "sender" ? "sending" : "receiving") +
+         " graphs with one peer_id?); give each its own (network." + stream + ".peer_id)";
+}
+
+std::uint64_t new_instance_id() {
+  std::random_device device;
+  std::uint64_t id = 0;
+  while (id == 0) id = (std::uint64_t{device()} << 32) ^ device();
+  return id;
 }
 
 std::string version_problem(const wire::WireHeader& peer) {

@@ -40,6 +40,14 @@ wire::WireHeader control(wire::WireHeader::Kind kind, const StreamConfig& config
 // a few intervals, fast reconnects, no linger beyond a short flush.
 void set_common_options(zmq::socket_t& socket, const StreamConfig& config);
 
+// The refusal of a second peer (`role`: "sender" / "receiver") whose
+// peer_id is already connected to `stream` from another graph.
+std::string peer_id_taken(const std::string& role, const std::string& peer_id,
+                          const std::string& stream);
+
+// A random, non-zero id for WireHeader::instance.
+std::uint64_t new_instance_id();
+
 // "this build speaks 1.0, peer 'x' speaks 2.3" or empty when compatible.
 std::string version_problem(const wire::WireHeader& peer);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -85,17 +86,36 @@ void NetworkReceiver::load_state() {
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    std::string id;
+    const auto tab = line.find('\t');
     Producer p;
-    if (!std::getline(fields, id, '\t') ||
-        !(fields >> p.session >> p.next_sequence >> p.next_sample)) {
-      throw std::runtime_error(config_.state_file + ":" + std::to_string(number) +
-                               ": expected 'producer<TAB>session next_sequence next_sample'");
+    // Exactly three unsigned decimal numbers after the tab: ">>" would read
+    // "-1" as 2^64 - 1 and stop quietly before trailing junk.
+    std::uint64_t numbers[3] = {};
+    bool valid = tab != std::string::npos && tab > 0;
+    std::size_t at = valid ? tab + 1 : line.size();
+    for (int k = 0; valid && k < 3; ++k) {
+      if (k > 0) {
+        valid = at < line.size() && line[at] == ' ';
+        ++at;
+      }
+      const char* first = line.data() + std::min(at, line.size());
+      const auto [end, error] = std::from_chars(first, line.data() + line.size(), numbers[k]);
+      valid = valid && error == std::errc() && end != first;
+      at = static_cast<std::size_t>(end - line.data());
     }
-    p.id = id;
+    if (!valid || at != line.size()) {
+      throw std::runtime_error(config_.state_file + ":" + std::to_string(number) +
+                               ": expected 'producer<TAB>session next_sequence next_sample' "
+                               "(three unsigned integers), got '" +
+                               line + "'");
+    }
+    p.id = line.substr(0, tab);
+    p.session = numbers[0];
+    p.next_sequence = numbers[1];
+    p.next_sample = numbers[2];
     p.has_position = true;
-    producers_[id] = p;
+    p.check_position = true;
+    producers_[p.id] = p;
   }
 }
 
@@ -120,12 +140,54 @@ void NetworkReceiver::send_resume(Producer& p) {
   p.last_resume = std::chrono::steady_clock::now();
 }
 
+// A run never mixes two sessions of one producer: once it has samples of
+// one, a restarted sender's new session (its indices start at 0 again)
+// would splice two records into one stream. Its part ends here instead,
+// said in the log, in network.json and in run.json (the run is partial).
+void NetworkReceiver::end_at_session_break(Producer& p) {
+  if (!p.session_broken) {
+    const std::string why =
+        "producer '" + p.id + "' came back with a new session (a restarted sender) after sample " +
+        std::to_string(p.next_sample) + " of the one this run was receiving; a run never mixes " +
+        "two sessions, so its part of stream '" + config_.stream + "' ends at sample " +
+        std::to_string(p.next_sample) + " (run the receiving graph again to take the new session)";
+    log(why);
+    shared_.mark_partial("stream '" + config_.stream + "': " + why);
+    stats_.session_breaks.push_back({p.id, p.next_sample});
+    p.session_broken = true;
+  }
+  p.attached = false;
+  p.confirmed = true;  // nothing more is expected of it
+  if (!p.ended) {
+    p.ended = true;
+    ++ended_;
+  }
+}
+
+// Whether a producer id arriving from `route` is a second sending graph
+// with the same peer_id while the first is still connected. A reconnect
+// (same instance) or a restart whose predecessor's connection is gone is not.
+bool NetworkReceiver::attached_elsewhere(const Producer& p, const std::string& route,
+                                         std::uint64_t instance) const {
+  if (!p.attached || p.route == route || p.instance == 0 || instance == 0 ||
+      p.instance == instance) {
+    return false;
+  }
+  return peer_->send(p.route, control(wire::WireHeader::PING, config_, wire::WireHeader::RECEIVER),
+                     nullptr) != PeerSocket::SendResult::kGone;
+}
+
 void NetworkReceiver::attach(Producer& p, const std::string& route, std::uint64_t session) {
+  if (p.session_broken || (p.took_data && p.session != session)) {
+    end_at_session_break(p);
+    return;
+  }
   if (p.attached || p.has_position || p.ended) ++stats_.reconnects;
   if (p.has_position && p.session != session) {
     log("producer '" + p.id + "' runs a new session: the saved position (sequence " +
         std::to_string(p.next_sequence) + ") belongs to its previous run and is dropped");
     p.has_position = false;
+    p.check_position = false;
     p.next_sequence = 0;
     p.next_sample = 0;
     p.confirmed = false;
@@ -177,13 +239,18 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
         refuse("this endpoint reads stream '" + config_.stream + "', not '" + h.stream() + "'");
         return;
       }
-      if (hello) {
-        peer_->send(in.route,
-                    control(wire::WireHeader::WELCOME, config_, wire::WireHeader::RECEIVER),
-                    nullptr);
-      }
       Producer& p = producers_[h.producer_id()];
       p.id = h.producer_id();
+      if (attached_elsewhere(p, in.route, h.instance())) {
+        refuse(peer_id_taken("sender", p.id, config_.stream));
+        return;
+      }
+      if (hello) {
+        auto welcome = control(wire::WireHeader::WELCOME, config_, wire::WireHeader::RECEIVER);
+        welcome.set_instance(instance_);
+        peer_->send(in.route, welcome, nullptr);
+      }
+      p.instance = h.instance();
       attach(p, in.route, h.session());
       break;
     }
@@ -226,6 +293,7 @@ bool NetworkReceiver::admit(Producer& p, const wire::WireHeader& h, std::uint64_
   }
   const std::uint64_t from = p.has_position ? p.next_sample : h.stream_first_sample();
   const std::uint64_t to = h.first_sample();
+  p.check_position = false;  // this is the account of the saved position's gap
   ++stats_.gaps;
   stats_.lost_samples += to > from ? to - from : 0;
   if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
@@ -240,8 +308,36 @@ bool NetworkReceiver::admit(Producer& p, const wire::WireHeader& h, std::uint64_
 
 // The position moves past an envelope taken; a model (no samples) leaves
 // the sample position where it is.
+void NetworkReceiver::check_saved_position(Producer& p, std::uint64_t seq,
+                                           std::uint64_t first_sample) {
+  p.check_position = false;
+  if (first_sample == p.next_sample) return;
+  if (first_sample < p.next_sample) {
+    throw std::runtime_error(
+        "state file " + config_.state_file + ": the saved position of producer '" + p.id +
+        "' says sample " + std::to_string(p.next_sample) + " comes next, but its sequence " +
+        std::to_string(seq) + " starts at sample " + std::to_string(first_sample) +
+        ": the file is not this stream's position (remove it to start from what the sender "
+        "buffers)");
+  }
+  ++stats_.gaps;
+  stats_.lost_samples += first_sample - p.next_sample;
+  if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
+    stats_.gap_ranges.push_back({p.id, p.next_sample, first_sample});
+  }
+  log("gap: producer '" + p.id + "' lost samples [" + std::to_string(p.next_sample) + ", " +
+      std::to_string(first_sample) + ") = " + std::to_string(first_sample - p.next_sample) +
+      " samples: the saved position says sample " + std::to_string(p.next_sample) +
+      " comes next, the sender's sequence " + std::to_string(seq) + " starts at " +
+      std::to_string(first_sample));
+}
+
 void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample,
                               std::uint64_t samples) {
+  if (samples > 0) {
+    if (p.check_position) check_saved_position(p, seq, first_sample);
+    p.took_data = true;
+  }
   p.has_position = true;
   p.next_sequence = seq + 1;
   if (samples > 0) p.next_sample = first_sample + samples;
@@ -416,6 +512,12 @@ bool NetworkReceiver::closed(std::chrono::steady_clock::time_point now) {
   return true;
 }
 
+wire::WireHeader NetworkReceiver::hello_header() const {
+  auto hello = control(wire::WireHeader::HELLO, config_, wire::WireHeader::RECEIVER);
+  hello.set_instance(instance_);
+  return hello;
+}
+
 void NetworkReceiver::loop() {
   std::vector<zmq::pollitem_t> items;
   PeerSocket::Incoming in;
@@ -440,8 +542,7 @@ void NetworkReceiver::loop() {
       }
     }
     if (hello_pending_ &&
-        peer_->send("", control(wire::WireHeader::HELLO, config_, wire::WireHeader::RECEIVER),
-                    nullptr) == PeerSocket::SendResult::kSent) {
+        peer_->send("", hello_header(), nullptr) == PeerSocket::SendResult::kSent) {
       hello_pending_ = false;
     }
     for (int i = 0; i < 256 && peer_->receive(in); ++i) handle(in);

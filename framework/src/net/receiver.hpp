@@ -43,7 +43,13 @@ class NetworkReceiver {
     std::uint64_t next_sequence = 0;
     std::uint64_t next_sample = 0;
     bool ended = false;
-    bool confirmed = false;  // BYE: the sender has our acknowledgement of its end
+    bool confirmed = false;      // BYE: the sender has our acknowledgement of its end
+    std::uint64_t instance = 0;  // the sending object's id (WireHeader::instance)
+    bool took_data = false;      // this run has taken samples of `session`
+    // Resumed from the state file: the first samples taken must start at
+    // next_sample (a later start is a gap, an earlier one a foreign file).
+    bool check_position = false;
+    bool session_broken = false;  // came back with a new session: its part has ended
     std::uint32_t unacked = 0;
     std::uint64_t unacked_bytes = 0;
     std::chrono::steady_clock::time_point last_ack{};
@@ -54,12 +60,17 @@ class NetworkReceiver {
   void loop();
   void handle(PeerSocket::Incoming& in);
   void attach(Producer& p, const std::string& route, std::uint64_t session);
+  void end_at_session_break(Producer& p);
+  bool attached_elsewhere(const Producer& p, const std::string& route,
+                          std::uint64_t instance) const;
+  void check_saved_position(Producer& p, std::uint64_t seq, std::uint64_t first_sample);
   void on_data(Producer& p, PeerSocket::Incoming& in);
   void on_joined_data(Producer& p, PeerSocket::Incoming& in);
   bool admit(Producer& p, const wire::WireHeader& h, std::uint64_t seq, bool first_of_message,
              bool& resume);
   void advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample, std::uint64_t samples);
   void send_resume(Producer& p);
+  wire::WireHeader hello_header() const;
   void acknowledge(bool force);
   bool acknowledgement_due(const Producer& p, std::chrono::steady_clock::time_point now,
                            bool force) const;
@@ -77,6 +88,7 @@ class NetworkReceiver {
   std::unique_ptr<PeerSocket> peer_;
   std::vector<zmq::socket_t> consumers_;
   std::thread thread_;
+  const std::uint64_t instance_ = new_instance_id();
   std::map<std::string, Producer> producers_;  // by producer id
   std::map<std::string, std::string> routes_;  // routing id -> producer id
   bool hello_pending_ = false;

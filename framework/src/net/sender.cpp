@@ -245,6 +245,18 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       }
       auto [it, fresh] = sessions_.try_emplace(h.producer_id());
       Session& s = it->second;
+      // The same receiver id from a second connection while the first is
+      // open: two receiving graphs with one peer_id. Taking the second would
+      // leave the first waiting forever; a reconnect (same instance) or a
+      // restarted receiver (the old connection is gone) is taken as before.
+      if (!fresh && s.attached && s.route != in.route && s.instance != 0 && h.instance() != 0 &&
+          s.instance != h.instance() &&
+          peer_->send(s.route, control(wire::WireHeader::PING, config_, wire::WireHeader::SENDER),
+                      nullptr) != PeerSocket::SendResult::kGone) {
+        refuse(peer_id_taken("receiver", s.id, config_.stream));
+        return;
+      }
+      s.instance = h.instance();
       if (!fresh && s.counted) ++stats_.reconnects;
       s.id = h.producer_id();
       s.minor = h.protocol_minor();
@@ -254,6 +266,7 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       if (hello) {
         auto reply = control(wire::WireHeader::WELCOME, config_, wire::WireHeader::SENDER);
         reply.set_session(session_);
+        reply.set_instance(instance_);
         peer_->send(in.route, reply, nullptr);
       }
       break;
@@ -347,6 +360,7 @@ void NetworkSender::on_events() {
   if (hello_pending_) {
     auto hello = control(wire::WireHeader::HELLO, config_, wire::WireHeader::SENDER);
     hello.set_session(session_);
+    hello.set_instance(instance_);
     if (peer_->send("", hello, nullptr) == PeerSocket::SendResult::kSent) hello_pending_ = false;
   }
 }

@@ -59,7 +59,8 @@ class NetworkSender {
     // Where the send window starts: the cursor at RESUME, then each
     // acknowledgement (`acked` may be a restarted receiver's old one).
     std::uint64_t window_start = 0;
-    std::uint32_t minor = 0;  // the receiver's protocol minor version
+    std::uint32_t minor = 0;     // the receiver's protocol minor version
+    std::uint64_t instance = 0;  // the receiving object's id (WireHeader::instance)
   };
 
   void run();
@@ -104,6 +105,7 @@ class NetworkSender {
   bool producer_ended_ = false;
   std::uint64_t end_sequence_ = 0;
   std::uint64_t session_ = 0;
+  const std::uint64_t instance_ = new_instance_id();
   bool hello_pending_ = false;                 // connecting side: say HELLO on the new connection
   std::map<std::string, Session> sessions_;    // by peer id
   std::map<std::string, std::string> routes_;  // routing id -> peer id

@@ -13,9 +13,15 @@ void RunShared::fail(const std::string& node, const std::string& what) {
   abort = true;
 }
 
+void RunShared::mark_partial(const std::string& line) {
+  std::lock_guard lock(mutex_);
+  partial_.push_back(line);
+}
+
 RunResult RunShared::result() const {
   std::lock_guard lock(mutex_);
   RunResult result;
+  result.partial = partial_;
   if (!failed_node_.empty()) {
     result.exit_code = 1;
     result.failed_node = failed_node_;

@@ -9,6 +9,7 @@
 #include <functional>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace driftflow {
 
@@ -17,6 +18,9 @@ struct RunResult {
   std::string failed_node;  // empty unless a node failed
   std::string error;        // "node 'x': what happened"
   std::size_t threads = 0;  // worker threads the run used (sources, joins, network inputs)
+  // "node 'source': replay stopped after N of M samples", one per report of
+  // a node whose results cover less than its input; empty for a whole run.
+  std::vector<std::string> partial;
 };
 
 struct RunShared {
@@ -27,6 +31,8 @@ struct RunShared {
 
   // The first failure wins; later ones are consequences of the abort.
   void fail(const std::string& node, const std::string& what);
+  // `line` says who and why: "node 'source': replay stopped after ...".
+  void mark_partial(const std::string& line);
   bool stopping() const { return stop_signal != nullptr && stop_signal->load() != 0; }
   RunResult result() const;
 
@@ -34,6 +40,7 @@ struct RunShared {
   mutable std::mutex mutex_;
   std::string failed_node_;
   std::string error_;
+  std::vector<std::string> partial_;
 };
 
 }  // namespace driftflow

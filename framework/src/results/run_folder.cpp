@@ -1,0 +1,249 @@
+#include "results/run_folder.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "driftflow/result_file.hpp"
+#include "results/sha256.hpp"
+
+namespace driftflow::results {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr std::string_view kStagingPrefix = ".staging-";
+
+std::string make_run_id(std::chrono::system_clock::time_point start) {
+  std::string id = utc_iso8601(start);
+  id.erase(std::remove_if(id.begin(), id.end(), [](char c) { return c == '-' || c == ':'; }),
+           id.end());
+  return id + "-" + std::to_string(::getpid());
+}
+
+// The process id a staging folder's name ends with, 0 when it has none.
+pid_t staging_owner(const std::string& name) {
+  const auto dash = name.rfind('-');
+  if (name.rfind(kStagingPrefix, 0) != 0 || dash == std::string::npos) return 0;
+  try {
+    return static_cast<pid_t>(std::stol(name.substr(dash + 1)));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+// A staging folder whose run is gone (killed, or its publishing failed)
+// holds what that run wrote: set aside as the failed run's files, as a run
+// that failed itself would have left them.
+void set_aside_abandoned_staging(const fs::path& dir, const RunFolder::Log& log) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const pid_t owner = staging_owner(name);
+    if (owner <= 0 || owner == ::getpid()) continue;
+    if (::kill(owner, 0) == 0 || errno != ESRCH) continue;  // still running
+    if (fs::is_empty(entry.path(), ec)) {
+      fs::remove(entry.path(), ec);
+      continue;
+    }
+    const auto aside = dir / kFailedRunFolder;
+    std::error_code moved;
+    fs::remove_all(aside, moved);
+    fs::rename(entry.path(), aside, moved);
+    if (moved) {
+      log("driftflow: cannot set aside " + entry.path().string() + ": " + moved.message());
+      continue;
+    }
+    log("driftflow: " + entry.path().string() + " was left by a run that did not finish" +
+        " (process " + std::to_string(owner) + " is gone); its files are now in " + aside.string());
+  }
+}
+
+// Every regular file under `root`, as paths relative to it, sorted.
+std::vector<std::string> files_under(const fs::path& root) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) files.push_back(entry.path().lexically_relative(root).string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// A JSON object's text with `"run": block` as its first member; the rest
+// stays byte for byte. Unchanged when the text is no JSON object (or
+// already has a "run" member of its own).
+std::string with_run_block(const std::string& text, const nlohmann::json& block) {
+  if (!nlohmann::json::accept(text)) return text;
+  const auto open = text.find_first_not_of(" \t\r\n");
+  if (open == std::string::npos || text[open] != '{') return text;
+  if (nlohmann::json::parse(text).contains("run")) return text;
+  const auto next = text.find_first_not_of(" \t\r\n", open + 1);
+  const bool empty = next != std::string::npos && text[next] == '}';
+  return text.substr(0, open + 1) + "\n  \"run\": " + block.dump() + (empty ? "\n" : ",") +
+         text.substr(open + 1);
+}
+
+void mark_json_results(const fs::path& root, const std::vector<std::string>& files,
+                       const RunManifest& manifest) {
+  nlohmann::json block = {{"run_id", manifest.id}, {"status", manifest.status}};
+  if (!manifest.partial.empty()) block["partial"] = manifest.partial;
+  if (!manifest.error.empty()) block["error"] = manifest.error;
+  for (const auto& name : files) {
+    if (fs::path(name).extension() != ".json") continue;
+    const auto path = root / name;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string original = text.str();
+    const std::string marked = with_run_block(original, block);
+    if (marked != original) write_file_atomically(path, marked);
+  }
+}
+
+void list_files(const fs::path& root, const std::vector<std::string>& files,
+                RunManifest& manifest) {
+  for (const auto& name : files) {
+    const auto path = root / name;
+    manifest.files.push_back(
+        {fs::path(name).generic_string(), fs::file_size(path), sha256_of_file(path)});
+  }
+}
+
+// Renames and removals reach the disk before the manifest says they happened.
+void sync_folder(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+// Held while a run publishes, so two runs into one folder never interleave
+// their renames.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    fd_ = ::open((dir / ".publish.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
+RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log)
+    : output_dir_(std::move(output_dir)),
+      graph_(std::move(graph_name)),
+      started_(std::chrono::system_clock::now()),
+      log_(std::move(log)) {
+  id_ = make_run_id(started_);
+  fs::create_directories(output_dir_);
+  set_aside_abandoned_staging(output_dir_, log_);
+  staging_ = output_dir_ / (std::string(kStagingPrefix) + id_);
+  fs::remove_all(staging_);
+  fs::create_directory(staging_);
+}
+
+RunFolder::~RunFolder() {
+  if (finished_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void RunFolder::finish(const RunResult& result) {
+  RunManifest manifest;
+  manifest.id = id_;
+  manifest.graph = graph_;
+  manifest.exit_code = result.exit_code;
+  manifest.error = result.error;
+  manifest.partial = result.partial;
+  manifest.status = result.exit_code == 1     ? "failed"
+                    : !result.partial.empty() ? "partial"
+                                              : "complete";
+  manifest.started_utc = utc_iso8601(started_);
+  manifest.ended_utc = utc_iso8601(std::chrono::system_clock::now());
+  // From here on the staging folder is never removed unread: what publishing
+  // could not move stays there (and a later run reports it as abandoned).
+  finished_ = true;
+  if (manifest.status == "failed") {
+    set_aside(manifest);
+  } else {
+    publish(manifest);
+  }
+}
+
+void RunFolder::publish(RunManifest& manifest) {
+  const auto files = files_under(staging_);
+  mark_json_results(staging_, files, manifest);
+  list_files(staging_, files, manifest);
+  FolderLock lock(output_dir_);
+  std::optional<RunManifest> previous;
+  try {
+    previous = read_manifest(output_dir_);
+  } catch (const std::exception&) {
+    // An unreadable manifest lists nothing that could be removed.
+  }
+  // From here until the new manifest lands the folder has none: a run cut
+  // short in between leaves a folder `report` refuses, never a mix it shows.
+  fs::remove(output_dir_ / kManifestName);
+  std::set<std::string> published;
+  for (const auto& name : files) {
+    const auto target = output_dir_ / name;
+    if (fs::path(name).has_parent_path()) fs::create_directories(target.parent_path());
+    fs::rename(staging_ / name, target);
+    published.insert(fs::path(name).generic_string());
+  }
+  if (previous) {
+    for (const auto& old : previous->files) {
+      std::error_code ec;
+      if (!published.count(old.path)) fs::remove(output_dir_ / old.path, ec);
+    }
+  }
+  sync_folder(output_dir_);
+  write_file_atomically(output_dir_ / kManifestName, to_json(manifest).dump(2) + "\n");
+  sync_folder(output_dir_);
+  fs::remove_all(staging_);
+  if (manifest.status == "partial") {
+    log_(
+        "driftflow: results published as partial (run.json says why): " + manifest.partial.front() +
+        (manifest.partial.size() > 1
+             ? " (and " + std::to_string(manifest.partial.size() - 1) + " more)"
+             : std::string()));
+  }
+}
+
+void RunFolder::set_aside(RunManifest& manifest) {
+  const auto files = files_under(staging_);
+  if (files.empty()) {
+    fs::remove_all(staging_);
+    return;
+  }
+  const auto aside = output_dir_ / kFailedRunFolder;
+  {
+    FolderLock lock(output_dir_);
+    fs::remove_all(aside);
+    fs::rename(staging_, aside);
+  }
+  log_("driftflow: the failed run's files are in " + aside.string() + " (not published; " +
+       output_dir_.string() + " keeps the results it had)");
+  // Marked and listed once they are safe: on a full disk these writes fail.
+  mark_json_results(aside, files, manifest);
+  list_files(aside, files, manifest);
+  write_file_atomically(aside / kManifestName, to_json(manifest).dump(2) + "\n");
+}
+
+}  // namespace driftflow::results

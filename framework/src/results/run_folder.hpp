@@ -1,0 +1,56 @@
+#pragma once
+// One run's output folder, published as a whole. The run's sinks write into
+// a staging folder inside it (same file system, so publishing is renames);
+// at the end:
+//   - a run that ended (exit 0, or drained after a signal) is published:
+//     its files replace those of the previous run, the previous run's files
+//     it did not rewrite are removed, and run.json is written last;
+//   - a failed run's files are set aside in failed-run/ with a run.json of
+//     their own, and the folder keeps the previous run's results unchanged.
+// Every JSON result gets a "run" block (id, status, and what made it
+// partial) before it is published, so a result read alone says whether it
+// covers the whole input.
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "results/run_manifest.hpp"
+#include "runtime/run_state.hpp"
+
+namespace driftflow::results {
+
+class RunFolder {
+ public:
+  using Log = std::function<void(const std::string&)>;
+  // Creates `output_dir` and the staging folder; a staging folder that a
+  // run which is gone left behind is set aside as failed-run/. Throws
+  // std::runtime_error when either folder cannot be made.
+  RunFolder(std::filesystem::path output_dir, std::string graph_name, Log log);
+  // Removes the staging folder unless finish() was called.
+  ~RunFolder();
+  RunFolder(const RunFolder&) = delete;
+  RunFolder& operator=(const RunFolder&) = delete;
+
+  const std::filesystem::path& staging() const { return staging_; }
+  const std::string& run_id() const { return id_; }
+
+  // Publishes the run or sets it aside, by `result` (see above). Throws
+  // std::runtime_error when the files cannot be moved or the manifest
+  // cannot be written; the folder then has no run.json, which `report` refuses.
+  void finish(const RunResult& result);
+
+ private:
+  void publish(RunManifest& manifest);
+  void set_aside(RunManifest& manifest);
+
+  std::filesystem::path output_dir_;
+  std::filesystem::path staging_;
+  std::string graph_;
+  std::string id_;
+  std::chrono::system_clock::time_point started_;
+  Log log_;
+  bool finished_ = false;
+};
+
+}  // namespace driftflow::results
