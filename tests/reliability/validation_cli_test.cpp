@@ -66,5 +66,68 @@ TEST_P(ValidationCli, ValidateRefusesWhatCreatingTheNodeWouldWithItsLine) {
 INSTANTIATE_TEST_SUITE_P(JointParameters, ValidationCli, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// Names become file names and endpoints: a node named "../../x" wrote its
+// csv_sink file outside the output folder, NUL cut inproc endpoints short.
+TEST(NameValidationCli, NodeStreamAndGraphNamesThatWouldNameFilesOrEndpointsBadlyAreRefused) {
+  const testing::ScratchDir dir("rel_validation_names");
+  struct Bad {
+    std::string graph_name, node, stream, expected;
+  };
+  const std::vector<Bad> cases = {
+      {"g", "../../evil", "a", "g.pbtxt:3:1: node name '../../evil' is not allowed"},
+      {"g", "a/b", "a", "g.pbtxt:3:1: node name 'a/b' is not allowed"},
+      {"g", "sink", "x/y", "g.pbtxt:2:43: node 'src': stream name 'x/y' is not allowed"},
+      {"g", "sink", "x\\0y", "node 'src': stream name 'x\\x00y' is not allowed"},
+      {"g", "two words", "a", "node name 'two words' is not allowed"},
+      {"g", std::string(129, 'n'), "a", "node name '" + std::string(129, 'n') + "' is not allowed"},
+      {"../up", "sink", "a", "g.pbtxt: graph name '../up' is not allowed"},
+  };
+  for (const auto& c : cases) {
+    const std::string graph =
+        "name: \"" + c.graph_name +
+        "\"\nnode { name: \"src\" plugin: \"test_counter\" output_stream: \"" + c.stream +
+        "\" }\nnode { name: \"" + c.node + "\" plugin: \"csv_sink\" input_stream: \"" + c.stream +
+        "\" }\n";
+    const auto r = run_graph_text(dir, graph);
+    EXPECT_EQ(r.exit_code, 2) << graph << r.out;
+    EXPECT_TRUE(has(r, c.expected)) << r.out;
+    EXPECT_TRUE(has(r,
+                    "a name is letters, digits, '_', '-' and '.' (not first), at most 128 "
+                    "characters (it names files and network endpoints)"))
+        << r.out;
+    EXPECT_FALSE(has(r, "[src]")) << "a node ran: " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "evil.csv"));
+}
+
+// Before the in-process data path, every link was an inproc socket: 600
+// consumers of one output ran out of file descriptors after validation
+// said ok. Now they run.
+TEST(NameValidationCli, SixHundredConsumersOfOneOutputAndAChainOfSixHundredNodesRun) {
+  const testing::ScratchDir dir("rel_validation_many");
+  std::string fan =
+      "name: \"fan\"\nnode { name: \"src\" plugin: \"test_counter\" output_stream: "
+      "\"a\" param { key: \"samples\" value: \"10000\" } }\n";
+  std::string chain =
+      "name: \"chain\"\nnode { name: \"src\" plugin: \"test_counter\" "
+      "output_stream: \"s0\" param { key: \"samples\" value: \"10000\" } }\n";
+  for (int i = 0; i < 600; ++i) {
+    const std::string n = std::to_string(i);
+    fan +=
+        "node { name: \"s" + n +
+        "\" plugin: \"null_sink\" input_stream: \"a\" param { key: \"quiet\" value: \"true\" } }\n";
+    chain += "node { name: \"n" + n + "\" plugin: \"test_fault\" input_stream: \"s" + n +
+             "\" output_stream: \"s" + std::to_string(i + 1) + "\" }\n";
+  }
+  chain +=
+      "node { name: \"end\" plugin: \"csv_sink\" input_stream: \"s600\" "
+      "param { key: \"report_file\" value: \"end.csv\" } }\n";
+  const auto fanned = run_graph_text(dir, fan, {}, "fan.pbtxt");
+  EXPECT_EQ(fanned.exit_code, 0) << fanned.out.substr(0, 2000);
+  const auto chained = run_graph_text(dir, chain, {}, "chain.pbtxt");
+  EXPECT_EQ(chained.exit_code, 0) << chained.out.substr(0, 2000);
+  EXPECT_EQ(testing::read_sink_csv(dir / "out" / "end.csv").size(), 10000u);
+}
+
 }  // namespace
 }  // namespace driftflow::reliability

@@ -1,7 +1,9 @@
 // Whole-graph validation: everything that can be known before a node runs
 // is checked here, so a graph either starts correct or does not start.
 #include <algorithm>
+#include <cctype>
 #include <functional>
+#include <optional>
 #include <set>
 
 #include "driftflow/params.hpp"
@@ -20,6 +22,39 @@ struct Problems {
 };
 
 std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
+
+// A name as it can be shown: bytes outside printable ASCII as \xNN.
+std::string shown(const std::string& name) {
+  std::string out;
+  for (const unsigned char c : name) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xf];
+    }
+  }
+  return out;
+}
+
+// Node, stream and graph names become file names (csv_sink's default
+// <node>.csv, the output folder out/<graph>) and parts of network and inproc
+// endpoints: a '/' or ".." would write outside the output folder, a NUL
+// would cut an endpoint short so that two streams share it.
+std::optional<std::string> name_problem(const std::string& what, const std::string& name) {
+  constexpr std::size_t kMaxName = 128;
+  const bool allowed = std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  if (allowed && name.size() <= kMaxName && name.front() != '.' && name.front() != '-') {
+    return std::nullopt;
+  }
+  return what + " name '" + shown(name) +
+         "' is not allowed: a name is letters, digits, '_', '-' and '.' (not first), at most " +
+         std::to_string(kMaxName) + " characters (it names files and network endpoints)";
+}
 
 std::vector<const PortSpec*> ports_of(const PluginInfo& info, PortDirection direction) {
   std::vector<const PortSpec*> out;
@@ -60,6 +95,10 @@ void bind_streams(const graph::Node& config, const PluginInfo& info, PortDirecti
     }
     if (stream.empty()) {
       problems.add(at, node + what + " " + in_quotes(entry) + " names no stream");
+      continue;
+    }
+    if (const auto problem = name_problem("stream", stream)) {
+      problems.add(at, node + *problem);
       continue;
     }
     const bool known =
@@ -260,6 +299,9 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
   if (parsed.config.node_size() == 0) {
     problems.add(SourceLocation{parsed.file, 0, 0}, "graph has no nodes");
   }
+  if (const auto problem = name_problem("graph", graph.name)) {
+    problems.add(SourceLocation{parsed.file, 0, 0}, *problem);
+  }
   std::set<std::string> names;
   std::vector<std::string> plugin_names;
   for (const auto& plugin : registry.all()) plugin_names.push_back(plugin->info().name);
@@ -272,6 +314,10 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
     }
     if (!names.insert(config.name()).second) {
       problems.add(where.where, "duplicate node name " + in_quotes(config.name()));
+      continue;
+    }
+    if (const auto problem = name_problem("node", config.name())) {
+      problems.add(where.where, *problem);
       continue;
     }
     auto plugin = registry.find(config.plugin());

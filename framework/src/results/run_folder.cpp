@@ -217,6 +217,9 @@ void RunFolder::publish(RunManifest& manifest) {
   write_file_atomically(output_dir_ / kManifestName, to_json(manifest).dump(2) + "\n");
   sync_folder(output_dir_);
   fs::remove_all(staging_);
+  log_("driftflow: published " + std::to_string(files.size()) + " result file" +
+       (files.size() == 1 ? "" : "s") + " in " + output_dir_.string() + " (run " + manifest.id +
+       ", " + manifest.status + "; listed in run.json)");
   if (manifest.status == "partial") {
     log_(
         "driftflow: results published as partial (run.json says why): " + manifest.partial.front() +
