@@ -71,7 +71,20 @@ set_target_properties(driftflow_cli PROPERTIES OUTPUT_NAME driftflow
 target_link_libraries(driftflow_cli PRIVATE driftflow_host Boost::program_options Boost::filesystem
   nlohmann_json::nlohmann_json)
 driftflow_warnings(driftflow_cli)
+# What run.json says this driftflow is: the source revision at configure
+# time (`make` configures before every build), "unknown" outside a checkout.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE driftflow_revision
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE driftflow_git_result)
+if(NOT driftflow_git_result EQUAL 0 OR driftflow_revision STREQUAL "")
+  set(driftflow_revision "unknown")
+endif()
 target_compile_definitions(driftflow_cli PRIVATE DRIFTFLOW_VERSION_TEXT="${PROJECT_VERSION}")
+# On the one file that writes them, so a new revision recompiles only it.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/run_provenance.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS DRIFTFLOW_SOURCE_REVISION="${driftflow_revision}"
+  DRIFTFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  DRIFTFLOW_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 include(CMakePackageConfigHelpers)
 install(TARGETS driftflow driftflow_cli EXPORT driftflowTargets

@@ -64,7 +64,7 @@ TEST(PublishCli, ARunListsEveryFileItPublishedWithItsSha256) {
   const auto out = dir / "out";
   const auto manifest = testing::read_json(out / "run.json");
   EXPECT_EQ(manifest["status"], "complete");
-  EXPECT_EQ(manifest["graph"], "two");
+  EXPECT_EQ(manifest["graph_name"], "two");
   EXPECT_EQ(manifest["exit_code"], 0);
   EXPECT_FALSE(manifest["run_id"].get<std::string>().empty());
   ASSERT_EQ(manifest["files"].size(), 2u) << manifest.dump(1);
@@ -179,7 +179,7 @@ node { name: "sink_a" plugin: "csv_sink" input_stream: "a" param { key: "report_
   EXPECT_EQ(testing::read_text(out / "notes.txt"), "mine\n");
   const auto manifest = testing::read_json(out / "run.json");
   ASSERT_EQ(manifest["files"].size(), 1u);
-  EXPECT_EQ(manifest["graph"], "one");
+  EXPECT_EQ(manifest["graph_name"], "one");
 }
 
 TEST(PublishCli, AStagingFolderOfARunThatIsGoneIsSetAside) {

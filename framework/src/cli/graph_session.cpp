@@ -5,6 +5,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "cli/run_provenance.hpp"
 #include "cli/verb.hpp"
 #include "engine/engine.hpp"
 #include "graph/file_uses.hpp"
@@ -134,6 +135,7 @@ int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) 
               << " (give another with --out)\n";
     return kExitUsage;
   }
+  folder->set_provenance(run_provenance(graph, options));
   RunOptions run;
   run.output_dir = folder->staging();
   run.stop_signal = &stop_signal();

@@ -128,6 +128,24 @@ void print_run(const results::RunManifest& m) {
               m.started_utc.c_str(), m.ended_utc.c_str(), m.status.c_str());
   for (const auto& why : m.partial) std::printf("  PARTIAL: %s\n", why.c_str());
   if (!m.error.empty()) std::printf("  FAILED: %s\n", m.error.c_str());
+  const json& p = m.provenance;
+  if (p.contains("driftflow")) {
+    const json& d = p["driftflow"];
+    std::printf("made by          driftflow %s (%s, %s %s) on %s\n",
+                d.value("version", std::string()).c_str(),
+                d.value("source_revision", std::string()).c_str(),
+                d.value("compiler", std::string()).c_str(),
+                d.value("build_type", std::string()).c_str(),
+                p.value("host", std::string()).c_str());
+  }
+  auto identity = [](const char* label, const json& f) {
+    std::printf("%-16s %s (%s, sha256 %.16s...)\n", label, f.value("path", std::string()).c_str(),
+                f.contains("bytes") ? (std::to_string(f.value("bytes", 0ull)) + " bytes").c_str()
+                                    : f.value("error", std::string()).c_str(),
+                f.value("sha256", std::string("-")).c_str());
+  };
+  if (p.contains("graph")) identity("graph file", p["graph"]);
+  for (const auto& input : p.value("inputs", json::array())) identity("input", input);
 }
 
 int report_verb(const std::vector<std::string>& args) {

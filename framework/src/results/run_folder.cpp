@@ -94,6 +94,8 @@ std::string with_run_block(const std::string& text, const nlohmann::json& block)
 void mark_json_results(const fs::path& root, const std::vector<std::string>& files,
                        const RunManifest& manifest) {
   nlohmann::json block = {{"run_id", manifest.id}, {"status", manifest.status}};
+  const auto& graph = manifest.provenance.value("graph", nlohmann::json::object());
+  if (graph.contains("sha256")) block["graph_sha256"] = graph["sha256"];
   if (!manifest.partial.empty()) block["partial"] = manifest.partial;
   if (!manifest.error.empty()) block["error"] = manifest.error;
   for (const auto& name : files) {
@@ -105,6 +107,29 @@ void mark_json_results(const fs::path& root, const std::vector<std::string>& fil
     const std::string original = text.str();
     const std::string marked = with_run_block(original, block);
     if (marked != original) write_file_atomically(path, marked);
+  }
+}
+
+// The network streams' received counts (network.json, written by the
+// engine) beside their bindings in the provenance: which samples this run got.
+void add_network_counts(const fs::path& root, RunManifest& manifest) {
+  if (!manifest.provenance.contains("network")) return;
+  auto& streams = manifest.provenance["network"];
+  if (!streams.is_array() || streams.empty()) return;
+  std::ifstream in(root / "network.json");
+  if (!in) return;
+  const auto stats = nlohmann::json::parse(in, nullptr, false);
+  if (!stats.is_object() || !stats.contains("network")) return;
+  for (const auto& s : stats["network"]) {
+    for (auto& binding : streams) {
+      if (binding.value("stream", "") != s.value("stream", "") ||
+          binding.value("direction", "") != s.value("direction", "")) {
+        continue;
+      }
+      for (const char* key : {"samples", "gaps", "lost_samples", "gap_ranges", "session_breaks"}) {
+        if (s.contains(key)) binding[key] = s[key];
+      }
+    }
   }
 }
 
@@ -179,6 +204,8 @@ void RunFolder::finish(const RunResult& result) {
   // From here on the staging folder is never removed unread: what publishing
   // could not move stays there (and a later run reports it as abandoned).
   finished_ = true;
+  manifest.provenance = provenance_;
+  add_network_counts(staging_, manifest);
   if (manifest.status == "failed") {
     set_aside(manifest);
   } else {

@@ -34,6 +34,8 @@ class RunFolder {
 
   const std::filesystem::path& staging() const { return staging_; }
   const std::string& run_id() const { return id_; }
+  // Written into run.json beside the files (cli/run_provenance.hpp).
+  void set_provenance(nlohmann::json provenance) { provenance_ = std::move(provenance); }
 
   // Publishes the run or sets it aside, by `result` (see above). Throws
   // std::runtime_error when the files cannot be moved or the manifest
@@ -50,6 +52,7 @@ class RunFolder {
   std::string id_;
   std::chrono::system_clock::time_point started_;
   Log log_;
+  nlohmann::json provenance_ = nlohmann::json::object();
   bool finished_ = false;
 };
 

@@ -10,18 +10,26 @@ namespace driftflow::results {
 
 using nlohmann::json;
 
+namespace {
+constexpr const char* kCoreFields[] = {"run_id",    "graph_name",  "status",
+                                       "exit_code", "started_utc", "ended_utc",
+                                       "files",     "partial",     "error"};
+}  // namespace
+
 json to_json(const RunManifest& m) {
   json files = json::array();
   for (const auto& f : m.files) {
     files.push_back({{"path", f.path}, {"bytes", f.bytes}, {"sha256", f.sha256}});
   }
-  json j = {{"run_id", m.id},
-            {"graph", m.graph},
+  json j = m.provenance.is_object() ? m.provenance : json::object();
+  for (const char* key : kCoreFields) j.erase(key);
+  j.update({{"run_id", m.id},
+            {"graph_name", m.graph},
             {"status", m.status},
             {"exit_code", m.exit_code},
             {"started_utc", m.started_utc},
             {"ended_utc", m.ended_utc},
-            {"files", files}};
+            {"files", files}});
   if (!m.partial.empty()) j["partial"] = m.partial;
   if (!m.error.empty()) j["error"] = m.error;
   return j;
@@ -42,7 +50,7 @@ RunManifest manifest_from_json(const json& j, const std::string& where) {
   }
   RunManifest m;
   m.id = field(j, "run_id", std::string());
-  m.graph = field(j, "graph", std::string());
+  m.graph = field(j, "graph_name", std::string());
   m.status = field(j, "status", std::string());
   m.exit_code = field(j, "exit_code", 0);
   m.error = field(j, "error", std::string());
@@ -62,6 +70,8 @@ RunManifest manifest_from_json(const json& j, const std::string& where) {
     }
     m.files.push_back(std::move(file));
   }
+  m.provenance = j;
+  for (const char* key : kCoreFields) m.provenance.erase(key);
   return m;
 }
 

@@ -33,6 +33,10 @@ struct RunManifest {
   std::string started_utc;  // ISO 8601
   std::string ended_utc;
   std::vector<ManifestFile> files;
+  // Where the results come from (cli/run_provenance.hpp): "driftflow",
+  // "host", "graph", "nodes", "inputs", "network"; written beside the fields
+  // above, read back as whatever run.json holds besides them.
+  nlohmann::json provenance = nlohmann::json::object();
 };
 
 nlohmann::json to_json(const RunManifest& manifest);
