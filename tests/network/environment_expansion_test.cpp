@@ -56,5 +56,33 @@ TEST(EnvironmentExpansion, MalformedReferencesAreRefusedWithTheirText) {
             "${DRIFTFLOW_TEST_A:-default} for a default)");
 }
 
+// A receiver saves one line per peer id in its state file: an id that
+// line could not hold is refused where the graph gives it.
+TEST(PeerIds, AnIdAStateFileCouldNotHoldIsRefusedAtValidation) {
+  for (const std::string id : {"#lab", "a\tb", "a\nb"}) {
+    graph::StreamBinding binding;
+    binding.set_stream("raw");
+    binding.set_endpoint("tcp://127.0.0.1:5599");
+    binding.set_insecure(true);
+    binding.set_peer_id(id);
+    try {
+      resolve_binding(binding, false, "g");
+      ADD_FAILURE() << "accepted peer id " << id;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(
+                    "cannot be used: a peer id is not empty, has no tab or line break and does not "
+                    "start with '#' (a receiver's state file keeps one line per peer id)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  graph::StreamBinding good;
+  good.set_stream("raw");
+  good.set_endpoint("tcp://127.0.0.1:5599");
+  good.set_insecure(true);
+  good.set_peer_id("lab/host-1");
+  EXPECT_EQ(resolve_binding(good, false, "g").peer_id, "lab/host-1");
+}
+
 }  // namespace
 }  // namespace driftflow::net

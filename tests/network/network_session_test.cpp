@@ -70,7 +70,8 @@ TEST(NetworkSession, ARestartedSenderEndsTheStreamAtTheBreakInsteadOfSplicingIts
 }
 
 TEST(NetworkSession, ASecondReceiverWithAPeerIdAlreadyConnectedIsRefusedAndTheFirstGetsAll) {
-  constexpr std::size_t kSamples = 60000;
+  // 10 s: the second receiver is started well before the stream ends.
+  constexpr std::size_t kSamples = 200000;
   const ScratchDir dir("session_dup");
   Child sender =
       start_capture(dir, kSamples, paced(20000, 100), "insecure: true replay_seconds: 60");

@@ -32,8 +32,9 @@ std::string absolute(const fs::path& path) {
 
 // The provenance of the run published in `out` of `graph_file`, whose
 // sources read `inputs` (absolute paths).
-void expect_provenance(const fs::path& out, const fs::path& graph_file,
-                       const std::vector<std::string>& inputs) {
+// Returns how many JSON results it checked.
+std::size_t expect_provenance(const fs::path& out, const fs::path& graph_file,
+                              const std::vector<std::string>& inputs) {
   const auto run = testing::read_json(out / "run.json");
   const std::string graph_sha = sha256sum(graph_file);
   EXPECT_FALSE(run["driftflow"]["version"].get<std::string>().empty());
@@ -44,7 +45,7 @@ void expect_provenance(const fs::path& out, const fs::path& graph_file,
   EXPECT_EQ(run["graph"]["sha256"], graph_sha);
   EXPECT_EQ(run["graph"]["bytes"], fs::file_size(graph_file));
   EXPECT_NE(run["graph"]["resolved_text"].get<std::string>().find("node {"), std::string::npos);
-  ASSERT_FALSE(run["nodes"].empty());
+  EXPECT_FALSE(run["nodes"].empty());
   for (const auto& node : run["nodes"]) {
     EXPECT_TRUE(fs::exists(node["library"].get<std::string>())) << node.dump();
     EXPECT_FALSE(node["version"].get<std::string>().empty()) << node.dump();
@@ -70,7 +71,7 @@ void expect_provenance(const fs::path& out, const fs::path& graph_file,
     EXPECT_EQ(result["run"]["run_id"], run["run_id"]) << path;
     EXPECT_EQ(result["run"]["graph_sha256"], graph_sha) << path;
   }
-  ::testing::Test::RecordProperty("json_results", static_cast<int>(json_results));
+  return json_results;
 }
 
 struct GraphCase {
@@ -78,6 +79,7 @@ struct GraphCase {
   std::vector<const char*> plugins;  // the test skips when one is not built
   std::vector<std::string> sets;     // with DIR for the scratch folder
   std::vector<std::string> inputs;   // relative to the source folder, or DIR/...
+  bool writes_json = true;           // some node writes a JSON result
 };
 
 void PrintTo(const GraphCase& c, std::ostream* out) { *out << c.graph; }
@@ -122,7 +124,11 @@ TEST_P(ProvenanceCli, EveryResultOfTheGraphSaysWhereItCameFrom) {
   for (const auto& set : c.sets) args.insert(args.end(), {"--set", with_dir(set, dir)});
   const auto r = testing::run_cli(args, {.cwd = kSource});
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  expect_provenance(dir / "out", kSource / "graphs" / (std::string(c.graph) + ".pbtxt"), inputs);
+  const auto json_results = expect_provenance(
+      dir / "out", kSource / "graphs" / (std::string(c.graph) + ".pbtxt"), inputs);
+  if (c.writes_json) {
+    EXPECT_GT(json_results, 0u);
+  }
 }
 
 const std::string kStatic = "data/static_sim_100hz.csv";
@@ -130,8 +136,8 @@ const std::string kStatic = "data/static_sim_100hz.csv";
 INSTANTIATE_TEST_SUITE_P(
     Graphs, ProvenanceCli,
     ::testing::Values(
-        GraphCase{"passthrough", {"file_source", "csv_sink"}, {}, {kStatic}},
-        GraphCase{"make_static_sim", {"mems_sim_source", "csv_sink"}, {}, {}},
+        GraphCase{"passthrough", {"file_source", "csv_sink"}, {}, {kStatic}, false},
+        GraphCase{"make_static_sim", {"mems_sim_source", "csv_sink"}, {}, {}, false},
         GraphCase{"static_drift",
                   {"file_source", "centering", "model_identifier", "ar_kalman", "allan_sink"},
                   {},
@@ -158,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(
         GraphCase{"serial_capture",
                   {"serial_source", "csv_sink"},
                   {"source.device=DIR/serial.txt"},
-                  {"DIR/serial.txt"}},
+                  {"DIR/serial.txt"}},  // serial_stats.json
         GraphCase{"serial_static",
                   {"serial_source", "centering", "model_identifier", "ar_kalman", "allan_sink"},
                   {"source.device=DIR/serial.txt"},

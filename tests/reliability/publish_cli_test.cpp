@@ -6,7 +6,6 @@
 // stopped early is published as partial, a live source stopped by Ctrl-C
 // as complete.
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -121,6 +120,33 @@ TEST(PublishCli, AWriteThatFailsAtTheEndPublishesNothing) {
   EXPECT_EQ(after, before) << "part of the failed run was published";
 }
 
+// Publishing itself fails (here run.json cannot be replaced: a folder holds
+// its name): the run's files stay unpublished, the previous ones in place.
+TEST(PublishCli, APublishThatCannotReplaceTheManifestLeavesThePreviousRunInPlace) {
+  const testing::ScratchDir dir("rel_publish_blocked");
+  const auto out = dir / "out";
+  ASSERT_EQ(run_graph_text(dir, kTwoSinks).exit_code, 0);
+  const std::string a_before = testing::read_text(out / "a.csv");
+  fs::remove(out / "run.json");
+  fs::create_directories(out / "run.json");
+  testing::write_text(out / "run.json" / "in-the-way", "x\n");
+  const auto r = run_graph_text(dir, kTwoSinks, {"--set", "src.samples=10"});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(
+      has(r, "driftflow: output folder " + out.string() + ": cannot publish the run's results: "))
+      << r.out;
+  EXPECT_EQ(testing::read_text(out / "a.csv"), a_before) << "a file of the run was published";
+  // The next run into the folder finds the staging folder and sets it aside.
+  fs::remove_all(out / "run.json");
+  const auto next = run_graph_text(dir, kTwoSinks);
+  ASSERT_EQ(next.exit_code, 0) << next.out;
+  EXPECT_TRUE(has(next, "was left by a run that did not finish; its files are now in " +
+                            (out / "failed-run").string()))
+      << next.out;
+  EXPECT_EQ(testing::read_sink_csv(out / "failed-run" / "a.csv").size(), 10u);
+  EXPECT_EQ(testing::read_json(out / "failed-run" / "run.json")["status"], "failed");
+}
+
 TEST(PublishCli, ReportRefusesAFolderWhoseFilesAreNotThoseTheRunPublished) {
   const testing::ScratchDir dir("rel_publish_mix");
   const auto out = dir / "out";
@@ -185,23 +211,48 @@ node { name: "sink_a" plugin: "csv_sink" input_stream: "a" param { key: "report_
 TEST(PublishCli, AStagingFolderOfARunThatIsGoneIsSetAside) {
   const testing::ScratchDir dir("rel_publish_stale");
   const auto out = dir / "out";
-  // A process id that is certainly gone: a child that has exited and been reaped.
-  const pid_t gone = ::fork();
-  if (gone == 0) ::_exit(0);
-  ASSERT_GT(gone, 0);
-  ::waitpid(gone, nullptr, 0);
-  const auto stale = out / (".staging-20200101T000000Z-" + std::to_string(gone));
+  // What a killed run leaves: its staging folder, no process holding its lock.
+  const auto stale = out / ".staging-20200101T000000Z-4242";
   fs::create_directories(stale);
   testing::write_text(stale / "r.csv.partial", "index,time_s,value\n0,0,0\n");
   const auto r = run_graph_text(dir, kTwoSinks);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_TRUE(has(r, stale.string() + " was left by a run that did not finish (process " +
-                         std::to_string(gone) + " is gone); its files are now in " +
+  EXPECT_TRUE(has(r, stale.string() +
+                         " was left by a run that did not finish; its files are now in " +
                          (out / "failed-run").string()))
       << r.out;
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_EQ(testing::read_text(out / "failed-run" / "r.csv.partial"),
             "index,time_s,value\n0,0,0\n");
+  const auto aside = testing::read_json(out / "failed-run" / "run.json");
+  EXPECT_EQ(aside["status"], "failed");
+  ASSERT_EQ(aside["files"].size(), 1u);
+  EXPECT_EQ(aside["files"][0]["sha256"], sha256sum(out / "failed-run" / "r.csv.partial"));
+}
+
+// A run still going holds its staging folder's lock: a second run into the
+// same folder leaves it alone.
+TEST(PublishCli, TheStagingFolderOfARunStillGoingIsLeftAlone) {
+  const testing::ScratchDir dir("rel_publish_live_staging");
+  testing::write_text(dir / "slow.pbtxt", R"(name: "slow"
+node { name: "src" plugin: "test_counter" output_stream: "a"
+       param { key: "samples" value: "1000000000" } param { key: "sleep_ms" value: "2" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "slow.csv" } }
+)");
+  testing::Child slow =
+      testing::spawn_cli({"run", (dir / "slow.pbtxt").string(), "--out", (dir / "out").string(),
+                          "--plugin-path", TEST_PLUGIN_DIR},
+                         dir / "slow.log");
+  ASSERT_TRUE(testing::wait_until([&] {
+    return fs::exists(testing::staged_path(dir / "out", "slow.csv.tmp"));
+  })) << testing::read_text(slow.log);
+  const auto r = run_graph_text(dir, kTwoSinks);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(has(r, "was left by a run that did not finish")) << r.out;
+  ::kill(slow.pid, SIGINT);
+  EXPECT_EQ(testing::wait_exit(slow), 130) << testing::read_text(slow.log);
+  EXPECT_GT(testing::read_sink_csv(dir / "out" / "slow.csv").size(), 0u);
+  EXPECT_FALSE(fs::exists(dir / "out" / "failed-run"));
 }
 
 TEST(PublishCli, NamesOutsideTheFolderOrReservedForPublishingAreRefusedAtValidation) {
@@ -219,7 +270,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
                            ? "leads out of the output folder"
                            : "is a name driftflow keeps for the run's manifest"))
         << r.out;
-    EXPECT_FALSE(has(r, "[src]")) << "a node ran: " << r.out;
+    EXPECT_FALSE(has(r, "wrote ")) << "the sink ran: " << r.out;
   }
 }
 

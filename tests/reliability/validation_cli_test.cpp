@@ -95,7 +95,7 @@ TEST(NameValidationCli, NodeStreamAndGraphNamesThatWouldNameFilesOrEndpointsBadl
                     "a name is letters, digits, '_', '-' and '.' (not first), at most 128 "
                     "characters (it names files and network endpoints)"))
         << r.out;
-    EXPECT_FALSE(has(r, "[src]")) << "a node ran: " << r.out;
+    EXPECT_FALSE(has(r, "wrote ")) << "the sink ran: " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "evil.csv"));
 }

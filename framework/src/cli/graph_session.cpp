@@ -146,8 +146,7 @@ int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) 
   try {
     folder->finish(result);
   } catch (const std::exception& e) {
-    std::cerr << "driftflow: cannot publish the results in " << out_dir.string() << ": " << e.what()
-              << '\n';
+    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << e.what() << '\n';
     return kExitFailure;
   }
   if (result.exit_code > 128) {

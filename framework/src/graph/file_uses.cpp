@@ -40,9 +40,11 @@ std::optional<std::string> unpublishable(const std::string& value) {
         "as a whole: give a name inside it, or an absolute path");
   }
   const std::string first = normal.begin()->string();
-  if (first == "run.json" || first == "failed-run" || first.rfind(".staging-", 0) == 0) {
+  if (first == "run.json" || first == "failed-run" || first == "network.json" ||
+      first.rfind(".staging-", 0) == 0 || first.rfind(".run.json.", 0) == 0 ||
+      first == ".publish.lock") {
     return "is a name driftflow keeps for the run's manifest (run.json, failed-run/, "
-           ".staging-*): give another";
+           "network.json, .staging-*, .run.json.*, .publish.lock): give another";
   }
   return std::nullopt;
 }

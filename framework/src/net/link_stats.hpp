@@ -40,7 +40,7 @@ struct LinkStats {
   // spliced into the stream: that producer's part ends at `end`.
   struct SessionBreak {
     std::string producer;
-    std::uint64_t end = 0;  // samples [0, end) of the earlier session are in this run
+    std::uint64_t end = 0;  // the earlier session's samples before `end` are this run's
   };
   std::vector<SessionBreak> session_breaks;
 };

@@ -52,6 +52,19 @@ std::string peer_id_taken(const std::string& role, const std::string& peer_id,
          " graphs with one peer_id?); give each its own (network." + stream + ".peer_id)";
 }
 
+std::optional<std::string> peer_id_problem(const std::string& peer_id) {
+  if (!peer_id.empty() && peer_id.front() != '#' &&
+      peer_id.find_first_of("\t\r\n") == std::string::npos) {
+    return std::nullopt;
+  }
+  std::string shown;
+  for (const char c : peer_id)
+    shown += c == '\t' ? "\\t" : c == '\n' ? "\\n" : c == '\r' ? "\\r" : std::string(1, c);
+  return "peer id '" + shown +
+         "' cannot be used: a peer id is not empty, has no tab or line break and does not "
+         "start with '#' (a receiver's state file keeps one line per peer id)";
+}
+
 std::uint64_t new_instance_id() {
   std::random_device device;
   std::uint64_t id = 0;

@@ -3,6 +3,7 @@
 // the resolved configuration of one network stream, and the small helpers
 // both ends share (header frames, socket options, statistics).
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <zmq.hpp>
 
@@ -44,6 +45,10 @@ void set_common_options(zmq::socket_t& socket, const StreamConfig& config);
 // peer_id is already connected to `stream` from another graph.
 std::string peer_id_taken(const std::string& role, const std::string& peer_id,
                           const std::string& stream);
+
+// Why a peer id cannot be used (a receiver saves positions by it, one line
+// each, in its state file): empty, a tab or line break, or a leading '#'.
+std::optional<std::string> peer_id_problem(const std::string& peer_id);
 
 // A random, non-zero id for WireHeader::instance.
 std::uint64_t new_instance_id();

@@ -145,6 +145,12 @@ void NetworkReceiver::send_resume(Producer& p) {
 // would splice two records into one stream. Its part ends here instead,
 // said in the log, in network.json and in run.json (the run is partial).
 void NetworkReceiver::end_at_session_break(Producer& p) {
+  if (p.ended && !p.session_broken) {
+    // Its session ended whole before the restart: nothing of it is missing.
+    log("producer '" + p.id + "' ended its stream, then came back with a new session (a " +
+        "restarted sender); the new session is not taken into this run");
+    p.session_broken = true;
+  }
   if (!p.session_broken) {
     const std::string why =
         "producer '" + p.id + "' came back with a new session (a restarted sender) after sample " +
@@ -237,6 +243,10 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
       }
       if (h.stream() != config_.stream) {
         refuse("this endpoint reads stream '" + config_.stream + "', not '" + h.stream() + "'");
+        return;
+      }
+      if (const auto problem = peer_id_problem(h.producer_id())) {
+        refuse(*problem);
         return;
       }
       Producer& p = producers_[h.producer_id()];

@@ -9,6 +9,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "net/protocol.hpp"
+
 namespace driftflow::net {
 namespace {
 
@@ -139,6 +141,8 @@ StreamConfig resolve_binding(const graph::StreamBinding& binding, bool is_output
   if (c.peer_id.empty()) {
     c.peer_id = host_name() + "/" + graph_name + (is_output ? "/" + c.stream : "");
   }
+  if (const auto problem = peer_id_problem(c.peer_id))
+    throw std::runtime_error(where + ": " + *problem);
   c.secret_key_file = expand_environment(binding.secret_key_file(), where + " secret_key_file");
   for (const auto& file : binding.trusted_key_file()) {
     c.trusted_key_files.push_back(expand_environment(file, where + " trusted_key_file"));

@@ -1,6 +1,7 @@
 #include "results/run_folder.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -29,43 +30,90 @@ std::string make_run_id(std::chrono::system_clock::time_point start) {
   return id + "-" + std::to_string(::getpid());
 }
 
-// The process id a staging folder's name ends with, 0 when it has none.
-pid_t staging_owner(const std::string& name) {
-  const auto dash = name.rfind('-');
-  if (name.rfind(kStagingPrefix, 0) != 0 || dash == std::string::npos) return 0;
-  try {
-    return static_cast<pid_t>(std::stol(name.substr(dash + 1)));
-  } catch (const std::exception&) {
-    return 0;
+// Each run holds an exclusive flock on OUT/.staging-ID.lock for as long as
+// it lives (the kernel drops it when the process dies, however it dies), so
+// a staging folder whose lock can be taken belongs to a run that is gone.
+int lock_staging(const fs::path& staging, bool wait) {
+  const int fd = ::open((staging.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
+    ::close(fd);
+    return -1;
   }
+  return fd;
+}
+
+std::string manifest_text(const RunManifest& manifest) {
+  // Replaced, not thrown: a path or a message need not be valid UTF-8.
+  return to_json(manifest).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 // A staging folder whose run is gone (killed, or its publishing failed)
-// holds what that run wrote: set aside as the failed run's files, as a run
-// that failed itself would have left them.
-void set_aside_abandoned_staging(const fs::path& dir, const RunFolder::Log& log) {
+// holds what that run wrote: set aside as the failed run's files, with a
+// run.json that says so, as a run that failed itself would have left them.
+void set_aside_abandoned_staging(const fs::path& dir, const std::string& own,
+                                 const RunFolder::Log& log) {
   std::error_code ec;
+  std::vector<fs::path> abandoned;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    const pid_t owner = staging_owner(name);
-    if (owner <= 0 || owner == ::getpid()) continue;
-    if (::kill(owner, 0) == 0 || errno != ESRCH) continue;  // still running
-    if (fs::is_empty(entry.path(), ec)) {
-      fs::remove(entry.path(), ec);
+    if (name.rfind(kStagingPrefix, 0) != 0 || name == own || !entry.is_directory(ec)) continue;
+    const int fd = lock_staging(entry.path(), false);
+    if (fd < 0) continue;  // its run is still going
+    ::close(fd);
+    abandoned.push_back(entry.path());
+  }
+  for (const auto& path : abandoned) {
+    fs::remove(path.string() + ".lock", ec);
+    if (fs::is_empty(path, ec)) {
+      fs::remove(path, ec);
       continue;
     }
     const auto aside = dir / kFailedRunFolder;
     std::error_code moved;
     fs::remove_all(aside, moved);
-    fs::rename(entry.path(), aside, moved);
+    fs::rename(path, aside, moved);
     if (moved) {
-      log("driftflow: cannot set aside " + entry.path().string() + ": " + moved.message());
+      log("driftflow: cannot set aside " + path.string() + ": " + moved.message());
       continue;
     }
-    log("driftflow: " + entry.path().string() + " was left by a run that did not finish" +
-        " (process " + std::to_string(owner) + " is gone); its files are now in " + aside.string());
+    RunManifest manifest;
+    manifest.id = path.filename().string().substr(kStagingPrefix.size());
+    manifest.status = "failed";
+    manifest.exit_code = -1;
+    manifest.error = "the run did not finish (its process is gone): these are the files it had";
+    try {
+      for (const auto& entry : fs::recursive_directory_iterator(aside)) {
+        if (!entry.is_regular_file()) continue;
+        manifest.files.push_back({entry.path().lexically_relative(aside).generic_string(),
+                                  entry.file_size(), sha256_of_file(entry.path())});
+      }
+      write_file_atomically(aside / kManifestName, manifest_text(manifest));
+    } catch (const std::exception& e) {
+      log("driftflow: " + aside.string() + ": no run.json: " + e.what());
+    }
+    log("driftflow: " + path.string() + " was left by a run that did not finish; its files are " +
+        "now in " + aside.string());
   }
 }
+
+// Signals wait while a run publishes: a second Ctrl-C (which exits at once)
+// must not land between the first rename and run.json.
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    sigset_t held;
+    sigemptyset(&held);
+    for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, signal);
+    pthread_sigmask(SIG_BLOCK, &held, &previous_);
+  }
+  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  sigset_t previous_{};
+};
 
 // Every regular file under `root`, as paths relative to it, sorted.
 std::vector<std::string> files_under(const fs::path& root) {
@@ -87,8 +135,9 @@ std::string with_run_block(const std::string& text, const nlohmann::json& block)
   if (nlohmann::json::parse(text).contains("run")) return text;
   const auto next = text.find_first_not_of(" \t\r\n", open + 1);
   const bool empty = next != std::string::npos && text[next] == '}';
-  return text.substr(0, open + 1) + "\n  \"run\": " + block.dump() + (empty ? "\n" : ",") +
-         text.substr(open + 1);
+  return text.substr(0, open + 1) +
+         "\n  \"run\": " + block.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+         (empty ? "\n" : ",") + text.substr(open + 1);
 }
 
 void mark_json_results(const fs::path& root, const std::vector<std::string>& files,
@@ -177,16 +226,27 @@ RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log)
       log_(std::move(log)) {
   id_ = make_run_id(started_);
   fs::create_directories(output_dir_);
-  set_aside_abandoned_staging(output_dir_, log_);
-  staging_ = output_dir_ / (std::string(kStagingPrefix) + id_);
+  const std::string own = std::string(kStagingPrefix) + id_;
+  staging_ = output_dir_ / own;
+  staging_lock_ = lock_staging(staging_, true);
+  if (staging_lock_ < 0) {
+    throw std::runtime_error("cannot create " + staging_.string() +
+                             ".lock: " + std::strerror(errno));
+  }
+  {
+    FolderLock lock(output_dir_);
+    set_aside_abandoned_staging(output_dir_, own, log_);
+  }
   fs::remove_all(staging_);
   fs::create_directory(staging_);
 }
 
 RunFolder::~RunFolder() {
-  if (finished_) return;
   std::error_code ec;
-  fs::remove_all(staging_, ec);
+  if (!finished_) fs::remove_all(staging_, ec);
+  // Released last: until then no other run takes the folder for abandoned.
+  fs::remove(staging_.string() + ".lock", ec);
+  if (staging_lock_ >= 0) ::close(staging_lock_);
 }
 
 void RunFolder::finish(const RunResult& result) {
@@ -208,8 +268,12 @@ void RunFolder::finish(const RunResult& result) {
   add_network_counts(staging_, manifest);
   if (manifest.status == "failed") {
     set_aside(manifest);
-  } else {
+    return;
+  }
+  try {
     publish(manifest);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot publish the run's results: " + std::string(e.what()));
   }
 }
 
@@ -217,7 +281,41 @@ void RunFolder::publish(RunManifest& manifest) {
   const auto files = files_under(staging_);
   mark_json_results(staging_, files, manifest);
   list_files(staging_, files, manifest);
+  // Written before anything in the folder changes: a full disk or an
+  // unwritable manifest leaves the previous run published as it was.
+  const auto pending = output_dir_ / (".run.json." + id_);
+  write_file_atomically(pending, manifest_text(manifest));
+  try {
+    move_into_place(manifest, files, pending);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(pending, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  log_("driftflow: published " + std::to_string(files.size()) + " result file" +
+       (files.size() == 1 ? "" : "s") + " in " + output_dir_.string() + " (run " + manifest.id +
+       ", " + manifest.status + "; listed in run.json)");
+  if (manifest.status == "partial") {
+    log_(
+        "driftflow: results published as partial (run.json says why): " + manifest.partial.front() +
+        (manifest.partial.size() > 1
+             ? " (and " + std::to_string(manifest.partial.size() - 1) + " more)"
+             : std::string()));
+  }
+}
+
+void RunFolder::move_into_place(const RunManifest& manifest, const std::vector<std::string>& files,
+                                const fs::path& pending) {
+  // Files this run read are never removed, even where the previous run
+  // published them (a graph that reads the results of another).
+  std::set<fs::path> read;
+  for (const auto& input : manifest.provenance.value("inputs", nlohmann::json::array())) {
+    read.insert(fs::path(input.value("path", std::string())).lexically_normal());
+  }
   FolderLock lock(output_dir_);
+  const SignalsHeld signals;
   std::optional<RunManifest> previous;
   try {
     previous = read_manifest(output_dir_);
@@ -236,24 +334,17 @@ void RunFolder::publish(RunManifest& manifest) {
   }
   if (previous) {
     for (const auto& old : previous->files) {
+      const auto path = output_dir_ / old.path;
       std::error_code ec;
-      if (!published.count(old.path)) fs::remove(output_dir_ / old.path, ec);
+      if (published.count(old.path) || read.count(fs::absolute(path, ec).lexically_normal())) {
+        continue;
+      }
+      fs::remove(path, ec);
     }
   }
   sync_folder(output_dir_);
-  write_file_atomically(output_dir_ / kManifestName, to_json(manifest).dump(2) + "\n");
+  fs::rename(pending, output_dir_ / kManifestName);
   sync_folder(output_dir_);
-  fs::remove_all(staging_);
-  log_("driftflow: published " + std::to_string(files.size()) + " result file" +
-       (files.size() == 1 ? "" : "s") + " in " + output_dir_.string() + " (run " + manifest.id +
-       ", " + manifest.status + "; listed in run.json)");
-  if (manifest.status == "partial") {
-    log_(
-        "driftflow: results published as partial (run.json says why): " + manifest.partial.front() +
-        (manifest.partial.size() > 1
-             ? " (and " + std::to_string(manifest.partial.size() - 1) + " more)"
-             : std::string()));
-  }
 }
 
 void RunFolder::set_aside(RunManifest& manifest) {
@@ -271,9 +362,14 @@ void RunFolder::set_aside(RunManifest& manifest) {
   log_("driftflow: the failed run's files are in " + aside.string() + " (not published; " +
        output_dir_.string() + " keeps the results it had)");
   // Marked and listed once they are safe: on a full disk these writes fail.
-  mark_json_results(aside, files, manifest);
-  list_files(aside, files, manifest);
-  write_file_atomically(aside / kManifestName, to_json(manifest).dump(2) + "\n");
+  try {
+    mark_json_results(aside, files, manifest);
+    list_files(aside, files, manifest);
+    write_file_atomically(aside / kManifestName, manifest_text(manifest));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("the failed run's files are in " + aside.string() +
+                             ", but its run.json could not be written: " + e.what());
+  }
 }
 
 }  // namespace driftflow::results

@@ -44,6 +44,9 @@ class RunFolder {
 
  private:
   void publish(RunManifest& manifest);
+  // The renames and removals of publishing, run.json (written to `pending`) last.
+  void move_into_place(const RunManifest& manifest, const std::vector<std::string>& files,
+                       const std::filesystem::path& pending);
   void set_aside(RunManifest& manifest);
 
   std::filesystem::path output_dir_;
@@ -53,6 +56,7 @@ class RunFolder {
   std::chrono::system_clock::time_point started_;
   Log log_;
   nlohmann::json provenance_ = nlohmann::json::object();
+  int staging_lock_ = -1;  // flock held on <staging>.lock while this run lives
   bool finished_ = false;
 };
 

@@ -63,8 +63,8 @@ RunManifest manifest_from_json(const json& j, const std::string& where) {
                       field(f, "sha256", std::string())};
     const std::filesystem::path path(file.path);
     // A manifest names files inside its folder only: never absolute, never "..".
-    if (file.path.empty() || path.is_absolute() ||
-        path.lexically_normal().string().rfind("..", 0) == 0) {
+    const auto normal = path.lexically_normal();
+    if (file.path.empty() || path.is_absolute() || normal.empty() || *normal.begin() == "..") {
       throw std::runtime_error(where + ": file entry '" + file.path +
                                "' is not a path inside the folder");
     }
