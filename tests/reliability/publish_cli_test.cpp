@@ -47,6 +47,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
   return files;
 }
 
+// A staging folder or its lock file.
 bool has_staging(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().filename().string().rfind(".staging-", 0) == 0) return true;

@@ -123,7 +123,10 @@ std::vector<SinkSample> read_sink_samples(const std::filesystem::path& path) {
 std::filesystem::path staged_path(const std::filesystem::path& out, const std::string& name) {
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
-    if (entry.path().filename().string().rfind(".staging-", 0) == 0) return entry.path() / name;
+    // The folder, not its lock file (.staging-RUN.lock) beside it.
+    if (entry.path().filename().string().rfind(".staging-", 0) == 0 && entry.is_directory(ec)) {
+      return entry.path() / name;
+    }
   }
   return out / ".staging-" / name;
 }
