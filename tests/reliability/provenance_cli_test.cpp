@@ -6,8 +6,6 @@
 // (an independent implementation). Each graph in graphs/ is run, with its
 // inputs replaced where it needs a device, a key or a large record;
 // `driftflow verify` notices an input or a result that changed.
-#include <unistd.h>
-
 #include <fstream>
 #include <random>
 
@@ -183,14 +181,18 @@ TEST(ProvenanceNetwork, TheCaptureAndProcessingGraphsNameTheirStreams) {
   for (const char* name : {"capture", "process"}) {
     ASSERT_EQ(testing::run_cli({"keygen", (dir / "keys" / name).string()}).exit_code, 0);
   }
-  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(41000 + ::getpid() % 20000);
+  // The capture binds an ephemeral port and logs it; the processing graph
+  // connects to what it logged.
   ::setenv("DRIFTFLOW_KEYS", (dir / "keys").c_str(), 1);
-  ::setenv("DRIFTFLOW_BIND", endpoint.c_str(), 1);
-  ::setenv("DRIFTFLOW_CAPTURE", endpoint.c_str(), 1);
+  ::setenv("DRIFTFLOW_BIND", "tcp://127.0.0.1:*", 1);
   testing::Child capture =
       testing::spawn_cli({"run", (kSource / "graphs/net_capture.pbtxt").string(), "--out",
                           (dir / "capture").string(), "--plugin-path", DRIFTFLOW_PLUGIN_DIR},
                          dir / "capture.log");
+  const std::string line = testing::wait_for(dir / "capture.log", "bound at ", &capture);
+  ASSERT_FALSE(line.empty()) << testing::read_text(dir / "capture.log");
+  const std::string endpoint = line.substr(std::string("bound at ").size());
+  ::setenv("DRIFTFLOW_CAPTURE", endpoint.c_str(), 1);
   const auto processed =
       testing::run_cli({"run", (kSource / "graphs/net_process.pbtxt").string(), "--out",
                         (dir / "process").string(), "--plugin-path", DRIFTFLOW_PLUGIN_DIR, "--set",
@@ -208,7 +210,7 @@ TEST(ProvenanceNetwork, TheCaptureAndProcessingGraphsNameTheirStreams) {
   ASSERT_EQ(sent.size(), 1u);
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(sent[0]["direction"], "sent");
-  EXPECT_EQ(sent[0]["endpoint"], endpoint);
+  EXPECT_EQ(sent[0]["endpoint"], "tcp://127.0.0.1:*");
   EXPECT_EQ(sent[0]["bind"], true);
   EXPECT_EQ(received[0]["direction"], "received");
   EXPECT_EQ(received[0]["endpoint"], endpoint);
