@@ -19,7 +19,7 @@ namespace {
 using namespace nettest;
 
 // Each sample is at least one 8-byte double on the wire, so N samples are
-// at least 8 N bytes: cuts at 2 N and 5 N bytes land inside the stream.
+// at least 8 N bytes: a first cut at 2 N bytes lands inside the stream.
 constexpr std::uint64_t kMinBytesPerSample = 8;
 
 void expect_exact_ramp(const std::vector<Row>& rows, std::uint64_t total) {
@@ -69,7 +69,15 @@ TEST(NetworkLinkCut, LinkCutTwiceMidStreamStillDeliversEverySampleOnceInOrder) {
   Child receiver = start_receiver_through(proxy, dir);
   ASSERT_TRUE(wait_cuts(proxy, 1, receiver)) << read_text(receiver.log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // outage: reconnects refused
-  proxy.cut_after(5 * kMinBytesPerSample / 8 * kSamples);
+  // The second cut counts from where the first landed (a bursting sender
+  // may have passed far beyond its threshold first): half of what must
+  // still cross, at least, so the receiver holds new data before it.
+  const std::uint64_t at_first_cut = proxy.down_bytes();
+  const std::uint64_t still_to_cross = kMinBytesPerSample * kSamples > at_first_cut
+                                           ? kMinBytesPerSample * kSamples - at_first_cut
+                                           : 0;
+  ASSERT_GT(still_to_cross, 0u) << "the first cut came after the whole stream had crossed";
+  proxy.cut_after(at_first_cut + still_to_cross / 2);
   proxy.restore();
   ASSERT_TRUE(wait_cuts(proxy, 2, receiver)) << read_text(receiver.log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
