@@ -2,13 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "driftflow/messages.pb.h"
-#include "driftflow/result_file.hpp"
 #include "net/envelope_frames.hpp"
 #include "runtime/envelope_codec.hpp"
 #include "runtime/tsan_handoff.hpp"
@@ -71,64 +67,6 @@ void NetworkReceiver::run() {
     shared_.fail("(network) " + config_.stream, e.what());
   }
   log("received: " + summary(stats_));
-}
-
-// One line per producer: id, session, next sequence, next sample (tabs).
-void NetworkReceiver::load_state() {
-  if (config_.state_file.empty()) return;
-  std::ifstream in(config_.state_file);
-  if (!in) {
-    log("no state file " + config_.state_file + " yet: starting without a saved position");
-    return;
-  }
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    const auto tab = line.find('\t');
-    Producer p;
-    // Exactly three unsigned decimal numbers after the tab: ">>" would read
-    // "-1" as 2^64 - 1 and stop quietly before trailing junk.
-    std::uint64_t numbers[3] = {};
-    bool valid = tab != std::string::npos && tab > 0;
-    std::size_t at = valid ? tab + 1 : line.size();
-    for (int k = 0; valid && k < 3; ++k) {
-      if (k > 0) {
-        valid = at < line.size() && line[at] == ' ';
-        ++at;
-      }
-      const char* first = line.data() + std::min(at, line.size());
-      const auto [end, error] = std::from_chars(first, line.data() + line.size(), numbers[k]);
-      valid = valid && error == std::errc() && end != first;
-      at = static_cast<std::size_t>(end - line.data());
-    }
-    if (!valid || at != line.size()) {
-      throw std::runtime_error(config_.state_file + ":" + std::to_string(number) +
-                               ": expected 'producer<TAB>session next_sequence next_sample' "
-                               "(three unsigned integers), got '" +
-                               line + "'");
-    }
-    p.id = line.substr(0, tab);
-    p.session = numbers[0];
-    p.next_sequence = numbers[1];
-    p.next_sample = numbers[2];
-    p.has_position = true;
-    p.check_position = true;
-    producers_[p.id] = p;
-  }
-}
-
-void NetworkReceiver::save_state() {
-  if (config_.state_file.empty() || !state_dirty_) return;
-  std::string text = "# driftflow receiver position of stream '" + config_.stream + "'\n";
-  for (const auto& [id, p] : producers_) {
-    if (!p.has_position) continue;
-    text += id + "\t" + std::to_string(p.session) + " " + std::to_string(p.next_sequence) + " " +
-            std::to_string(p.next_sample) + "\n";
-  }
-  write_file_atomically(config_.state_file, text);
-  state_dirty_ = false;
 }
 
 void NetworkReceiver::send_resume(Producer& p) {
@@ -304,43 +242,27 @@ bool NetworkReceiver::admit(Producer& p, const wire::WireHeader& h, std::uint64_
   const std::uint64_t from = p.has_position ? p.next_sample : h.stream_first_sample();
   const std::uint64_t to = h.first_sample();
   p.check_position = false;  // this is the account of the saved position's gap
+  record_gap(p, from, to,
+             ", sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
+                 ": they left the sender's replay buffer before this receiver had them");
+  return true;
+}
+
+// Counted, listed (the first kMaxGapRanges) and logged with its cause.
+void NetworkReceiver::record_gap(const Producer& p, std::uint64_t from, std::uint64_t to,
+                                 const std::string& cause) {
+  const std::uint64_t lost = to > from ? to - from : 0;
   ++stats_.gaps;
-  stats_.lost_samples += to > from ? to - from : 0;
+  stats_.lost_samples += lost;
   if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
     stats_.gap_ranges.push_back({p.id, from, std::max(from, to)});
   }
   log("gap: producer '" + p.id + "' lost samples [" + std::to_string(from) + ", " +
-      std::to_string(to) + ") = " + std::to_string(to > from ? to - from : 0) +
-      " samples, sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
-      ": they left the sender's replay buffer before this receiver had them");
-  return true;
+      std::to_string(to) + ") = " + std::to_string(lost) + " samples" + cause);
 }
 
 // The position moves past an envelope taken; a model (no samples) leaves
 // the sample position where it is.
-void NetworkReceiver::check_saved_position(Producer& p, std::uint64_t seq,
-                                           std::uint64_t first_sample) {
-  p.check_position = false;
-  if (first_sample == p.next_sample) return;
-  if (first_sample < p.next_sample) {
-    throw std::runtime_error(
-        "state file " + config_.state_file + ": the saved position of producer '" + p.id +
-        "' says sample " + std::to_string(p.next_sample) + " comes next, but its sequence " +
-        std::to_string(seq) + " starts at sample " + std::to_string(first_sample) +
-        ": the file is not this stream's position (remove it to start from what the sender "
-        "buffers)");
-  }
-  ++stats_.gaps;
-  stats_.lost_samples += first_sample - p.next_sample;
-  if (stats_.gap_ranges.size() < LinkStats::kMaxGapRanges) {
-    stats_.gap_ranges.push_back({p.id, p.next_sample, first_sample});
-  }
-  log("gap: producer '" + p.id + "' lost samples [" + std::to_string(p.next_sample) + ", " +
-      std::to_string(first_sample) + ") = " + std::to_string(first_sample - p.next_sample) +
-      " samples: the saved position says sample " + std::to_string(p.next_sample) +
-      " comes next, the sender's sequence " + std::to_string(seq) + " starts at " +
-      std::to_string(first_sample));
-}
 
 void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample,
                               std::uint64_t samples) {

@@ -64,6 +64,8 @@ class NetworkReceiver {
   bool attached_elsewhere(const Producer& p, const std::string& route,
                           std::uint64_t instance) const;
   void check_saved_position(Producer& p, std::uint64_t seq, std::uint64_t first_sample);
+  void record_gap(const Producer& p, std::uint64_t from, std::uint64_t to,
+                  const std::string& cause);
   void on_data(Producer& p, PeerSocket::Incoming& in);
   void on_joined_data(Producer& p, PeerSocket::Incoming& in);
   bool admit(Producer& p, const wire::WireHeader& h, std::uint64_t seq, bool first_of_message,

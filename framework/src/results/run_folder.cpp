@@ -48,55 +48,6 @@ std::string manifest_text(const RunManifest& manifest) {
   return to_json(manifest).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-// A staging folder whose run is gone (killed, or its publishing failed)
-// holds what that run wrote: set aside as the failed run's files, with a
-// run.json that says so, as a run that failed itself would have left them.
-void set_aside_abandoned_staging(const fs::path& dir, const std::string& own,
-                                 const RunFolder::Log& log) {
-  std::error_code ec;
-  std::vector<fs::path> abandoned;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(kStagingPrefix, 0) != 0 || name == own || !entry.is_directory(ec)) continue;
-    const int fd = lock_staging(entry.path(), false);
-    if (fd < 0) continue;  // its run is still going
-    ::close(fd);
-    abandoned.push_back(entry.path());
-  }
-  for (const auto& path : abandoned) {
-    fs::remove(path.string() + ".lock", ec);
-    if (fs::is_empty(path, ec)) {
-      fs::remove(path, ec);
-      continue;
-    }
-    const auto aside = dir / kFailedRunFolder;
-    std::error_code moved;
-    fs::remove_all(aside, moved);
-    fs::rename(path, aside, moved);
-    if (moved) {
-      log("driftflow: cannot set aside " + path.string() + ": " + moved.message());
-      continue;
-    }
-    RunManifest manifest;
-    manifest.id = path.filename().string().substr(kStagingPrefix.size());
-    manifest.status = "failed";
-    manifest.exit_code = -1;
-    manifest.error = "the run did not finish (its process is gone): these are the files it had";
-    try {
-      for (const auto& entry : fs::recursive_directory_iterator(aside)) {
-        if (!entry.is_regular_file()) continue;
-        manifest.files.push_back({entry.path().lexically_relative(aside).generic_string(),
-                                  entry.file_size(), sha256_of_file(entry.path())});
-      }
-      write_file_atomically(aside / kManifestName, manifest_text(manifest));
-    } catch (const std::exception& e) {
-      log("driftflow: " + aside.string() + ": no run.json: " + e.what());
-    }
-    log("driftflow: " + path.string() + " was left by a run that did not finish; its files are " +
-        "now in " + aside.string());
-  }
-}
-
 // Signals wait while a run publishes: a second Ctrl-C (which exits at once)
 // must not land between the first rename and run.json.
 class SignalsHeld {
@@ -129,10 +80,10 @@ std::vector<std::string> files_under(const fs::path& root) {
 // stays byte for byte. Unchanged when the text is no JSON object (or
 // already has a "run" member of its own).
 std::string with_run_block(const std::string& text, const nlohmann::json& block) {
-  if (!nlohmann::json::accept(text)) return text;
+  const auto parsed = nlohmann::json::parse(text, nullptr, false);
+  if (!parsed.is_object() || parsed.contains("run")) return text;
   const auto open = text.find_first_not_of(" \t\r\n");
-  if (open == std::string::npos || text[open] != '{') return text;
-  if (nlohmann::json::parse(text).contains("run")) return text;
+  if (open == std::string::npos || text[open] != '{') return text;  // e.g. after a BOM
   const auto next = text.find_first_not_of(" \t\r\n", open + 1);
   const bool empty = next != std::string::npos && text[next] == '}';
   return text.substr(0, open + 1) +
@@ -188,6 +139,51 @@ void list_files(const fs::path& root, const std::vector<std::string>& files,
     const auto path = root / name;
     manifest.files.push_back(
         {fs::path(name).generic_string(), fs::file_size(path), sha256_of_file(path)});
+  }
+}
+
+// A staging folder whose run is gone (killed, or its publishing failed)
+// holds what that run wrote: set aside as the failed run's files, with a
+// run.json that says so, as a run that failed itself would have left them.
+void set_aside_abandoned_staging(const fs::path& dir, const std::string& own,
+                                 const RunFolder::Log& log) {
+  std::error_code ec;
+  std::vector<fs::path> abandoned;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(kStagingPrefix, 0) != 0 || name == own || !entry.is_directory(ec)) continue;
+    const int fd = lock_staging(entry.path(), false);
+    if (fd < 0) continue;  // its run is still going
+    ::close(fd);
+    abandoned.push_back(entry.path());
+  }
+  for (const auto& path : abandoned) {
+    fs::remove(path.string() + ".lock", ec);
+    if (fs::is_empty(path, ec)) {
+      fs::remove(path, ec);
+      continue;
+    }
+    const auto aside = dir / kFailedRunFolder;
+    std::error_code moved;
+    fs::remove_all(aside, moved);
+    fs::rename(path, aside, moved);
+    if (moved) {
+      log("driftflow: cannot set aside " + path.string() + ": " + moved.message());
+      continue;
+    }
+    RunManifest manifest;
+    manifest.id = path.filename().string().substr(kStagingPrefix.size());
+    manifest.status = "failed";
+    manifest.exit_code = -1;
+    manifest.error = "the run did not finish (its process is gone): these are the files it had";
+    try {
+      list_files(aside, files_under(aside), manifest);
+      write_file_atomically(aside / kManifestName, manifest_text(manifest));
+    } catch (const std::exception& e) {
+      log("driftflow: " + aside.string() + ": no run.json: " + e.what());
+    }
+    log("driftflow: " + path.string() + " was left by a run that did not finish; its files are " +
+        "now in " + aside.string());
   }
 }
 
