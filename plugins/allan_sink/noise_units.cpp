@@ -1,5 +1,6 @@
 #include "noise_units.hpp"
 
+#include <driftflow/units.hpp>
 #include <numbers>
 
 namespace allan {
@@ -9,43 +10,22 @@ constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr double kSecondsPerHour = 3600.0;
 constexpr double kSqrtSecondsPerHour = 60.0;
 
-std::string without_spaces(const std::string& unit) {
-  std::string out;
-  for (char c : unit) {
-    if (c != ' ') out += c;
-  }
-  return out;
-}
-
-bool is_metres_per_second_squared(const std::string& u) {
-  return u == "m/s^2" || u == "m/s2" || u == "ms^-2" || u == "m*s^-2" || u == "m/s**2" ||
-         u == "m/s\xC2\xB2" /* m/s² */;
-}
-
 }  // namespace
 
 RateUnit parse_rate_unit(const std::string& unit, double g) {
-  const std::string u = without_spaces(unit);
+  // The framework's table, so that what validation accepts and what is
+  // reported agree; `g` is the sink's gravity for g, mg and ug.
+  const driftflow::UnitInfo info = driftflow::parse_unit(unit, g);
   RateUnit r;
   r.text = unit;
-  auto set = [&](Quantity q, double factor) {
-    r.quantity = q;
-    r.to_si = factor;
+  if (info.unit_class == driftflow::UnitClass::kAcceleration) {
+    r.quantity = Quantity::kAcceleration;
+  } else if (info.unit_class == driftflow::UnitClass::kAngularRate) {
+    r.quantity = Quantity::kAngularRate;
+  } else {
     return r;
-  };
-  if (is_metres_per_second_squared(u)) return set(Quantity::kAcceleration, 1.0);
-  if (u == "g") return set(Quantity::kAcceleration, g);
-  if (u == "mg") return set(Quantity::kAcceleration, g * 1e-3);
-  if (u == "ug" || u == "\xC2\xB5g" || u == "\xCE\xBCg")
-    return set(Quantity::kAcceleration, g * 1e-6);
-  if (u == "rad/s") return set(Quantity::kAngularRate, 1.0);
-  if (u == "mrad/s") return set(Quantity::kAngularRate, 1e-3);
-  if (u == "deg/s" || u == "\xC2\xB0/s" || u == "dps") {
-    return set(Quantity::kAngularRate, 1.0 / kDegreesPerRadian);
   }
-  if (u == "deg/h" || u == "\xC2\xB0/h") {
-    return set(Quantity::kAngularRate, 1.0 / (kDegreesPerRadian * kSecondsPerHour));
-  }
+  r.to_si = info.to_si();
   return r;
 }
 

@@ -311,9 +311,15 @@ driftflow::PluginInfo describe() {
   info.version = "2.1.0";
   info.summary = "Overlapping Allan deviation of labelled streams -> allan.json, .csv, .svg";
   info.ports = {
-      port(kRaw, "stream to analyse, e.g. the centered record"),
-      port(kFiltered, "stream to analyse, e.g. the Kalman output"),
-      port(kIn, "stream to analyse (single-stream graphs)"),
+      port(kRaw, "stream to analyse, e.g. the centered record")
+          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
+                   driftflow::kNoUnit),
+      port(kFiltered, "stream to analyse, e.g. the Kalman output")
+          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
+                   driftflow::kNoUnit),
+      port(kIn, "stream to analyse (single-stream graphs)")
+          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
+                   driftflow::kNoUnit),
   };
   info.params = {
       param("tau", ParamType::kString, "octave",

@@ -453,9 +453,10 @@ driftflow::PluginInfo describe() {
       port(kModel,
            "ModelUpdate: phi (ar), q (process_variance), r (measurement_variance); any ARMA(p,q): "
            "AR(0) is a white state, MA terms are left out with a note; samples wait for the "
-           "first one, later ones update the filter"),
-      port(kOut, "filtered estimate of x"),
-      port(kInnovation, "innovations z - x^- (optional)"),
+           "first one, later ones update the filter")
+          .unit_like("in"),
+      port(kOut, "filtered estimate of x").unit_of_input("in"),
+      port(kInnovation, "innovations z - x^- (optional)").unit_of_input("in"),
   };
   // Variances up to 1e100: the Riccati step squares P (at least q) and adds
   // r, which stays finite there; a variance of 1e308 would make the gain

@@ -168,7 +168,8 @@ driftflow::PluginInfo describe() {
   info.check_params = driftflow::check_by_constructing<CenteringNode>;
   info.version = "2.0.0";
   info.summary = "Removes the mean per channel: whole record, first N, running, or fixed";
-  info.ports = {port(kIn, "samples"), port(kOut, "centered samples (same batches)")};
+  info.ports = {port(kIn, "samples"),
+                port(kOut, "centered samples (same batches)").unit_of_input("in")};
   info.params = {
       param("mode", ParamType::kString, "all",
             "all: mean of the whole record (buffers until end of stream); first: mean of the "

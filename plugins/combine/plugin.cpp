@@ -95,8 +95,8 @@ PluginInfo describe() {
   info.summary = "Sum or difference of two sample-aligned streams";
   info.ports = {
       port(kA, "first operand"),
-      port(kB, "second operand, same rate, first index, length"),
-      port(kOut, "a + b (sum) or a - b (difference)"),
+      port(kB, "second operand, same rate, first index, length and unit").unit_like("a"),
+      port(kOut, "a + b (sum) or a - b (difference)").unit_of_input("a"),
   };
   info.params = {
       param("mode", ParamType::kString, "sum", "sum: a + b; difference: a - b")

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <driftflow/plugin.hpp>
 #include <driftflow/text.hpp>
+#include <driftflow/units.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -37,6 +39,7 @@ class CsvSink : public Node {
     if (file_name_.empty()) file_name_ = p.node_name() + ".csv";
     header_ = p.get<bool>("header");
     index_and_time_ = p.get<bool>("index_and_time");
+    unit_ = p.get<std::string>("unit");
   }
 
   ~CsvSink() override {
@@ -52,7 +55,10 @@ class CsvSink : public Node {
   void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
     // The engine keeps channels fixed for the stream, so the header of the
     // first batch fits every row.
-    if (!out_.is_open()) open(batch.channels(), batch.label(), ctx);
+    if (!out_.is_open()) {
+      open(batch.channels(), batch.label(), ctx);
+      convert_from(batch.unit(), ctx);
+    }
     const auto values = batch.values();
     const double rate = batch.sample_rate_hz();
     const double t0 = static_cast<double>(batch.first_timestamp_ns()) * 1e-9;
@@ -65,7 +71,8 @@ class CsvSink : public Node {
       }
       for (std::size_t c = 0; c < channels_; ++c) {
         if (index_and_time_ || c > 0) pending_ += ',';
-        append_number(pending_, values[i * channels_ + c]);
+        const double value = values[i * channels_ + c];
+        append_number(pending_, conversions_.empty() ? value : conversions_[c].apply(value));
       }
       pending_ += '\n';
     }
@@ -88,6 +95,30 @@ class CsvSink : public Node {
   }
 
  private:
+  // Validation has checked that every channel converts to unit_ (its port
+  // declares converts_to), so a missing conversion here is a broken contract.
+  void convert_from(const std::string& stream_unit, Context& ctx) {
+    if (unit_.empty()) return;
+    auto units = split_units(stream_unit);
+    if (units.size() == 1) units.assign(channels_, units.front());
+    if (units.size() != channels_) {
+      throw std::runtime_error("the stream's unit '" + stream_unit +
+                               "' does not give one unit per channel");
+    }
+    for (std::uint32_t c = 0; c < channels_; ++c) {
+      const auto conversion = unit_conversion(units[c], unit_);
+      if (!conversion) {
+        throw std::runtime_error("channel " + std::to_string(c + 1) + " in '" + units[c] +
+                                 "' does not convert to '" + unit_ + "'");
+      }
+      conversions_.push_back(*conversion);
+      if (c == 0 || units[c] != units[c - 1]) {
+        ctx.log("values written in " + unit_ + ": " + units[c] + " x " +
+                shortest_text(conversion->multiply) + " / " + shortest_text(conversion->divide));
+      }
+    }
+  }
+
   void open(std::uint32_t channels, const std::string& label, Context& ctx) {
     final_ = std::filesystem::path(file_name_).is_absolute() ? std::filesystem::path(file_name_)
                                                              : ctx.output_dir() / file_name_;
@@ -130,6 +161,8 @@ class CsvSink : public Node {
   std::string pending_;
   std::uint32_t channels_ = 1;
   std::uint64_t rows_ = 0;
+  std::string unit_;
+  std::vector<UnitConversion> conversions_;  // per channel; empty: as received
 };
 
 PluginInfo describe() {
@@ -137,7 +170,7 @@ PluginInfo describe() {
   info.name = "csv_sink";
   info.version = "2.0.0";
   info.summary = "Writes a stream as CSV: index, time_s, one column per channel";
-  info.ports = {port(kIn, "stream to write")};
+  info.ports = {port(kIn, "stream to write").converts_to_unit_of("unit")};
   info.params = {
       param("report_file", ParamType::kString, "",
             "output file, relative to the output folder (default <node name>.csv)")
@@ -145,6 +178,9 @@ PluginInfo describe() {
       param("header", ParamType::kBool, "true", "write a header row"),
       param("index_and_time", ParamType::kBool, "true",
             "write the index and time_s columns before the values"),
+      param("unit", ParamType::kString, "",
+            "write the values in this unit (e.g. mg), converted from the stream's unit of the "
+            "same class; empty: as received"),
   };
   info.description =
       "  The file is written as <report_file>.tmp and renamed at end of stream; if the graph\n"

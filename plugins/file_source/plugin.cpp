@@ -257,7 +257,7 @@ PluginInfo describe() {
   info.version = "2.0.0";
   info.check_params = check_params;
   info.summary = "Replays a recorded file (CSV/text or raw f32/f64) as a sample stream";
-  info.ports = {port(kOut, "the selected columns, one channel each")};
+  info.ports = {port(kOut, "the selected columns, one channel each").unit_from_param("unit")};
   info.params = {
       param("path", ParamType::kString, "", "file to read").require().reads_file(),
       param("format", ParamType::kString, "csv",

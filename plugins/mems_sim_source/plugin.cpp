@@ -185,7 +185,7 @@ driftflow::PluginInfo describe() {
   info.summary =
       "Seedable 6-axis MEMS IMU simulator: accelerometer and gyroscope channels (white, AR(1), "
       "Gauss-Markov, bias instability, RRW, rate ramp, quantization, optional damped pendulum)";
-  info.ports = {port(kOut, "simulated samples, interleaved by channel")};
+  info.ports = {port(kOut, "simulated samples, interleaved by channel").unit_from_plugin()};
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "100", "sample rate fs, Hz").range(1e-6, 1e9),
       param("duration_s", ParamType::kDouble, "120",
@@ -285,6 +285,7 @@ driftflow::PluginInfo describe() {
       "pendulum moves the accelerometer channels only. The full model and the Allan signature "
       "of each term: docs/noise_model.md.";
   // The same checks as creating the node, so that `validate` refuses them.
+  info.output_unit = [](const Params& p, PortIndex) { return unit_from(config_from(p), p); };
   info.check_params = [](const Params& p) -> std::string {
     config_from(p);
     return {};

@@ -27,6 +27,21 @@ constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
 constexpr driftflow::Output<driftflow::Samples> kOut{"out"};
 constexpr driftflow::Output<driftflow::Model> kModel{"model", 1, driftflow::kOptional};
 
+// The unit of each kind of number in identify.json: levels in the stream's
+// unit U, variances in U^2, everything else (coefficients, test statistics,
+// log-likelihoods, information criteria) without one.
+nlohmann::json value_units(const std::string& unit) {
+  const std::string u = unit.empty() ? "U" : unit;
+  const std::string squared = unit.empty() ? "U^2" : "(" + unit + ")^2";
+  return {{"mean", u},
+          {"best.constant", u},
+          {"best.sigma2", squared},
+          {"noise_split.process_variance", squared},
+          {"noise_split.measurement_variance", squared},
+          {"other", "dimensionless"},
+          {"U", unit.empty() ? "the stream declares no unit" : unit}};
+}
+
 // In the order of window_mode's choices.
 enum class WindowMode { kTumbling, kSliding };
 
@@ -75,7 +90,10 @@ class ModelIdentifier : public driftflow::Node {
                                " but the stream has " + std::to_string(channels) + " channel(s)");
     }
     const auto v = batch.values();
-    if (samples_seen_ == 0) first_index_ = batch.first_index();
+    if (samples_seen_ == 0) {
+      first_index_ = batch.first_index();
+      unit_ = batch.unit();
+    }
     for (std::size_t i = channel_; i < v.size(); i += channels) series_.push_back(v[i]);
     samples_seen_ += batch.samples();
     // Held by reference until released, then forwarded as is: no copy.
@@ -146,6 +164,8 @@ class ModelIdentifier : public driftflow::Node {
     }
     nlohmann::json j = to_json(id);
     j["window"] = {{"first_index", first_index_ + begin}, {"samples", count}};
+    j["unit"] = unit_;
+    j["units"] = value_units(unit_);
     results_.push_back(std::move(j));
     const ArmaFit& best = id.candidates[id.best];
     if (ctx.connected(kModel)) {
@@ -209,6 +229,7 @@ class ModelIdentifier : public driftflow::Node {
   std::deque<driftflow::BatchPtr> held_;
   std::size_t samples_seen_ = 0, released_ = 0, forwarded_ = 0, windows_done_ = 0;
   std::uint64_t first_index_ = 0;
+  std::string unit_;
   std::vector<nlohmann::json> results_;
 };
 
@@ -222,8 +243,8 @@ driftflow::PluginInfo describe() {
   info.summary =
       "ADF (n/c/ct), ACF/PACF and ARMA(p,q) order selection by exact MLE, as statsmodels";
   info.ports = {port(kIn, "samples to identify"),
-                port(kOut, "the input samples, unchanged, after the model"),
-                port(kModel, "identified model per window")};
+                port(kOut, "the input samples, unchanged, after the model").unit_of_input("in"),
+                port(kModel, "identified model per window").unit_of_input("in")};
   info.params = {
       param("max_p", ParamType::kInt, "3", "largest AR order tried").range(0, 8),
       param("max_q", ParamType::kInt, "3", "largest MA order tried").range(0, 8),

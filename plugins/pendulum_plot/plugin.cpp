@@ -133,11 +133,12 @@ PluginInfo describe() {
   info.summary = "pendulum.svg: raw, model, filtered; residual before/after filtering";
   info.ports = {
       port(kRaw, "the measurement"),
-      port(kModel, "the fitted model"),
-      port(kFiltered, "model + filtered residual"),
-      port(kResidual, "measurement - model"),
-      port(kResidualFiltered, "the Kalman-filtered residual"),
-      port(kTruth, "the true noise-free motion (simulation): enables the error report"),
+      port(kModel, "the fitted model").unit_like("raw"),
+      port(kFiltered, "model + filtered residual").unit_like("raw"),
+      port(kResidual, "measurement - model").unit_like("raw"),
+      port(kResidualFiltered, "the Kalman-filtered residual").unit_like("raw"),
+      port(kTruth, "the true noise-free motion (simulation): enables the error report")
+          .unit_like("raw"),
   };
   info.params = {
       param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder")

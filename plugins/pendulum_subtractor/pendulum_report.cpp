@@ -1,15 +1,23 @@
 #include "pendulum_report.hpp"
 
+#include <array>
 #include <numbers>
+#include <string>
 
 namespace pendulum {
 
-nlohmann::json report_json(const FitResult& fit) {
+nlohmann::json report_json(const FitResult& fit, const std::string& unit) {
+  // x0 and offset are in the stream's unit, the others in their own.
+  const std::string stream_unit = unit.empty() ? "stream unit (none declared)" : unit;
+  const std::array<std::string, kParamCount> units = {stream_unit, "1/s", "rad/s", "rad",
+                                                      stream_unit};
   nlohmann::json params = nlohmann::json::object();
   for (int i = 0; i < kParamCount; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    params[kParamNames[u]] = {
-        {"value", fit.params[u]}, {"std_error", fit.std_error[u]}, {"fitted", fit.fitted[u]}};
+    params[kParamNames[u]] = {{"value", fit.params[u]},
+                              {"std_error", fit.std_error[u]},
+                              {"fitted", fit.fitted[u]},
+                              {"unit", units[u]}};
   }
   const InitialEstimates& in = fit.initial;
   nlohmann::json initial = {

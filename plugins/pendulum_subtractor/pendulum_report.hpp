@@ -7,6 +7,7 @@
 
 namespace pendulum {
 
-nlohmann::json report_json(const FitResult& fit);
+// `unit` is the stream's: x0 and offset are given in it.
+nlohmann::json report_json(const FitResult& fit, const std::string& unit);
 
 }  // namespace pendulum

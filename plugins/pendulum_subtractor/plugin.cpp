@@ -149,7 +149,8 @@ class PendulumSubtractor : public Node {
     if (!extra_warning_.empty()) fit.warnings.push_back(extra_warning_);
     params_ = fit.params;
     fitted_ = true;
-    nlohmann::json report = pendulum::report_json(fit);
+    nlohmann::json report = pendulum::report_json(fit, unit_);
+    report["unit"] = unit_;
     report["status"] = "fitted";
     write_report(report, ctx);
     for (const std::string& w : fit.warnings) ctx.log("warning: " + w);
@@ -235,8 +236,8 @@ PluginInfo describe() {
   info.summary = "Fits x0 e^{-alpha t} cos(omega t + phase) + offset; emits model and residual";
   info.ports = {
       port(kIn, "one channel with a damped oscillation"),
-      port(kResidual, "measurement minus model, sample-aligned"),
-      port(kModel, "the fitted model at every input sample"),
+      port(kResidual, "measurement minus model, sample-aligned").unit_of_input("in"),
+      port(kModel, "the fitted model at every input sample").unit_of_input("in"),
   };
   auto fixed = [](const char* name, const char* what) {
     return param(name, ParamType::kDouble, "",

@@ -104,7 +104,7 @@ PluginInfo describe() {
   info.summary = "Time-stamped record with held repeats -> uniform stream (linear interpolation)";
   info.ports = {
       port(kIn, "channel 0: time in seconds; channels 1..: values"),
-      port(kOut, "the value channels on a uniform grid"),
+      port(kOut, "the value channels on a uniform grid").unit_of_input("in"),
   };
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "25", "output rate (grid t0 + k / rate)")

@@ -24,7 +24,7 @@ driftflow::PluginInfo describe_serial_source() {
   info.version = "2.0.0";
   info.summary =
       "Reads a sensor stream from a serial port, pty, FIFO or file (text or binary frames)";
-  info.ports = {port(kOut, "samples of the selected channels")};
+  info.ports = {port(kOut, "samples of the selected channels").unit_from_param("unit")};
   info.params = {
       param("device", ParamType::kString, "", "serial device, pty, FIFO or file, e.g. /dev/ttyUSB0")
           .require()

@@ -1,7 +1,8 @@
 // graphs/static_drift.pbtxt gives the results the previous version gave
 // (tests/fixtures/static_drift_regression, README there): every number of
 // every result file within 1e-12, every string and every key the same
-// (but the per-run "run" block publishing adds).
+// (but the per-run "run" block publishing adds, and identify.json's unit
+// keys, added later).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,6 +62,14 @@ TEST(StaticDriftRegression, ResultsEqualThePreviousVersionsWithin1e12) {
     // publishing adds it to every JSON result (docs/reliability.md).
     EXPECT_EQ(now["run"]["status"], "complete");
     now.erase("run");
+    // Keys added since the fixture was written, not changed values: the
+    // identifier now states the unit of its numbers.
+    if (std::string(file) == "identify.json") {
+      EXPECT_EQ(now["unit"], "m/s^2");
+      EXPECT_EQ(now["units"]["best.sigma2"], "(m/s^2)^2");
+      now.erase("unit");
+      now.erase("units");
+    }
     expect_same(now, driftflow::testing::read_json(kFixture / file), file);
   }
   const auto now = driftflow::testing::read_csv(dir / "filtered.csv");

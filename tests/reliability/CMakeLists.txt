@@ -7,6 +7,7 @@ driftflow_add_test(test_reliability
           output_fault_cli_test.cpp hostile_peer_test.cpp non_finite_cli_test.cpp
           param_property_test.cpp signal_cli_test.cpp validation_cli_test.cpp
           file_use_cli_test.cpp publish_cli_test.cpp provenance_cli_test.cpp
+          unit_validation_cli_test.cpp
   LIBS driftflow::host)
 # The test plugins (counter, fault injection, broken ABI) and the plugins
 # of the graphs. centering and ar_kalman are optional (the constant-record

@@ -48,6 +48,22 @@ inline bool has(const testing::ProcessResult& r, const std::string& text) {
   return r.out.find(text) != std::string::npos;
 }
 
+// DIR/g.pbtxt holding `graph` is refused by `validate` and by `run`, both
+// with exit code 2 and a line `expected` after "DIR/g.pbtxt:"; the run
+// publishes nothing.
+inline void expect_refused_at_validation(const std::filesystem::path& dir, const std::string& graph,
+                                         const std::string& expected) {
+  testing::write_text(dir / "g.pbtxt", graph);
+  const std::string line = (dir / "g.pbtxt").string() + ":" + expected;
+  const auto validated = cli_with_test_plugins({"validate", (dir / "g.pbtxt").string()});
+  EXPECT_EQ(validated.exit_code, 2) << validated.out;
+  EXPECT_TRUE(has(validated, line)) << validated.out;
+  const auto ran = run_graph_text(dir, graph);
+  EXPECT_EQ(ran.exit_code, 2) << ran.out;
+  EXPECT_TRUE(has(ran, line)) << ran.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "run.json")) << "nothing is published";
+}
+
 // file_source reading `input` (`format`, 100 Hz) into csv_sink's r.csv.
 inline std::string file_to_csv(const std::filesystem::path& input,
                                const std::string& format = "csv") {

@@ -53,14 +53,7 @@ TEST_P(ValidationCli, ValidateRefusesWhatCreatingTheNodeWouldWithItsLine) {
       "node { name: \"x\" plugin: \"" + c.plugin + "\" input_stream: \"in:s\"" +
       (sink ? "" : " output_stream: \"out:o\"") + " " + c.params + " }\n" +
       (sink ? "" : "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"o\" }\n");
-  testing::write_text(dir / "g.pbtxt", graph);
-  const std::string expected = (dir / "g.pbtxt").string() + ":3:1: node 'x': " + c.expected;
-  const auto validated = cli_with_test_plugins({"validate", (dir / "g.pbtxt").string()});
-  EXPECT_EQ(validated.exit_code, 2) << validated.out;
-  EXPECT_TRUE(has(validated, expected)) << validated.out;
-  const auto ran = run_graph_text(dir, graph);
-  EXPECT_EQ(ran.exit_code, 2) << ran.out;
-  EXPECT_TRUE(has(ran, expected)) << ran.out;
+  expect_refused_at_validation(dir, graph, std::string("3:1: node 'x': ") + c.expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(JointParameters, ValidationCli, ::testing::ValuesIn(kCases),

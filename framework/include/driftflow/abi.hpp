@@ -9,9 +9,11 @@
 // say which parameters name files it reads or writes (ParamSpec::file).
 // Version 4: a node may say that its results cover less than its input
 // (Context::mark_partial), so a run stopped early is published as partial.
+// Version 5: ports declare units (the classes an input accepts, where an
+// output's unit comes from), so validation refuses a unit mismatch.
 #include <cstdint>
 
-#define DRIFTFLOW_ABI_VERSION 4u
+#define DRIFTFLOW_ABI_VERSION 5u
 
 namespace driftflow {
 inline constexpr std::uint32_t kAbiVersion = DRIFTFLOW_ABI_VERSION;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "driftflow/ports.hpp"
+#include "driftflow/units.hpp"
 
 namespace driftflow {
 
@@ -22,6 +23,15 @@ enum class ParamType { kInt, kDouble, kString, kBool, kDoubleList };
 // refuses two nodes that would write one file, and a node that would write
 // a file the graph reads.
 enum class FileUse { kNone, kReads, kWrites };
+// Where the unit of an output's stream comes from, so validation knows the
+// unit of every stream before anything runs (units.hpp).
+enum class OutputUnit {
+  kUnknown,     // not known before the run (checked on the first batch instead)
+  kFromInput,   // the unit of the input named by unit_source
+  kFromParam,   // the value of the string parameter named by unit_source
+  kFixed,       // unit_source itself
+  kFromPlugin,  // PluginInfo::output_unit computes it from the parameters
+};
 
 struct PortSpec {
   std::string name;
@@ -38,6 +48,51 @@ struct PortSpec {
   bool may_emit_non_finite = false;
   PortSpec& allow_non_finite() {
     may_emit_non_finite = true;
+    return *this;
+  }
+
+  // Units. An input takes streams whose unit (each channel's) is of one of
+  // the classes in accepts_units; kNoUnit among them lets a stream without
+  // a unit in. same_unit_as names another input whose stream this one's
+  // must equal in unit (a model and the data it filters, two summands).
+  // converts_to names the node's string parameter that names the unit the
+  // node works in: when it is given, the stream must carry a unit of that
+  // unit's class, and the node converts (unit_conversion) and logs the factor.
+  UnitClasses accepts_units = kAnyUnit;
+  std::string same_unit_as;
+  std::string converts_to;
+  OutputUnit output_unit = OutputUnit::kUnknown;
+  std::string unit_source;  // see OutputUnit
+
+  PortSpec& accepts(UnitClasses classes) {
+    accepts_units = classes;
+    return *this;
+  }
+  PortSpec& unit_like(std::string other_input) {
+    same_unit_as = std::move(other_input);
+    return *this;
+  }
+  PortSpec& converts_to_unit_of(std::string param_name) {
+    converts_to = std::move(param_name);
+    return *this;
+  }
+  PortSpec& unit_of_input(std::string input) {
+    output_unit = OutputUnit::kFromInput;
+    unit_source = std::move(input);
+    return *this;
+  }
+  PortSpec& unit_from_param(std::string param_name) {
+    output_unit = OutputUnit::kFromParam;
+    unit_source = std::move(param_name);
+    return *this;
+  }
+  PortSpec& unit_fixed(std::string unit) {
+    output_unit = OutputUnit::kFixed;
+    unit_source = std::move(unit);
+    return *this;
+  }
+  PortSpec& unit_from_plugin() {
+    output_unit = OutputUnit::kFromPlugin;
     return *this;
   }
 };
@@ -104,20 +159,35 @@ struct PluginInfo {
   // "" when the set can work, else what cannot, naming the parameters.
   // Validation calls it, so `validate` refuses what creating the node would.
   std::string (*check_params)(const Params& params) = nullptr;
+  // The unit of an output declared OutputUnit::kFromPlugin, from the
+  // parameters (e.g. one unit per channel of a simulated IMU).
+  std::string (*output_unit)(const Params& params, PortIndex output) = nullptr;
 
   NodeRole role() const;
 };
 
 // A port's entry in the description, from its handle.
 template <class M>
+PortSpec port_spec(std::string_view name, PortDirection direction, bool optional, std::string help,
+                   PortIndex index) {
+  PortSpec spec;
+  spec.name = std::string(name);
+  spec.direction = direction;
+  spec.kind = kind_of<M>();
+  spec.optional = optional;
+  spec.help = std::move(help);
+  spec.index = index;
+  return spec;
+}
+template <class M>
 PortSpec port(const Input<M>& handle, std::string help) {
-  return {std::string(handle.name), PortDirection::kInput, kind_of<M>(),
-          handle.optional,          std::move(help),       handle.index};
+  return port_spec<M>(handle.name, PortDirection::kInput, handle.optional, std::move(help),
+                      handle.index);
 }
 template <class M>
 PortSpec port(const Output<M>& handle, std::string help) {
-  return {std::string(handle.name), PortDirection::kOutput, kind_of<M>(),
-          handle.optional,          std::move(help),        handle.index};
+  return port_spec<M>(handle.name, PortDirection::kOutput, handle.optional, std::move(help),
+                      handle.index);
 }
 
 // "" when the ports are declared consistently (each direction indexed 0, 1,

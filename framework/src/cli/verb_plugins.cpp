@@ -56,6 +56,40 @@ std::string bounds(const ParamSpec& spec) {
   return text;
 }
 
+// What a port says about units, for the line under it; "" when nothing.
+std::string unit_summary(const PortSpec& port) {
+  std::string out;
+  const auto add = [&out](const std::string& part) { out += (out.empty() ? "" : "; ") + part; };
+  if (port.direction == PortDirection::kInput) {
+    if (port.accepts_units != kAnyUnit) {
+      add("accepts " + describe_unit_classes(port.accepts_units) +
+          ((port.accepts_units & kNoUnit) ? ", or no unit" : ""));
+    }
+    if (!port.same_unit_as.empty()) add("same unit as input '" + port.same_unit_as + "'");
+    if (!port.converts_to.empty()) {
+      add("converted to the unit parameter '" + port.converts_to + "' names, if given");
+    }
+    return out;
+  }
+  switch (port.output_unit) {
+    case OutputUnit::kUnknown:
+      break;
+    case OutputUnit::kFromInput:
+      add("unit of input '" + port.unit_source + "'");
+      break;
+    case OutputUnit::kFromParam:
+      add("unit from parameter '" + port.unit_source + "'");
+      break;
+    case OutputUnit::kFixed:
+      add("unit '" + port.unit_source + "'");
+      break;
+    case OutputUnit::kFromPlugin:
+      add("unit from the parameters");
+      break;
+  }
+  return out;
+}
+
 void print_plugin(const LoadedPlugin& plugin) {
   const auto& info = plugin.info();
   std::cout << info.name << ' ' << info.version << " (" << to_string(info.role()) << ")\n  "
@@ -66,6 +100,9 @@ void print_plugin(const LoadedPlugin& plugin) {
     std::cout << "  " << (port.direction == PortDirection::kInput ? "in  " : "out ") << std::left
               << std::setw(14) << port.name << std::setw(12) << to_string(port.kind)
               << (port.optional ? "optional  " : "          ") << port.help << '\n';
+    if (const auto units = unit_summary(port); !units.empty()) {
+      std::cout << std::string(42, ' ') << "units: " << units << '\n';
+    }
   }
   std::cout << "\nparameters:\n";
   for (const auto& spec : info.params) {

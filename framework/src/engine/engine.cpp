@@ -62,7 +62,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
       for (const auto& consumer : stream.consumers) {
         const auto& node = graph.nodes[consumer.node];
         runners[consumer.node]->add_input(port_index(node, consumer.port, PortDirection::kInput),
-                                          name, stream.kind);
+                                          name, stream);
       }
     }
     for (auto& runner : runners) {

@@ -14,6 +14,7 @@ NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShare
       if (inputs_.size() <= spec.index) inputs_.resize(spec.index + 1);
       inputs_[spec.index].name = spec.name;
       inputs_[spec.index].kind = spec.kind;
+      inputs_[spec.index].accepts_units = spec.accepts_units;
     } else {
       if (outputs_.size() <= spec.index) outputs_.resize(spec.index + 1);
       outputs_[spec.index].name = spec.name;
@@ -31,10 +32,12 @@ std::size_t NodeRunner::connected_inputs() const {
   return n;
 }
 
-void NodeRunner::add_input(PortIndex port, const std::string& stream, MessageKind kind) {
+void NodeRunner::add_input(PortIndex port, const std::string& name, const ResolvedStream& stream) {
   auto& in = inputs_.at(port);
-  in.stream = stream;
-  in.kind = kind;
+  in.stream = name;
+  in.kind = stream.kind;
+  in.expected_unit = stream.unit;
+  in.unit_hint = stream.unit_hint;
   in.connected = true;
   ++open_inputs_;
 }
@@ -134,6 +137,7 @@ void NodeRunner::check_stream_constants(InputState& in, const Batch& batch) {
     in.channels = batch.channels();
     in.sample_rate_hz = batch.sample_rate_hz();
     in.unit = batch.unit();
+    check_unit(in);
     return;
   }
   std::string changed;
@@ -150,6 +154,23 @@ void NodeRunner::check_stream_constants(InputState& in, const Batch& batch) {
     throw NodeFailure{name_, where(in) + ": the stream changed its " + changed + " at sample " +
                                  std::to_string(batch.first_index()) +
                                  " (channels, rate and unit are fixed for the whole stream)"};
+  }
+}
+
+void NodeRunner::check_unit(const InputState& in) const {
+  const std::string hint = in.unit_hint.empty() ? "" : "; " + in.unit_hint;
+  const auto carried = [](const std::string& unit) {
+    return unit.empty() ? std::string("no unit") : "'" + unit + "'";
+  };
+  if (in.expected_unit) {
+    if (same_units(in.unit, *in.expected_unit)) return;
+    throw NodeFailure{name_, where(in) + ": the stream carries " + carried(in.unit) +
+                                 " but the graph says it carries " + carried(*in.expected_unit) +
+                                 hint};
+  }
+  if (const auto refused = unit_not_accepted(in.unit, in.accepts_units)) {
+    throw NodeFailure{name_, where(in) + " expects " + describe_unit_classes(in.accepts_units) +
+                                 " but the stream carries " + carried(*refused) + hint};
   }
 }
 

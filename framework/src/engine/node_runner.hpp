@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "driftflow/units.hpp"
 #include "engine/engine.hpp"
 #include "engine/input_queues.hpp"
 #include "engine/link.hpp"
@@ -36,7 +38,7 @@ class NodeRunner final : public Context {
   bool is_source() const { return connected_inputs() == 0; }
   std::size_t connected_inputs() const;
 
-  void add_input(PortIndex port, const std::string& stream, MessageKind kind);
+  void add_input(PortIndex port, const std::string& name, const ResolvedStream& stream);
   void add_link(PortIndex output, const std::string& stream, std::unique_ptr<Link> link);
   void declare_output(PortIndex output, const std::string& stream);
   // For a node with a thread of its own: the queues its producers push to.
@@ -97,6 +99,12 @@ class NodeRunner final : public Context {
     std::uint32_t channels = 0;
     double sample_rate_hz = 0;
     std::string unit;
+    // The first batch's unit is checked against what validation found
+    // (expected_unit), or, where it could not know (a received stream
+    // whose binding names no unit), against what the port accepts.
+    UnitClasses accepts_units = kAnyUnit;
+    std::optional<std::string> expected_unit;
+    std::string unit_hint;
   };
   struct OutputState {
     std::string name;
@@ -114,6 +122,7 @@ class NodeRunner final : public Context {
   std::string where(const InputState& input) const;
   void check_sequence(InputState& input, std::uint64_t sequence);
   void check_stream_constants(InputState& input, const Batch& batch);
+  void check_unit(const InputState& input) const;
   void send(OutputState& output, BatchPtr&& batch);
   void refuse_non_finite(const OutputState& output, const OutputBatch& batch) const;
   void end_outputs();

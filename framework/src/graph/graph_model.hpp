@@ -73,6 +73,11 @@ struct ResolvedStream {
   // Index into ResolvedGraph::config.network() when bound to an endpoint (an
   // index, not a pointer: the graph is copied and moved).
   std::optional<int> network_binding;
+  // The unit its messages carry when validation knows it ("" for none;
+  // empty optional when only the first batch will tell), and what a user
+  // changes to change it ("set source.scale and source.unit").
+  std::optional<std::string> unit;
+  std::string unit_hint;
 };
 
 struct ResolvedGraph {

@@ -8,6 +8,7 @@
 
 #include "driftflow/params.hpp"
 #include "graph/graph_model.hpp"
+#include "graph/stream_units.hpp"
 #include "host/close_matches.hpp"
 #include "net/stream_binding.hpp"
 
@@ -350,6 +351,12 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
     wire_streams(graph, problems);
     check_network(parsed, graph, problems);
     order_nodes(graph, problems);
+  }
+  // Units flow in topological order: only for a graph wired without cycles.
+  if (problems.lines.empty()) {
+    for (auto& line : resolve_stream_units(graph, parsed.network_where)) {
+      problems.lines.push_back(std::move(line));
+    }
   }
   if (!problems.lines.empty()) {
     std::string text;
