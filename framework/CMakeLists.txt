@@ -71,19 +71,21 @@ set_target_properties(driftflow_cli PROPERTIES OUTPUT_NAME driftflow
 target_link_libraries(driftflow_cli PRIVATE driftflow_host Boost::program_options Boost::filesystem
   nlohmann_json::nlohmann_json)
 driftflow_warnings(driftflow_cli)
-# What run.json says this driftflow is: the source revision at configure
-# time (`make` configures before every build), "unknown" outside a checkout.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE driftflow_revision
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE driftflow_git_result)
-if(NOT driftflow_git_result EQUAL 0 OR driftflow_revision STREQUAL "")
-  set(driftflow_revision "unknown")
-endif()
+# What run.json says this driftflow is: the source revision at build time
+# (a header every build rewrites when the revision changed), "unknown"
+# outside a checkout.
+set(revision_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_revision)
+add_custom_target(driftflow_source_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${revision_dir}/source_revision.hpp -P ${PROJECT_SOURCE_DIR}/cmake/SourceRevision.cmake
+  BYPRODUCTS ${revision_dir}/source_revision.hpp
+  COMMENT "source revision")
+add_dependencies(driftflow_cli driftflow_source_revision)
+target_include_directories(driftflow_cli PRIVATE ${revision_dir})
 target_compile_definitions(driftflow_cli PRIVATE DRIFTFLOW_VERSION_TEXT="${PROJECT_VERSION}")
-# On the one file that writes them, so a new revision recompiles only it.
+# On the one file that writes them.
 set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/run_provenance.cpp APPEND PROPERTY
-  COMPILE_DEFINITIONS DRIFTFLOW_SOURCE_REVISION="${driftflow_revision}"
-  DRIFTFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  COMPILE_DEFINITIONS DRIFTFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   DRIFTFLOW_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 include(CMakePackageConfigHelpers)

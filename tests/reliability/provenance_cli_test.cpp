@@ -210,10 +210,13 @@ TEST(ProvenanceNetwork, TheCaptureAndProcessingGraphsNameTheirStreams) {
   ASSERT_EQ(sent.size(), 1u);
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(sent[0]["direction"], "sent");
-  EXPECT_EQ(sent[0]["endpoint"], "tcp://127.0.0.1:*");
+  // The port the capture bound, with what the binding said beside it.
+  EXPECT_EQ(sent[0]["endpoint"], endpoint);
+  EXPECT_EQ(sent[0]["endpoint_configured"], "tcp://127.0.0.1:*");
   EXPECT_EQ(sent[0]["bind"], true);
   EXPECT_EQ(received[0]["direction"], "received");
   EXPECT_EQ(received[0]["endpoint"], endpoint);
+  EXPECT_FALSE(received[0].contains("endpoint_configured")) << "connected where it was told";
   EXPECT_FALSE(received[0]["peer_id"].get<std::string>().empty());
   EXPECT_EQ(received[0]["samples"], 12000) << received.dump(1);
   EXPECT_EQ(received[0]["gaps"], 0);

@@ -10,6 +10,7 @@
 #include "net/stream_binding.hpp"
 #include "results/run_manifest.hpp"
 #include "results/sha256.hpp"
+#include "source_revision.hpp"  // generated at build time: DRIFTFLOW_SOURCE_REVISION
 
 #ifndef DRIFTFLOW_SOURCE_REVISION
 #define DRIFTFLOW_SOURCE_REVISION "unknown"

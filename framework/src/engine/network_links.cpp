@@ -72,11 +72,13 @@ void NetworkLinks::finish() {
   std::string json = "{\"network\": [";
   bool first = true;
   for (auto& s : senders_) {
-    json += (first ? "\n  " : ",\n  ") + net::to_json(s->config().stream, "sent", s->stats());
+    json += (first ? "\n  " : ",\n  ") +
+            net::to_json(s->config().stream, "sent", s->endpoint(), s->stats());
     first = false;
   }
   for (auto& r : receivers_) {
-    json += (first ? "\n  " : ",\n  ") + net::to_json(r->config().stream, "received", r->stats());
+    json += (first ? "\n  " : ",\n  ") +
+            net::to_json(r->config().stream, "received", r->endpoint(), r->stats());
     first = false;
   }
   json += "\n]}\n";

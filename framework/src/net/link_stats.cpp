@@ -4,7 +4,8 @@
 
 namespace driftflow::net {
 
-std::string to_json(const std::string& stream, const std::string& direction, const LinkStats& s) {
+std::string to_json(const std::string& stream, const std::string& direction,
+                    const std::string& endpoint, const LinkStats& s) {
   nlohmann::ordered_json breaks = nlohmann::ordered_json::array();
   for (const auto& b : s.session_breaks) {
     breaks.push_back({{"producer", b.producer}, {"end", b.end}});
@@ -15,6 +16,7 @@ std::string to_json(const std::string& stream, const std::string& direction, con
   }
   const nlohmann::ordered_json out = {{"stream", stream},
                                       {"direction", direction},
+                                      {"endpoint", endpoint},
                                       {"messages", s.messages},
                                       {"samples", s.samples},
                                       {"wire_messages", s.wire_messages},

@@ -45,8 +45,10 @@ struct LinkStats {
   std::vector<SessionBreak> session_breaks;
 };
 
+// One stream's entry of network.json; `endpoint` as the socket has it (a
+// wildcard port resolved to the one bound).
 std::string to_json(const std::string& stream, const std::string& direction,
-                    const LinkStats& stats);
+                    const std::string& endpoint, const LinkStats& stats);
 std::string summary(const LinkStats& stats);
 
 }  // namespace driftflow::net

@@ -31,6 +31,7 @@ class NetworkReceiver {
   void start();
   void join();
   const LinkStats& stats() const { return stats_; }
+  const std::string& endpoint() const { return peer_->endpoint(); }  // wildcard resolved
   const StreamConfig& config() const { return config_; }
 
  private:

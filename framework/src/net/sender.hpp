@@ -32,6 +32,7 @@ class NetworkSender {
   void start();
   void join();
   const LinkStats& stats() const { return stats_; }
+  const std::string& endpoint() const { return peer_->endpoint(); }  // wildcard resolved
   const StreamConfig& config() const { return config_; }
 
  private:

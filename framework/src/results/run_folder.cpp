@@ -129,6 +129,13 @@ void add_network_counts(const fs::path& root, RunManifest& manifest) {
       for (const char* key : {"samples", "gaps", "lost_samples", "gap_ranges", "session_breaks"}) {
         if (s.contains(key)) binding[key] = s[key];
       }
+      // The endpoint the socket used: a wildcard port (tcp://host:*) is
+      // recorded as the port bound, the binding's text beside it.
+      const std::string used = s.value("endpoint", "");
+      if (!used.empty() && used != binding.value("endpoint", "")) {
+        binding["endpoint_configured"] = binding.value("endpoint", "");
+        binding["endpoint"] = used;
+      }
     }
   }
 }
