@@ -40,7 +40,8 @@ set_source_files_properties(${api_srcs} PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_
 # The host side, one static library per folder of src/, each linking only
 # the layers below it (src/<folder>/README.md says what each owns):
 #   runtime  <-  net  <-  graph (binding resolution only)  <-  engine  <-  cli
-#   runtime  <-  results (publishing a run's folder)  <-  cli
+#   runtime  <-  results (publishing a run's folder)  <-  session  <-  cli
+#   engine  <-  session (a run as a whole: provenance, publishing)  <-  cli, python
 #   host (registry)  <-  graph
 # Plugins never see any of it.
 function(driftflow_host_layer name folder)
@@ -57,10 +58,13 @@ driftflow_host_layer(driftflow_graph graph driftflow_registry driftflow_net)
 driftflow_host_layer(driftflow_engine engine driftflow_graph driftflow_net driftflow_runtime)
 driftflow_host_layer(driftflow_results results driftflow_runtime nlohmann_json::nlohmann_json
   OpenSSL::Crypto)
-# Everything the CLI, the tests and the benchmarks use of the host side.
+driftflow_host_layer(driftflow_session session driftflow_engine driftflow_results
+  nlohmann_json::nlohmann_json)
+# Everything the CLI, the Python module, the tests and the benchmarks use of
+# the host side.
 add_library(driftflow_host INTERFACE)
 add_library(driftflow::host ALIAS driftflow_host)
-target_link_libraries(driftflow_host INTERFACE driftflow_engine driftflow_results)
+target_link_libraries(driftflow_host INTERFACE driftflow_session driftflow_engine driftflow_results)
 
 # The command-line tool: one file per verb under src/cli.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -71,21 +75,21 @@ set_target_properties(driftflow_cli PROPERTIES OUTPUT_NAME driftflow
 target_link_libraries(driftflow_cli PRIVATE driftflow_host Boost::program_options Boost::filesystem
   nlohmann_json::nlohmann_json)
 driftflow_warnings(driftflow_cli)
+target_compile_definitions(driftflow_cli PRIVATE DRIFTFLOW_VERSION_TEXT="${PROJECT_VERSION}")
 # What run.json says this driftflow is: the source revision at build time
 # (a header every build rewrites when the revision changed), "unknown"
-# outside a checkout.
+# outside a checkout; on the one file that writes it.
 set(revision_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_revision)
 add_custom_target(driftflow_source_revision
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DOUT=${revision_dir}/source_revision.hpp -P ${PROJECT_SOURCE_DIR}/cmake/SourceRevision.cmake
   BYPRODUCTS ${revision_dir}/source_revision.hpp
   COMMENT "source revision")
-add_dependencies(driftflow_cli driftflow_source_revision)
-target_include_directories(driftflow_cli PRIVATE ${revision_dir})
-target_compile_definitions(driftflow_cli PRIVATE DRIFTFLOW_VERSION_TEXT="${PROJECT_VERSION}")
-# On the one file that writes them.
-set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/run_provenance.cpp APPEND PROPERTY
-  COMPILE_DEFINITIONS DRIFTFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+add_dependencies(driftflow_session driftflow_source_revision)
+target_include_directories(driftflow_session PRIVATE ${revision_dir})
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/session/run_provenance.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS DRIFTFLOW_VERSION_TEXT="${PROJECT_VERSION}"
+  DRIFTFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   DRIFTFLOW_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 include(CMakePackageConfigHelpers)

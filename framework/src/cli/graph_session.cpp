@@ -5,11 +5,11 @@
 #include <cstring>
 #include <iostream>
 
-#include "cli/run_provenance.hpp"
 #include "cli/verb.hpp"
 #include "engine/engine.hpp"
 #include "graph/file_uses.hpp"
 #include "results/run_folder.hpp"
+#include "session/graph_run.hpp"
 
 namespace driftflow::cli {
 namespace po = boost::program_options;
@@ -100,60 +100,27 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
   }
 }
 
-namespace {
-
-// Made and tried before any node starts, so a bad --out costs no work:
-// nullopt when a file can be created in it.
-std::optional<std::string> unusable_output_folder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return "cannot create it: " + ec.message();
-  const auto probe = dir / ".driftflow-write-test";
-  if (std::FILE* file = std::fopen(probe.c_str(), "wb")) {
-    std::fclose(file);
-    std::filesystem::remove(probe, ec);
-    return std::nullopt;
-  }
-  return std::string("cannot write in it: ") + std::strerror(errno);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
-  const auto out_dir = output_folder(graph, options);
-  if (const auto problem = unusable_output_folder(out_dir)) {
-    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << *problem
-              << " (give another with --out)\n";
-    return kExitUsage;
-  }
-  const auto log = [](const std::string& line) { std::cerr << line << '\n'; };
-  std::optional<results::RunFolder> folder;
-  try {
-    folder.emplace(out_dir, graph.name, log);
-  } catch (const std::exception& e) {
-    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << e.what()
-              << " (give another with --out)\n";
-    return kExitUsage;
-  }
-  folder->set_provenance(run_provenance(graph, options));
-  RunOptions run;
-  run.output_dir = folder->staging();
+  GraphRunOptions run;
+  run.out_dir = output_folder(graph, options);
+  run.overrides = options.sets;
   run.stop_signal = &stop_signal();
-  const RunResult result = run_graph(graph, run);
-  if (result.exit_code == 1) {
-    std::cerr << "driftflow: graph '" << graph.name << "' failed: " << result.error << '\n';
+  const GraphRunOutcome outcome = run_and_publish(graph, run);
+  if (outcome.output_folder_problem) {
+    std::cerr << "driftflow: " << outcome.folder_error << " (give another with --out)\n";
+    return outcome.exit_code;
   }
-  try {
-    folder->finish(result);
-  } catch (const std::exception& e) {
-    std::cerr << "driftflow: output folder " << out_dir.string() << ": " << e.what() << '\n';
-    return kExitFailure;
+  if (outcome.run.exit_code == 1) {
+    std::cerr << "driftflow: graph '" << graph.name << "' failed: " << outcome.run.error << '\n';
   }
-  if (result.exit_code > 128) {
-    std::cerr << "driftflow: stopped by signal " << result.exit_code - 128
+  if (!outcome.folder_error.empty()) std::cerr << "driftflow: " << outcome.folder_error << '\n';
+  if (outcome.exit_code > 128) {
+    std::cerr << "driftflow: stopped by signal " << outcome.exit_code - 128
               << "; sources stopped, results written\n";
   }
-  return result.exit_code;
+  return outcome.exit_code;
 }
 
 }  // namespace driftflow::cli

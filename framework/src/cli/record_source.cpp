@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "cli/quoted.hpp"
+#include "session/quoted.hpp"
 
 namespace driftflow::cli {
 

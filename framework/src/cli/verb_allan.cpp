@@ -11,10 +11,10 @@
 #include <string>
 
 #include "cli/graph_session.hpp"
-#include "cli/quoted.hpp"
 #include "cli/record_source.hpp"
 #include "cli/verb.hpp"
 #include "driftflow/text.hpp"
+#include "session/quoted.hpp"
 
 namespace driftflow::cli {
 namespace {

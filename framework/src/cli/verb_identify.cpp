@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "cli/graph_session.hpp"
-#include "cli/quoted.hpp"
 #include "cli/record_source.hpp"
 #include "cli/verb.hpp"
+#include "session/quoted.hpp"
 
 namespace driftflow::cli {
 namespace {

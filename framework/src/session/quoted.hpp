@@ -4,7 +4,7 @@
 // and Graphviz shows with its line breaks.
 #include <string>
 
-namespace driftflow::cli {
+namespace driftflow {
 
 inline std::string quoted(const std::string& text) {
   std::string out = "\"";
@@ -19,4 +19,4 @@ inline std::string quoted(const std::string& text) {
   return out + '"';
 }
 
-}  // namespace driftflow::cli
+}  // namespace driftflow

@@ -1,4 +1,4 @@
-#include "cli/run_provenance.hpp"
+#include "session/run_provenance.hpp"
 
 #include <google/protobuf/text_format.h>
 #include <unistd.h>
@@ -22,7 +22,7 @@
 #define DRIFTFLOW_BUILD_TYPE "unknown"
 #endif
 
-namespace driftflow::cli {
+namespace driftflow {
 namespace {
 
 namespace fs = std::filesystem;
@@ -68,12 +68,12 @@ json file_identity(const fs::path& path) {
   return j;
 }
 
-json graph_block(const ResolvedGraph& graph, const GraphOptions& options) {
+json graph_block(const ResolvedGraph& graph, const std::vector<std::string>& overrides) {
   std::string resolved;
   google::protobuf::TextFormat::PrintToString(graph.config, &resolved);
   json j = file_identity(graph.file);
   j["name"] = graph.name;
-  j["overrides"] = options.sets;
+  j["overrides"] = overrides;
   j["resolved_text"] = resolved;
   return j;
 }
@@ -132,7 +132,7 @@ json network_block(const ResolvedGraph& graph) {
 
 }  // namespace
 
-json run_provenance(const ResolvedGraph& graph, const GraphOptions& options) {
+json run_provenance(const ResolvedGraph& graph, const std::vector<std::string>& overrides) {
   return {{"driftflow",
            {{"version", DRIFTFLOW_VERSION_TEXT},
             {"source_revision", DRIFTFLOW_SOURCE_REVISION},
@@ -140,10 +140,10 @@ json run_provenance(const ResolvedGraph& graph, const GraphOptions& options) {
             {"build_type", DRIFTFLOW_BUILD_TYPE},
             {"abi", kAbiVersion}}},
           {"host", host_name()},
-          {"graph", graph_block(graph, options)},
+          {"graph", graph_block(graph, overrides)},
           {"nodes", nodes_block(graph)},
           {"inputs", inputs_block(graph)},
           {"network", network_block(graph)}};
 }
 
-}  // namespace driftflow::cli
+}  // namespace driftflow

@@ -1,0 +1,40 @@
+#pragma once
+// A validated graph run as a whole, as `driftflow run` and the Python module
+// run it: the output folder made and tried first, the run into a staging
+// folder, its provenance, and the results published (results/run_folder)
+// when it ends, also when stopped by a signal or failed.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "graph/graph_model.hpp"
+#include "runtime/run_state.hpp"
+
+namespace driftflow {
+
+struct GraphRunOptions {
+  std::filesystem::path out_dir;
+  std::vector<std::string> overrides;             // as given, for run.json
+  const std::atomic<int>* stop_signal = nullptr;  // non-zero: sources stop, graph drains
+  std::function<void(const std::string&)> log;    // one line per call; default stderr
+};
+
+struct GraphRunOutcome {
+  // 0, 1 (the graph failed, or publishing did), 2 (the output folder is
+  // unusable: nothing ran), 128 + signal (stopped, results published).
+  int exit_code = 0;
+  RunResult run;  // the graph's own result: its error names the node
+  // "output folder DIR: ...": unusable before the run (exit 2, another
+  // folder would do), or publishing failed after it (exit 1).
+  std::string folder_error;
+  bool output_folder_problem = false;
+};
+
+GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOptions& options);
+
+// The wired graph as Graphviz text (pipe into `dot -Tsvg`).
+std::string graph_dot(const ResolvedGraph& graph);
+
+}  // namespace driftflow
