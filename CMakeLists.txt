@@ -84,6 +84,11 @@ if(DRIFTFLOW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The Python package. Not in sanitizer builds: an instrumented extension
+# cannot load into the uninstrumented interpreter (docs/python.md).
+if(NOT DRIFTFLOW_SANITIZE AND NOT DRIFTFLOW_TSAN AND DRIFTFLOW_ONLY STREQUAL "")
+  add_subdirectory(python)
+endif()
 if(DRIFTFLOW_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

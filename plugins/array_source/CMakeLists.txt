@@ -1,0 +1,1 @@
+driftflow_add_plugin(array_source SOURCES plugin.cpp)
