@@ -10,7 +10,9 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <mutex>
 #include <thread>
 
 #include "driftflow/abi.hpp"
@@ -171,7 +173,6 @@ py::dict run_graph_py(const PyGraph& g, const std::string& out,
   const auto out_dir = out_dir_for(g, out);
   const ResolvedGraph graph = g.resolve(registry, out_dir);
   std::atomic<int> stop{0};
-  std::atomic<bool> done{false};
   GraphRunOptions options;
   options.out_dir = out_dir;
   options.overrides = overrides;
@@ -180,28 +181,36 @@ py::dict run_graph_py(const PyGraph& g, const std::string& out,
   GraphRunOutcome outcome;
   std::exception_ptr failure;
   bool interrupted = false;
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
   {
+    py::gil_scoped_release release;
     std::thread runner([&] {
       try {
         outcome = run_and_publish(graph, options);
       } catch (...) {
         failure = std::current_exception();
       }
-      done.store(true);
+      const std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_one();
     });
-    {
-      py::gil_scoped_release release;
-      while (!done.load()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::unique_lock lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      lock.unlock();
+      {
         py::gil_scoped_acquire acquire;
         if (PyErr_CheckSignals() != 0) {
-          // KeyboardInterrupt (or another signal handler raising): stop and drain.
+          // KeyboardInterrupt (or another handler raising): stop and drain.
           PyErr_Clear();
           interrupted = true;
           stop.store(SIGINT);
         }
       }
+      lock.lock();
     }
+    lock.unlock();
     runner.join();
   }
   if (failure) std::rethrow_exception(failure);
@@ -297,7 +306,7 @@ PYBIND11_MODULE(_driftflow, m) {
   using namespace driftflow::python;
   m.doc() = "driftflow's C++ engine (use the driftflow package, not this module)";
   m.attr("abi_version") = kAbiVersion;
-  static py::exception<GraphError> graph_error(m, "GraphError", PyExc_ValueError);
+  py::register_exception<GraphError>(m, "GraphError", PyExc_ValueError);
   m.def("plugins", [](const std::vector<std::string>& plugin_path) {
     py::list out;
     for (const auto& p : registry_for(plugin_path).all()) out.append(plugin_summary(*p));
