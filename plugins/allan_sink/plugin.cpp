@@ -11,6 +11,7 @@
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <driftflow/text.hpp>
+#include <driftflow/units.hpp>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -31,6 +32,11 @@
 
 namespace {
 
+// Any scaled quantity has an Allan deviation (an acceleration, an angular
+// rate, a fractional frequency, a voltage; without a unit the terms are in
+// the stream's own): only raw counts are refused, their scale unknown.
+constexpr driftflow::UnitClasses kScaledUnits =
+    driftflow::kAnyUnit & ~driftflow::unit_bit(driftflow::UnitClass::kRaw);
 constexpr driftflow::Input<driftflow::Samples> kRaw{"raw", 0, driftflow::kOptional};
 constexpr driftflow::Input<driftflow::Samples> kFiltered{"filtered", 1, driftflow::kOptional};
 constexpr driftflow::Input<driftflow::Samples> kIn{"in", 2, driftflow::kOptional};
@@ -311,15 +317,9 @@ driftflow::PluginInfo describe() {
   info.version = "2.1.0";
   info.summary = "Overlapping Allan deviation of labelled streams -> allan.json, .csv, .svg";
   info.ports = {
-      port(kRaw, "stream to analyse, e.g. the centered record")
-          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
-                   driftflow::kNoUnit),
-      port(kFiltered, "stream to analyse, e.g. the Kalman output")
-          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
-                   driftflow::kNoUnit),
-      port(kIn, "stream to analyse (single-stream graphs)")
-          .accepts(driftflow::kAccelerationUnits | driftflow::kAngularRateUnits |
-                   driftflow::kNoUnit),
+      port(kRaw, "stream to analyse, e.g. the centered record").accepts(kScaledUnits),
+      port(kFiltered, "stream to analyse, e.g. the Kalman output").accepts(kScaledUnits),
+      port(kIn, "stream to analyse (single-stream graphs)").accepts(kScaledUnits),
   };
   info.params = {
       param("tau", ParamType::kString, "octave",

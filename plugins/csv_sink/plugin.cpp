@@ -100,10 +100,15 @@ class CsvSink : public Node {
   void convert_from(const std::string& stream_unit, Context& ctx) {
     if (unit_.empty()) return;
     auto units = split_units(stream_unit);
+    if (units.empty()) {
+      throw std::runtime_error("the stream carries no unit, so its values cannot be written in '" +
+                               unit_ + "'");
+    }
     if (units.size() == 1) units.assign(channels_, units.front());
     if (units.size() != channels_) {
-      throw std::runtime_error("the stream's unit '" + stream_unit +
-                               "' does not give one unit per channel");
+      throw std::runtime_error("the stream's unit '" + stream_unit + "' gives " +
+                               std::to_string(units.size()) + " units for " +
+                               std::to_string(channels_) + " channels");
     }
     for (std::uint32_t c = 0; c < channels_; ++c) {
       const auto conversion = unit_conversion(units[c], unit_);

@@ -285,7 +285,10 @@ driftflow::PluginInfo describe() {
       "pendulum moves the accelerometer channels only. The full model and the Allan signature "
       "of each term: docs/noise_model.md.";
   // The same checks as creating the node, so that `validate` refuses them.
-  info.output_unit = [](const Params& p, PortIndex) { return unit_from(config_from(p), p); };
+  info.output_unit = [](const Params& p, PortIndex,
+                        const std::vector<std::optional<std::string>>&) {
+    return std::optional<std::string>(unit_from(config_from(p), p));
+  };
   info.check_params = [](const Params& p) -> std::string {
     config_from(p);
     return {};

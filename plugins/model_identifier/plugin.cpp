@@ -11,6 +11,7 @@
 #include <deque>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <driftflow/units.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -164,8 +165,10 @@ class ModelIdentifier : public driftflow::Node {
     }
     nlohmann::json j = to_json(id);
     j["window"] = {{"first_index", first_index_ + begin}, {"samples", count}};
-    j["unit"] = unit_;
-    j["units"] = value_units(unit_);
+    // Of the channel identified, which the numbers belong to.
+    const std::string unit = driftflow::channel_unit(unit_, channel_);
+    j["unit"] = unit;
+    j["units"] = value_units(unit);
     results_.push_back(std::move(j));
     const ArmaFit& best = id.candidates[id.best];
     if (ctx.connected(kModel)) {
@@ -244,7 +247,15 @@ driftflow::PluginInfo describe() {
       "ADF (n/c/ct), ACF/PACF and ARMA(p,q) order selection by exact MLE, as statsmodels";
   info.ports = {port(kIn, "samples to identify"),
                 port(kOut, "the input samples, unchanged, after the model").unit_of_input("in"),
-                port(kModel, "identified model per window").unit_of_input("in")};
+                port(kModel, "identified model per window").unit_from_plugin()};
+  // The model belongs to the one channel identified: its q and r are in
+  // that channel's unit squared.
+  info.output_unit = [](const driftflow::Params& p, driftflow::PortIndex,
+                        const std::vector<std::optional<std::string>>& inputs) {
+    if (inputs.empty() || !inputs[0]) return std::optional<std::string>();
+    return std::optional<std::string>(driftflow::channel_unit(
+        *inputs[0], static_cast<std::size_t>(p.get<std::int64_t>("channel"))));
+  };
   info.params = {
       param("max_p", ParamType::kInt, "3", "largest AR order tried").range(0, 8),
       param("max_q", ParamType::kInt, "3", "largest MA order tried").range(0, 8),

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <driftflow/plugin.hpp>
+#include <driftflow/units.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -47,7 +48,8 @@ class Resample : public Node {
       o.gap_is_error = gap_is_error_;
       resampler_.emplace(o);
       // Unit and label are fixed for the stream: the first batch's serve all.
-      unit_ = batch.unit();
+      // Channel 0 is time, consumed here: the values keep their own units.
+      unit_ = driftflow::without_first_channel(batch.unit());
       if (label_.empty()) label_ = batch.label();
     }
     out_.clear();
@@ -104,7 +106,12 @@ PluginInfo describe() {
   info.summary = "Time-stamped record with held repeats -> uniform stream (linear interpolation)";
   info.ports = {
       port(kIn, "channel 0: time in seconds; channels 1..: values"),
-      port(kOut, "the value channels on a uniform grid").unit_of_input("in"),
+      port(kOut, "the value channels on a uniform grid").unit_from_plugin(),
+  };
+  info.output_unit = [](const Params&, PortIndex,
+                        const std::vector<std::optional<std::string>>& inputs) {
+    return inputs.empty() || !inputs[0] ? std::optional<std::string>()
+                                        : driftflow::without_first_channel(*inputs[0]);
   };
   info.params = {
       param("sample_rate_hz", ParamType::kDouble, "25", "output rate (grid t0 + k / rate)")

@@ -130,8 +130,8 @@ BAD_GRAPHS = [
      "bad.pbtxt:1:1: node 'n': input 'in' reads stream 'nowhere', which no node produces"),
     ('node { name: "s" plugin: "mems_sim_source" output_stream: "a" param { key: "unit" value: "LSB" } }\n'
      'node { name: "allan" plugin: "allan_sink" input_stream: "in:a" }',
-     "bad.pbtxt:2:1: node 'allan': input 'in' expects an acceleration (m/s^2, g, mg, ug) or an "
-     "angular rate (rad/s, mrad/s, deg/s, deg/h) but stream 'a' from s.out carries 'LSB'"),
+     "bad.pbtxt:2:1: node 'allan': input 'in' expects values in a physical unit, not raw counts "
+     "(LSB, counts) but stream 'a' from s.out carries 'LSB'"),
     ('node { name: "a" plugin: "centering" input_stream: "y" output_stream: "x" }\n'
      'node { name: "b" plugin: "centering" input_stream: "x" output_stream: "y" }',
      "graph has a cycle through nodes: a, b"),

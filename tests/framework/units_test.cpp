@@ -1,6 +1,7 @@
 // The unit table against the definitions it encodes: 1 g = 9.80665 m/s^2
-// exactly (3rd CGPM, 1901), mg and ug its decimal parts, 1 deg = pi/180 rad,
-// 1 h = 3600 s. Conversions within a family are one exact ratio.
+// exactly (3rd CGPM, 1901), mg and ug its decimal parts, 1 deg = pi/180 rad
+// (pi as a double), 1 h = 3600 s. A whole-number ratio converts as one
+// factor; the others as one multiplication and one division.
 #include "driftflow/units.hpp"
 
 #include <gtest/gtest.h>
@@ -44,6 +45,26 @@ TEST(Units, FactorsAreTheDefinitions) {
   EXPECT_EQ(unit_conversion("m/s^2", "m/s2")->apply(0.1), 0.1);  // two spellings, one unit
 }
 
+// A whole-number ratio is one factor: the result is the correctly rounded
+// product, where a multiply-then-divide rounded twice (1.025 mg came out
+// as 1024.9999999999998 ug) or overflowed in between (1e303 mg).
+TEST(Units, WholeNumberRatiosAreOneCorrectlyRoundedFactor) {
+  EXPECT_EQ(unit_conversion("mg", "ug")->multiply, 1000.0);
+  EXPECT_EQ(unit_conversion("mg", "ug")->divide, 1.0);
+  EXPECT_EQ(unit_conversion("mg", "ug")->apply(1.025), 1025.0);
+  EXPECT_EQ(unit_conversion("deg/s", "deg/h")->apply(0.17), 612.0);
+  EXPECT_EQ(unit_conversion("deg/h", "deg/s")->divide, 3600.0);
+  EXPECT_EQ(unit_conversion("mg", "ug")->apply(1e303), 1e306);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> value(-1e3, 1e3);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = value(rng);
+    EXPECT_EQ(unit_conversion("g", "mg")->apply(v), v * 1000.0);
+    EXPECT_EQ(unit_conversion("mg", "g")->apply(v), v / 1000.0);
+    EXPECT_EQ(unit_conversion("deg/s", "deg/h")->apply(v), v * 3600.0);
+  }
+}
+
 TEST(Units, ConversionsRoundTripWithinAnUlp) {
   // Each conversion is at most one multiplication and one division by the
   // defined constants, so a round trip is off by rounding only.
@@ -83,6 +104,14 @@ TEST(Units, PerChannelLists) {
   EXPECT_TRUE(same_units("g", "g,g,g"));
   EXPECT_TRUE(same_units("g, rad/s", "g,rad/s"));
   EXPECT_FALSE(same_units("g", "g,mg"));
+  EXPECT_TRUE(same_units("m/s^2", "m / s2"));  // two spellings of one unit
+  EXPECT_TRUE(same_units("deg/s", "dps,\xC2\xB0/s"));
+  EXPECT_FALSE(same_units("LSB", "counts"));  // raw scales need not agree
+  EXPECT_TRUE(same_units("V", " V "));
+  EXPECT_EQ(channel_unit("m/s^2,rad/s", 1), "rad/s");
+  EXPECT_EQ(channel_unit("g", 5), "g");
+  EXPECT_EQ(without_first_channel("s,m/s^2,m/s^2"), "m/s^2,m/s^2");
+  EXPECT_EQ(without_first_channel("m/s^2"), "m/s^2");
   EXPECT_FALSE(same_units("", "g"));
   EXPECT_TRUE(same_units("", ""));
   EXPECT_EQ(unit_not_accepted("m/s^2,LSB", kAccelerationUnits).value_or("?"), "LSB");
@@ -94,7 +123,10 @@ TEST(Units, PerChannelLists) {
 TEST(Units, ClassDescriptionsListTheirUnits) {
   EXPECT_EQ(describe_unit_classes(kAccelerationUnits), "an acceleration (m/s^2, g, mg, ug)");
   EXPECT_EQ(describe_unit_classes(kAccelerationUnits | kAngularRateUnits | kNoUnit),
-            "an acceleration (m/s^2, g, mg, ug) or an angular rate (rad/s, mrad/s, deg/s, deg/h)");
+            "an acceleration (m/s^2, g, mg, ug) or an angular rate (rad/s, mrad/s, deg/s, deg/h), "
+            "or no unit");
+  EXPECT_EQ(describe_unit_classes(kAnyUnit & ~unit_bit(UnitClass::kRaw)),
+            "values in a physical unit, not raw counts (LSB, counts)");
 }
 
 }  // namespace

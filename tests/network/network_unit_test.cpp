@@ -47,9 +47,8 @@ TEST(NetworkUnits, AReceivedStreamWithoutAStatedUnitIsCheckedAgainstThePortsAtIt
   EXPECT_EQ(wait_exit(receiver), 1) << read_text(receiver.log);
   kill_hard(sender);
   const std::string log = read_text(receiver.log);
-  EXPECT_NE(log.find("node 'allan': input 'in' (stream 'raw') expects an acceleration (m/s^2, g, "
-                     "mg, ug) or an angular rate (rad/s, mrad/s, deg/s, deg/h) but the stream "
-                     "carries 'LSB'"),
+  EXPECT_NE(log.find("node 'allan': input 'in' (stream 'raw') expects values in a physical "
+                     "unit, not raw counts (LSB, counts) but the stream carries 'LSB'"),
             std::string::npos)
       << log;
   EXPECT_FALSE(fs::exists(dir / "run" / "allan.json"));

@@ -16,7 +16,7 @@ add_dependencies(test_reliability driftflow_cli driftflow_test_plugins file_sour
   null_sink mems_sim_source)
 # The property test runs every bundled plugin that is built.
 foreach(target centering ar_kalman model_identifier allan_sink resample pendulum_subtractor
-    pendulum_plot serial_source combine)
+    pendulum_plot serial_source combine array_source array_sink)
   if(TARGET ${target})
     add_dependencies(test_reliability ${target})
   endif()

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "driftflow/text.hpp"
 #include "reliability_cli.hpp"
 
 namespace driftflow::reliability {
@@ -41,16 +42,16 @@ const std::vector<Case> kCases = {
      "node { name: \"source\" plugin: \"serial_source\" output_stream: \"raw\" param { key: "
      "\"device\" value: \"/dev/null\" } param { key: \"unit\" value: \"LSB\" } }\n"
      "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"raw:raw\" }\n",
-     "3:1: node 'allan': input 'raw' expects an acceleration (m/s^2, g, mg, ug) or an angular rate "
-     "(rad/s, mrad/s, deg/s, deg/h) but stream 'raw' from source.out carries 'LSB'; set "
-     "source.scale and source.unit"},
+     "3:1: node 'allan': input 'raw' expects values in a physical unit, not raw counts (LSB, "
+     "counts) but stream 'raw' from source.out carries 'LSB'; set source.scale and source.unit"},
     {"g_where_the_graph_states_m_s2",
      {},
      "name: \"u\"\n" + source("raw", "g") +
          "network { stream: \"raw\" endpoint: \"tcp://127.0.0.1:5\" insecure: true unit: "
          "\"m/s^2\" }\n",
      "3:1: network binding of stream 'raw' declares unit 'm/s^2' but stream 'raw' from raw.out "
-     "carries 'g'; set raw.unit or network.raw.unit"},
+     "carries 'g'; convert it upstream, or correct network.raw.unit or raw.unit if one of them "
+     "is mislabelled"},
     {"model_from_a_stream_in_another_unit",
      {"model_identifier", "ar_kalman"},
      "name: \"u\"\n" + source("a", "m/s^2") + source("b", "g") +
@@ -60,7 +61,8 @@ const std::vector<Case> kCases = {
          "\"model:model\" output_stream: \"out:f\" }\n"
          "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"f\" }\n",
      "5:1: node 'kalman': input 'model' must carry the unit of input 'in' (stream 'b' carries "
-     "'g') but stream 'model' from ident.model carries 'm/s^2'; set a.unit"},
+     "'g') but stream 'model' from ident.model carries 'm/s^2'; bring both to one unit upstream, "
+     "or correct a.unit if it is mislabelled"},
     {"combine_of_two_units",
      {"combine"},
      "name: \"u\"\n" + source("a", "m/s^2") + source("b", "g") +
@@ -68,7 +70,8 @@ const std::vector<Case> kCases = {
          "output_stream: \"c\" }\n"
          "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"c\" }\n",
      "4:1: node 'sum': input 'b' must carry the unit of input 'a' (stream 'a' carries 'm/s^2') "
-     "but stream 'b' from b.out carries 'g'; set b.unit"},
+     "but stream 'b' from b.out carries 'g'; bring both to one unit upstream, or correct b.unit "
+     "if it is mislabelled"},
     {"conversion_of_a_stream_without_unit",
      {},
      "name: \"u\"\n" + source("raw", nullptr) +
@@ -83,12 +86,20 @@ const std::vector<Case> kCases = {
          "value: \"mg\" } }\n",
      "3:1: node 'sink': input 'in' is converted to 'mg' (sink.unit) but stream 'raw' from raw.out "
      "carries 'deg/s', not an acceleration (m/s^2, g, mg, ug); set raw.unit"},
-    {"unknown_unit_into_allan",
-     {"allan_sink"},
-     "name: \"u\"\n" + source("raw", "m/s") +
-         "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:raw\" }\n",
-     "3:1: node 'allan': input 'in' expects an acceleration (m/s^2, g, mg, ug) or an angular rate "
-     "(rad/s, mrad/s, deg/s, deg/h) but stream 'raw' from raw.out carries 'm/s'; set raw.unit"},
+    {"model_of_one_channel_for_a_stream_of_two_units",
+     {"model_identifier", "ar_kalman"},
+     "name: \"u\"\n"
+     "node { name: \"imu\" plugin: \"mems_sim_source\" output_stream: \"imu\" param { key: "
+     "\"samples\" value: \"100\" } param { key: \"channels\" value: \"1\" } param { key: "
+     "\"gyro_channels\" value: \"1\" } }\n"
+     "node { name: \"ident\" plugin: \"model_identifier\" input_stream: \"imu\" output_stream: "
+     "\"model:model\" }\n"
+     "node { name: \"kalman\" plugin: \"ar_kalman\" input_stream: \"in:imu\" input_stream: "
+     "\"model:model\" output_stream: \"out:f\" }\n"
+     "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"f\" }\n",
+     "4:1: node 'kalman': input 'model' must carry the unit of input 'in' (stream 'imu' carries "
+     "'m/s^2,rad/s') but stream 'model' from ident.model carries 'm/s^2'; bring both to one unit "
+     "upstream, or correct imu.unit or imu.gyro_unit if it is mislabelled"},
     {"gyro_channels_into_an_acceleration_conversion",
      {},
      "name: \"u\"\n"
@@ -98,7 +109,7 @@ const std::vector<Case> kCases = {
      "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"imu\" param { key: \"unit\" "
      "value: \"mg\" } }\n",
      "3:1: node 'sink': input 'in' is converted to 'mg' (sink.unit) but stream 'imu' from imu.out "
-     "carries 'rad/s', not an acceleration (m/s^2, g, mg, ug)"},
+     "carries 'rad/s', not an acceleration (m/s^2, g, mg, ug); set imu.unit or imu.gyro_unit"},
 };
 
 std::string with_record(std::string graph, const std::filesystem::path& record) {
@@ -123,6 +134,42 @@ TEST_P(UnitValidationCli, IsRefusedBeforeAnythingRunsWithTheLineTheNodeAndBothUn
 INSTANTIATE_TEST_SUITE_P(Mismatches, UnitValidationCli, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// What the checks must let through: two spellings of one unit, a record
+// without a unit or in a unit outside the table into allan_sink (its
+// terms are then in the stream's own unit), a stream's own time column
+// consumed by resample.
+TEST(UnitValidationCli, GraphsWhoseUnitsAgreeValidate) {
+  for (const char* plugin : {"combine", "allan_sink", "resample"}) {
+    if (!plugin_built(plugin)) GTEST_SKIP() << plugin << " not built in this tree";
+  }
+  const testing::ScratchDir dir("rel_units_accepted");
+  testing::write_text(dir / "r.csv", "0,1\n0.01,2\n0.02,3\n");
+  const std::vector<std::string> graphs = {
+      "name: \"u\"\n" + source("a", "m/s^2") + source("b", "m / s2") +
+          "node { name: \"sum\" plugin: \"combine\" input_stream: \"a:a\" input_stream: \"b:b\" "
+          "output_stream: \"c\" }\nnode { name: \"sink\" plugin: \"null_sink\" input_stream: "
+          "\"c\" }\n",
+      "name: \"u\"\n" + source("raw", nullptr) +
+          "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:raw\" }\n",
+      "name: \"u\"\n" + source("raw", "1") +
+          "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:raw\" }\n",
+      "name: \"u\"\n" + source("raw", "V") +
+          "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:raw\" }\n",
+      "name: \"u\"\nnode { name: \"raw\" plugin: \"file_source\" output_stream: \"raw\" param { "
+      "key: \"path\" value: \"RECORD\" } param { key: \"columns\" value: \"1,2\" } param { "
+      "key: \"unit\" value: \"s,m/s^2\" } }\n"
+      "node { name: \"grid\" plugin: \"resample\" input_stream: \"raw\" output_stream: \"g\" "
+      "param { key: \"sample_rate_hz\" value: \"100\" } }\n"
+      "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:g\" param { key: "
+      "\"reference_bias_mg\" value: \"1\" } }\n",
+  };
+  for (const auto& graph : graphs) {
+    testing::write_text(dir / "g.pbtxt", with_record(graph, dir / "r.csv"));
+    const auto validated = cli_with_test_plugins({"validate", (dir / "g.pbtxt").string()});
+    EXPECT_EQ(validated.exit_code, 0) << graph << validated.out;
+  }
+}
+
 std::vector<double> values_of(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   std::string line;
@@ -134,6 +181,25 @@ std::vector<double> values_of(const std::filesystem::path& csv) {
 
 // csv_sink's `unit` converts by the definitions: 1 g = 9.80665 m/s^2
 // exactly, 1 mg = 1e-3 g; the values are the record's times the factor.
+TEST(UnitConversionCli, EachChannelConvertsFromItsOwnUnit) {
+  const testing::ScratchDir dir("rel_units_channels");
+  testing::write_text(dir / "r.csv", "1,1,1.025\n");
+  const std::string graph = with_record(
+      "name: \"u\"\nnode { name: \"raw\" plugin: \"file_source\" output_stream: \"raw\" param { "
+      "key: \"path\" value: \"RECORD\" } param { key: \"columns\" value: \"1,2,3\" } param { "
+      "key: \"unit\" value: \"m/s^2,g,mg\" } param { key: \"sample_rate_hz\" value: \"1\" } }\n"
+      "node { name: \"sink\" plugin: \"csv_sink\" input_stream: \"raw\" param { key: \"unit\" "
+      "value: \"ug\" } param { key: \"index_and_time\" value: \"false\" } param { key: "
+      "\"report_file\" value: \"v.csv\" } }\n",
+      dir / "r.csv");
+  const auto ran = run_graph_text(dir, graph);
+  ASSERT_EQ(ran.exit_code, 0) << ran.out;
+  // 1 m/s^2 = 1e6 / 9.80665 ug (one division, correctly rounded); 1 g =
+  // 1e6 ug and 1.025 mg = 1025 ug exactly (one whole-number factor).
+  EXPECT_EQ(testing::read_text(dir / "out" / "v.csv"),
+            "value_1,value_2,value_3\n" + shortest_text(1e6 / 9.80665) + ",1e+06,1025\n");
+}
+
 TEST(UnitConversionCli, CsvSinkWritesInTheUnitItIsAskedFor) {
   const testing::ScratchDir dir("rel_units_conversion");
   testing::write_text(dir / "r.csv", "1\n-0.5\n2.25\n0\n");

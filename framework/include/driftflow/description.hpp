@@ -30,7 +30,7 @@ enum class OutputUnit {
   kFromInput,   // the unit of the input named by unit_source
   kFromParam,   // the value of the string parameter named by unit_source
   kFixed,       // unit_source itself
-  kFromPlugin,  // PluginInfo::output_unit computes it from the parameters
+  kFromPlugin,  // PluginInfo::output_unit computes it (parameters, input units)
 };
 
 struct PortSpec {
@@ -160,8 +160,12 @@ struct PluginInfo {
   // Validation calls it, so `validate` refuses what creating the node would.
   std::string (*check_params)(const Params& params) = nullptr;
   // The unit of an output declared OutputUnit::kFromPlugin, from the
-  // parameters (e.g. one unit per channel of a simulated IMU).
-  std::string (*output_unit)(const Params& params, PortIndex output) = nullptr;
+  // parameters and the units of the inputs (by input index; empty where
+  // not known before the run): one unit per channel of a simulated IMU,
+  // the unit of the channel a node picks. Empty: not known before the run.
+  std::optional<std::string> (*output_unit)(
+      const Params& params, PortIndex output,
+      const std::vector<std::optional<std::string>>& input_units) = nullptr;
 
   NodeRole role() const;
 };

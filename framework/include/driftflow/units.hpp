@@ -3,8 +3,8 @@
 // or one per channel: "m/s^2,m/s^2,rad/s"); this header reads it. Ports
 // declare the class of unit they accept (description.hpp) and validation
 // refuses a graph whose streams carry another, before anything runs.
-// Within a class a value converts exactly by the defined factors (1 g is
-// 9.80665 m/s^2 by definition, 1 deg is pi/180 rad).
+// Within a class a value converts by the defined factors (1 g is
+// 9.80665 m/s^2 by definition, 1 deg is pi/180 rad with pi as a double).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -51,13 +51,22 @@ UnitInfo parse_unit(std::string_view text, double g = kStandardGravity);
 // {"m/s^2", "rad/s"}; "" -> {}. One entry stands for every channel.
 std::vector<std::string> split_units(std::string_view text);
 
+// The unit of one channel of a stream ("rad/s" of "m/s^2,rad/s" for
+// channel 1; a single unit is every channel's), and a stream's units
+// without its first channel (a time column a node consumes).
+std::string channel_unit(std::string_view text, std::size_t channel);
+std::string without_first_channel(std::string_view text);
+
 // Two unit texts name the same units channel by channel (a single unit
 // stands for all channels of the other).
 bool same_units(std::string_view a, std::string_view b);
 
 // How a value in one unit is written in another of the same class: v_to =
-// v_from * multiply / divide. Empty when the classes differ or either is
-// not a physical unit of the table.
+// v_from * multiply / divide. A whole-number ratio (g -> mg, mg -> ug,
+// deg/s -> deg/h) is a single exact factor, so the result is the correctly
+// rounded product; otherwise (m/s^2 -> g, deg -> rad) a multiplication and
+// a division by the defined constants. Empty when the classes differ or
+// either is not a physical unit of the table.
 struct UnitConversion {
   double multiply = 1.0;
   double divide = 1.0;

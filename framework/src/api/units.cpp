@@ -1,6 +1,8 @@
 #include "driftflow/units.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <numbers>
 
 namespace driftflow {
@@ -100,18 +102,52 @@ std::vector<std::string> split_units(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// Two spellings of one unit of the table (m/s2, m/s^2) are one unit; text
+// outside it (and raw counts, whose spellings need not mean the same
+// scale) compares as text, spaces aside.
+bool same_unit(const std::string& a, const std::string& b) {
+  const UnitInfo ua = parse_unit(a);
+  const UnitInfo ub = parse_unit(b);
+  const bool physical = ua.unit_class == UnitClass::kAcceleration ||
+                        ua.unit_class == UnitClass::kAngularRate ||
+                        ua.unit_class == UnitClass::kDimensionless;
+  if (physical) {
+    return ua.unit_class == ub.unit_class && ua.si_numerator == ub.si_numerator &&
+           ua.si_denominator == ub.si_denominator;
+  }
+  return without_spaces(a) == without_spaces(b);
+}
+
+}  // namespace
+
 bool same_units(std::string_view a, std::string_view b) {
   const auto ua = split_units(a);
   const auto ub = split_units(b);
-  if (ua.size() == ub.size()) return ua == ub;
-  if (ua.size() != 1 && ub.size() != 1) return false;
-  const auto& single = ua.size() == 1 ? ua.front() : ub.front();
-  const auto& many = ua.size() == 1 ? ub : ua;
-  if (many.empty()) return false;
-  for (const auto& u : many) {
-    if (u != single) return false;
+  if (ua.empty() || ub.empty()) return ua.empty() && ub.empty();
+  if (ua.size() != ub.size() && ua.size() != 1 && ub.size() != 1) return false;
+  // A single unit stands for every channel of the other.
+  const std::size_t n = std::max(ua.size(), ub.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!same_unit(ua[ua.size() == 1 ? 0 : i], ub[ub.size() == 1 ? 0 : i])) return false;
   }
   return true;
+}
+
+std::string channel_unit(std::string_view text, std::size_t channel) {
+  const auto units = split_units(text);
+  if (units.empty()) return {};
+  if (units.size() == 1) return units.front();
+  return channel < units.size() ? units[channel] : std::string();
+}
+
+std::string without_first_channel(std::string_view text) {
+  const auto units = split_units(text);
+  if (units.size() <= 1) return units.empty() ? std::string() : units.front();
+  std::string out;
+  for (std::size_t i = 1; i < units.size(); ++i) out += (i > 1 ? "," : "") + units[i];
+  return out;
 }
 
 std::optional<UnitConversion> unit_conversion(std::string_view from, std::string_view to,
@@ -129,17 +165,33 @@ std::optional<UnitConversion> unit_conversion(std::string_view from, std::string
   c.multiply =
       (same_numerator ? 1.0 : a.si_numerator) * (same_denominator ? 1.0 : b.si_denominator);
   c.divide = (same_denominator ? 1.0 : a.si_denominator) * (same_numerator ? 1.0 : b.si_numerator);
+  // A whole-number ratio (mg -> ug is 1e6 / 1e3, deg/s -> deg/h is 648000 /
+  // 180) is one multiplication or division by it: one rounding, no
+  // intermediate overflow.
+  const auto whole = [](double x) { return x >= 1.0 && x < 9.0e15 && std::floor(x) == x; };
+  const double up = c.multiply / c.divide;
+  const double down = c.divide / c.multiply;
+  if (whole(up) && up * c.divide == c.multiply) {
+    c = {up, 1.0};
+  } else if (whole(down) && down * c.multiply == c.divide) {
+    c = {1.0, down};
+  }
   return c;
 }
 
 std::string describe_unit_classes(UnitClasses classes) {
+  // Everything but raw counts: what an analysis of any scaled quantity takes.
+  if ((classes & unit_bit(UnitClass::kUnknown)) && !(classes & unit_bit(UnitClass::kRaw))) {
+    return "values in a physical unit, not raw counts (LSB, counts)";
+  }
   std::string out;
   for (const auto& c : kClassPhrases) {
     if (c.unit_class == UnitClass::kNone || !(classes & unit_bit(c.unit_class))) continue;
     if (c.unit_class == UnitClass::kUnknown) continue;
     out += (out.empty() ? "" : " or ") + std::string(c.phrase);
   }
-  if (out.empty()) out = "no unit";
+  if (out.empty()) return "no unit";
+  if (classes & kNoUnit) out += ", or no unit";
   return out;
 }
 

@@ -15,6 +15,15 @@ NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShare
       inputs_[spec.index].name = spec.name;
       inputs_[spec.index].kind = spec.kind;
       inputs_[spec.index].accepts_units = spec.accepts_units;
+      for (const auto& other : node.plugin->info().ports) {
+        if (other.direction == PortDirection::kInput && other.name == spec.same_unit_as) {
+          inputs_[spec.index].same_unit_as = other.index;
+        }
+      }
+      if (const auto target = node.params.find(spec.converts_to);
+          !spec.converts_to.empty() && target != node.params.end()) {
+        inputs_[spec.index].converts_to = target->second;
+      }
     } else {
       if (outputs_.size() <= spec.index) outputs_.resize(spec.index + 1);
       outputs_[spec.index].name = spec.name;
@@ -171,6 +180,30 @@ void NodeRunner::check_unit(const InputState& in) const {
   if (const auto refused = unit_not_accepted(in.unit, in.accepts_units)) {
     throw NodeFailure{name_, where(in) + " expects " + describe_unit_classes(in.accepts_units) +
                                  " but the stream carries " + carried(*refused) + hint};
+  }
+  // What validation could not see when a stream's unit was unknown until
+  // now (a received stream whose binding states none): inputs that must
+  // share a unit, and a conversion the node was asked for.
+  const auto index = static_cast<PortIndex>(&in - inputs_.data());
+  for (const auto& other : inputs_) {
+    const auto other_index = static_cast<PortIndex>(&other - inputs_.data());
+    if (!other.connected || other_index == index) continue;
+    if (in.same_unit_as != other_index && other.same_unit_as != index) continue;
+    const std::optional<std::string> known = other.shaped ? other.unit : other.expected_unit;
+    if (known && !same_units(in.unit, *known)) {
+      throw NodeFailure{name_, where(in) + " carries " + carried(in.unit) + " but " + where(other) +
+                                   " carries " + carried(*known) + ": they must carry one unit"};
+    }
+  }
+  if (!in.converts_to.empty()) {
+    auto units = split_units(in.unit);
+    if (units.empty()) units.emplace_back();
+    for (const auto& unit : units) {
+      if (!unit_conversion(unit, in.converts_to)) {
+        throw NodeFailure{name_, where(in) + " carries " + carried(unit) +
+                                     ", which does not convert to '" + in.converts_to + "'"};
+      }
+    }
   }
 }
 

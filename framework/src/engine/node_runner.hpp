@@ -105,6 +105,8 @@ class NodeRunner final : public Context {
     UnitClasses accepts_units = kAnyUnit;
     std::optional<std::string> expected_unit;
     std::string unit_hint;
+    std::optional<PortIndex> same_unit_as;  // PortSpec::same_unit_as
+    std::string converts_to;                // the unit PortSpec::converts_to names, if given
   };
   struct OutputState {
     std::string name;

@@ -105,7 +105,10 @@ class UnitResolver {
             add(node.where, prefix + in_quotes(port_name) + " must carry the unit of input " +
                                 in_quotes(port->same_unit_as) + " (stream " +
                                 in_quotes(other->second) + " " + carried(*o.unit) + ") but " +
-                                stream + carried(unit) + hint(s));
+                                stream + carried(unit) + "; bring both to one unit upstream" +
+                                (s.unit_hint.empty() ? ""
+                                                     : ", or correct " + s.unit_hint.substr(4) +
+                                                           " if it is mislabelled"));
             continue;
           }
         }
@@ -168,10 +171,43 @@ class UnitResolver {
           s.unit = port->unit_source;
           break;
         case OutputUnit::kFromPlugin:
-          if (info.output_unit) s.unit = info.output_unit(params, port->index);
+          if (info.output_unit) {
+            s.unit = info.output_unit(params, port->index, input_units(node));
+            s.unit_hint = unit_param_hint(node);
+            // A unit derived from the inputs' is changed where they get theirs.
+            for (const auto& [in_port, in_stream] : node.inputs) {
+              if (s.unit_hint.empty()) s.unit_hint = graph_.streams.at(in_stream).unit_hint;
+            }
+          }
           break;
       }
     }
+  }
+
+  // The units of a node's inputs by input index, empty where unknown.
+  std::vector<std::optional<std::string>> input_units(const ResolvedNode& node) const {
+    std::vector<std::optional<std::string>> out;
+    for (const auto& port : node.plugin->info().ports) {
+      if (port.direction != PortDirection::kInput) continue;
+      if (out.size() <= port.index) out.resize(port.index + 1);
+      const auto wired = node.inputs.find(port.name);
+      if (wired != node.inputs.end()) out[port.index] = graph_.streams.at(wired->second).unit;
+    }
+    return out;
+  }
+
+  // "set imu.unit or imu.gyro_unit": the parameters a plugin that computes
+  // its unit takes it from, or "" when the unit is the inputs'.
+  static std::string unit_param_hint(const ResolvedNode& node) {
+    std::string names;
+    for (const auto& p : node.plugin->info().params) {
+      if (p.type != ParamType::kString || p.name.size() < 4 ||
+          p.name.compare(p.name.size() - 4, 4, "unit") != 0) {
+        continue;
+      }
+      names += (names.empty() ? "set " : " or ") + node.name + "." + p.name;
+    }
+    return names;
   }
 
   // A sent stream whose binding declares a unit carries that unit.
@@ -183,7 +219,9 @@ class UnitResolver {
       add(binding_where(*s.network_binding),
           "network binding of stream " + in_quotes(name) + " declares unit " +
               in_quotes(binding.unit()) + " but stream " + in_quotes(name) + " " + from(s) + " " +
-              carried(*s.unit) + hint(s) + " or network." + name + ".unit");
+              carried(*s.unit) + "; convert it upstream, or correct network." + name + ".unit" +
+              (s.unit_hint.empty() ? "" : " or " + s.unit_hint.substr(4)) +
+              " if one of them is mislabelled");
     }
   }
 
