@@ -21,3 +21,16 @@ GRAPH
 "$cli" run "$work/g.pbtxt" --plugin-path "$work/gain/plugins" --out "$work/out" 2>/dev/null
 test "$(cut -d, -f3 "$work/out/b.csv" | tr '\n' ' ')" = "value 2 4 -7 "
 echo "out-of-tree plugin ok"
+# The Python package where `cmake --install` put it (when it was built):
+# importable from there, its plugins found beside the installed library.
+for package in "$work"/prefix/lib/python3*/dist-packages; do
+  [ -d "$package/driftflow" ] || continue
+  PYTHONPATH="$package" /usr/bin/python3 -c "
+import driftflow
+assert 'file_source' in [p.name for p in driftflow.plugins()]
+g = driftflow.Graph.load('$work/g.pbtxt')
+g.run(out='$work/py_out', plugin_path=['$work/gain/plugins'], quiet=True)
+"
+  test "$(cut -d, -f3 "$work/py_out/b.csv" | tr '\n' ' ')" = "value 2 4 -7 "
+  echo "installed python package ok"
+done
