@@ -289,7 +289,13 @@ void set_batch_callback(const std::string& key, py::function f) {
     d["sample_rate_hz"] = batch.sample_rate_hz();
     d["unit"] = batch.unit();
     d["label"] = batch.label();
-    (*held)(d);
+    try {
+      (*held)(d);
+    } catch (py::error_already_set& e) {
+      // The Python error ends here, with the GIL held; the graph stops
+      // with its text, naming the node, and run() raises RunError.
+      throw std::runtime_error("the Python callback raised " + std::string(e.what()));
+    }
   });
 }
 

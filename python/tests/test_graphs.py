@@ -196,3 +196,17 @@ def test_the_example_reproduces_the_readme_table_and_draws_the_plot(tmp_path):
     assert "| zero-bias stability, filtered | 0.0247 mg | 0.1117 mg | 0.0088 mg |" in run.stdout
     assert "| ratio | 12.3 | 1.0 | 12.8 |" in run.stdout
     assert (tmp_path / "allan.png").stat().st_size > 10_000
+
+
+def test_a_callback_that_raises_stops_the_graph_naming_the_node_and_the_error(tmp_path):
+    def broken(batch):
+        raise ValueError("plot window closed")
+
+    g = driftflow.Graph("live")
+    g.add_node("source", "array_source", outputs="x", array=np.arange(10_000.0), batch_size=1000)
+    g.add_node("sink", "array_sink", inputs="x", callback=broken)
+    with pytest.raises(driftflow.RunError, match="node 'sink'.*ValueError: plot window closed"):
+        g.run(out=tmp_path, quiet=True)
+    # The same graph object runs again once the callback is fixed.
+    g.on_batch("sink", lambda batch: None)
+    assert g.run(out=tmp_path, quiet=True).streams["sink"].values.shape == (10_000, 1)
