@@ -109,6 +109,15 @@ class AllanSink : public driftflow::Node {
     rate_override_ = p.optional<double>("sample_rate_hz");
     channel_names_ = split_list(p.get<std::string>("channel_names"));
     channel_units_ = split_list(p.get<std::string>("channel_units"));
+    // The same rule as the inputs' (kScaledUnits): a unit given here
+    // stands for the channel's, so raw counts are refused here too.
+    for (const auto& unit : channel_units_) {
+      if (driftflow::parse_unit(unit).unit_class == driftflow::UnitClass::kRaw) {
+        throw std::runtime_error("parameter channel_units: '" + unit +
+                                 "' is raw counts, not a value in a physical unit; scale the "
+                                 "channels first (their source's scale and unit)");
+      }
+    }
     fit_options_.model_error = p.get<double>("fit_model_error");
     fit_options_.enabled.fill(false);
     for (const auto& symbol : split_list(p.get<std::string>("fit_terms"))) {

@@ -28,6 +28,9 @@ const std::vector<Case> kCases = {
      "parameter taus: every tau must be > 0, got 0"},
     {"allan_list_without_taus", "allan_sink", R"(param { key: "tau" value: "list" })",
      "parameter taus: tau=list needs a list of taus, e.g. 0.1,1,10"},
+    {"allan_raw_channel_units", "allan_sink", R"(param { key: "channel_units" value: "LSB" })",
+     "parameter channel_units: 'LSB' is raw counts, not a value in a physical unit; scale the "
+     "channels first (their source's scale and unit)"},
     {"allan_no_fit_term", "allan_sink", R"(param { key: "fit_terms" value: "X" })",
      "parameter fit_terms: 'X' is not a term; use any of Q, N, B, K, R (e.g. N,B,K)"},
     {"identifier_window", "model_identifier", R"(param { key: "window" value: "20" })",
