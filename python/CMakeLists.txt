@@ -7,14 +7,25 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
+# ... and that interpreter's own headers (FindPython3 may pick another
+# installation's from the search path).
+if(DEFINED Python3_EXECUTABLE AND NOT DEFINED Python3_INCLUDE_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_paths()['include'])"
+    OUTPUT_VARIABLE python_include OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(EXISTS "${python_include}/Python.h")
+    set(Python3_INCLUDE_DIR ${python_include})
+  endif()
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
+# pybind11 finds Python on its own: the same interpreter, and its headers.
+set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
 find_package(pybind11 CONFIG QUIET)
 if(NOT pybind11_FOUND OR NOT Python3_FOUND)
   message(STATUS "pybind11 or the Python headers not found: the Python package is not built")
   return()
 endif()
 
-pybind11_add_module(_driftflow src/module.cpp)
+pybind11_add_module(_driftflow src/module.cpp src/run_from_python.cpp)
 target_link_libraries(_driftflow PRIVATE driftflow::host)
 driftflow_warnings(_driftflow)
 set(package_dir ${CMAKE_BINARY_DIR}/python/driftflow)

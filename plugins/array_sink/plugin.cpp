@@ -16,7 +16,8 @@ class ArraySink : public Node {
  public:
   explicit ArraySink(const Params& p)
       : key_(p.get<std::string>("key")),
-        keep_(p.get<bool>("keep")),
+        // Without a key (a graph run by the command line) nobody collects.
+        keep_(p.get<bool>("keep") && !key_.empty()),
         callback_(arrays::callback(key_)) {}
 
   void on_batch(PortIndex, const Batch& batch, Context&) override {
@@ -59,8 +60,9 @@ PluginInfo describe() {
   info.summary = "Gathers a stream in memory for the program running the graph (numpy in Python)";
   info.ports = {port(kIn, "stream to gather")};
   info.params = {
-      param("key", ParamType::kString, "", "key the stream is deposited under (set by the program)")
-          .require(),
+      param("key", ParamType::kString, "",
+            "key the stream is deposited under (the program running the graph sets it; empty: "
+            "count only)"),
       param("keep", ParamType::kBool, "true",
             "gather the samples (false: only call the program's per-batch callback)"),
   };

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <driftflow/array_exchange.hpp>
 #include <driftflow/plugin.hpp>
+#include <optional>
 #include <stdexcept>
 
 namespace {
@@ -22,21 +23,18 @@ class ArraySource : public Node {
         unit_(p.get<std::string>("unit")),
         label_(p.get<std::string>("label")) {
     const std::string key = p.get<std::string>("key");
-    auto offered = arrays::take(key);
+    auto offered = key.empty() ? std::nullopt : arrays::take(key);
     if (!offered) {
-      throw std::runtime_error("no array is offered under key '" + key +
-                               "' (an array_source is fed by the program that runs the graph, "
-                               "e.g. Graph.feed(node, array) in Python)");
+      throw std::runtime_error(
+          "no array to stream: an array_source is fed by the program that runs the graph "
+          "(Graph.feed(node, array) in Python)" +
+          (key.empty() ? std::string() : ", and none is offered under key '" + key + "'"));
     }
     array_ = std::move(*offered);
   }
 
   bool produce(Context& ctx) override {
-    if (ctx.stop_requested()) {
-      stopped_ = next_ < array_.samples;
-      return false;
-    }
-    if (next_ >= array_.samples) return false;
+    if (ctx.stop_requested() || next_ >= array_.samples) return false;
     const std::size_t n = std::min(batch_size_, array_.samples - next_);
     OutputBatch batch = ctx.allocate(kOut, n, array_.channels);
     batch.set_sample_rate_hz(rate_);
@@ -52,8 +50,10 @@ class ArraySource : public Node {
     return next_ < array_.samples;
   }
 
+  // The engine stops calling produce() once a stop is requested, so the
+  // array not streamed to its end says the run was stopped.
   void finish(Context& ctx) override {
-    if (!stopped_) return;
+    if (next_ >= array_.samples) return;
     const std::string why = "array stopped after " + std::to_string(next_) + " of " +
                             std::to_string(array_.samples) + " samples";
     ctx.log(why + " (stop requested)");
@@ -67,7 +67,6 @@ class ArraySource : public Node {
   std::string label_;
   arrays::SourceArray array_;
   std::size_t next_ = 0;
-  bool stopped_ = false;
 };
 
 PluginInfo describe() {
@@ -77,8 +76,8 @@ PluginInfo describe() {
   info.summary = "Streams an array the program running the graph offers (numpy from Python)";
   info.ports = {port(kOut, "the array's rows, one sample each").unit_from_param("unit")};
   info.params = {
-      param("key", ParamType::kString, "", "key the array is offered under (set by the program)")
-          .require(),
+      param("key", ParamType::kString, "",
+            "key the array is offered under (the program running the graph sets it)"),
       param("sample_rate_hz", ParamType::kDouble, "100", "sample rate of the array, Hz")
           .range(1e-9, 1e12),
       param("batch_size", ParamType::kInt, "4096", "samples per batch").range(1, 1 << 22),
@@ -86,8 +85,9 @@ PluginInfo describe() {
       param("label", ParamType::kString, "", "label carried by every batch"),
   };
   info.description =
-      "  Index i is row i, its time i / sample_rate_hz. Stopped early (Ctrl-C), the run is\n"
-      "  published as partial.";
+      "  Index i is row i, its time i / sample_rate_hz (each batch's first to the nanosecond).\n"
+      "  Stopped early (Ctrl-C), the run is"
+      " published as partial.";
   return info;
 }
 

@@ -18,10 +18,13 @@ run() releases the GIL while the graph runs; Ctrl-C stops the sources, the
 graph drains, and run() returns what was published, marked partial.
 """
 
+import errno
 import itertools
 import json
 import os
 import types
+
+import numpy as np
 
 from . import _driftflow as _core
 
@@ -68,6 +71,8 @@ def describe(name, plugin_path=None):
 
 def _param_text(value):
     """A parameter value as graph files write it."""
+    if isinstance(value, np.generic):
+        value = value.item()
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -109,7 +114,7 @@ class Results:
     def __init__(self, out, outcome, streams):
         self.out = out
         self.exit_code = outcome["exit_code"]
-        self.error = outcome["error"] or outcome["folder_error"]
+        self.error = outcome["callback_error"] or outcome["error"] or outcome["folder_error"]
         self.interrupted = outcome["interrupted"]
         self.streams = streams
         self.json = {}
@@ -147,7 +152,10 @@ class Graph:
     def load(cls, path, set=None):
         """The graph file at `path`, with `set` overrides ({"NODE.PARAM": value}
         or "NODE.PARAM=VALUE" strings) applied as --set applies them."""
-        g = cls(_core_graph=_core.Graph.load(os.fspath(path)))
+        path = os.fspath(path)
+        if not os.path.isfile(path):
+            raise FileNotFoundError(errno.ENOENT, "no graph file", path)
+        g = cls(_core_graph=_core.Graph.load(path))
         g.set(set)
         return g
 
@@ -165,6 +173,8 @@ class Graph:
         or a list of "KEY=VALUE" strings."""
         if not overrides:
             return self
+        if isinstance(overrides, str):
+            overrides = [overrides]
         items = overrides.items() if isinstance(overrides, dict) else (
             o.split("=", 1) for o in overrides)
         for key, value in items:
@@ -190,14 +200,28 @@ class Graph:
 
     def feed(self, node, array):
         """The numpy array (samples, or samples x channels) array_source `node`
-        streams; read in place when it is C-contiguous float64."""
-        self._arrays[node] = array
+        streams: read in place when it is C-contiguous float64, else converted
+        once here (integers only where float64 holds them exactly)."""
+        a = np.asarray(array)
+        if a.dtype.kind not in "biuf":
+            raise TypeError(f"feed({node!r}): an array of numbers, got dtype {a.dtype}")
+        if a.ndim not in (1, 2):
+            raise ValueError(f"feed({node!r}): a 1-D array (one channel) or a 2-D array "
+                             f"(samples x channels), got {a.ndim} dimensions")
+        if a.ndim == 2 and a.shape[1] == 0:
+            raise ValueError(f"feed({node!r}): the array has no channels")
+        if a.dtype.kind in "iu" and a.size and np.abs(a).max() > 2**53:
+            raise ValueError(f"feed({node!r}): integers beyond 2^53 are not exact in float64")
+        self._arrays[node] = np.ascontiguousarray(a, dtype=np.float64)
         return self
 
     def on_batch(self, node, callback):
         """Calls callback(batch) for every batch array_sink `node` receives, on
-        the graph's thread: batch is a dict with values (numpy), first_index,
-        sample_rate_hz, unit and label."""
+        the thread that called run() (so a plot can draw): batch is a dict with
+        values (numpy), first_index, first_time_s, sample_rate_hz, unit, label.
+        A callback that raises stops the graph; run() raises RunError."""
+        if not callable(callback):
+            raise TypeError(f"on_batch({node!r}): the callback must be callable")
         self._callbacks[node] = callback
         return self
 
@@ -221,35 +245,36 @@ class Graph:
         (default out/<graph name>) as `driftflow run` does. Returns Results;
         raises GraphError before anything runs, RunError when the graph fails.
         Ctrl-C stops it cleanly: the partial results come back, marked so."""
+        plugins = {name: plugin for name, plugin, _ in self._g.nodes()}
+        for what, nodes, plugin in (("feed", self._arrays, "array_source"),
+                                    ("on_batch", self._callbacks, "array_sink")):
+            for node in nodes:
+                if plugins.get(node) != plugin:
+                    raise ValueError(f"{what}({node!r}): the graph has no {plugin} node named "
+                                     f"{node!r}")
+        # Keys name this run's arrays and streams in the exchange; they go on
+        # a copy of the graph, so the graph stays as it was built.
         run_id = f"py{os.getpid()}-{next(_run_ids)}"
-        offered, sinks = [], {}
-        for node, plugin, params in self._g.nodes():
+        run_overrides, arrays, callbacks, sinks = [], {}, {}, {}
+        for node, plugin in plugins.items():
+            key = f"{run_id}:{node}"
             if plugin == "array_source" and node in self._arrays:
-                key = f"{run_id}:{node}"
-                self._g.set(f"{node}.key={key}")
-                _core.offer_array(key, self._arrays[node])
-                offered.append(key)
+                run_overrides.append(f"{node}.key={key}")
+                arrays[key] = self._arrays[node]
             elif plugin == "array_sink":
-                key = params.get("key") or f"{run_id}:{node}"
-                self._g.set(f"{node}.key={key}")
+                run_overrides.append(f"{node}.key={key}")
                 sinks[node] = key
                 if node in self._callbacks:
-                    _core.set_batch_callback(key, self._callbacks[node])
-        try:
-            outcome = self._g.run(os.fspath(out or ""), _plugin_path(plugin_path),
-                                  self._overrides, quiet)
-        finally:
-            for key in offered:
-                _core.discard_array(key)
-            for node, key in sinks.items():
-                if node in self._callbacks:
-                    _core.remove_batch_callback(key)
-        streams = {}
-        for node, key in sinks.items():
-            d = _core.collect_stream(key)
-            if d is not None:
-                streams[node] = Stream(d)
+                    callbacks[key] = self._callbacks[node]
+        outcome = self._g.run(os.fspath(out or ""), _plugin_path(plugin_path), self._overrides,
+                              run_overrides, arrays, callbacks, list(sinks.values()), quiet)
+        streams = {node: Stream(outcome["streams"][key])
+                   for node, key in sinks.items() if key in outcome["streams"]}
         results = Results(outcome["out"], outcome, streams)
+        if outcome["callback_error"]:
+            node = next(n for n, k in sinks.items() if k == outcome["callback_key"])
+            raise RunError(f"node {node!r}: its batch callback raised {outcome['callback_error']}; "
+                           "the graph was stopped", results) from outcome["callback_exception"]
         if outcome["exit_code"] in (1, 2):
             raise RunError(results.error, results)
         return results

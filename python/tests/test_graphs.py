@@ -147,6 +147,15 @@ def test_a_bad_graph_raises_graph_error_with_the_validators_message(text, messag
     with pytest.raises(driftflow.GraphError) as error:
         g.validate()
     assert message in str(error.value)
+    # Word for word what `driftflow validate` prints for the same file.
+    path = tmp_path / "bad.pbtxt"
+    path.write_text(text)
+    cli = subprocess.run([CLI, "validate", str(path)], capture_output=True, text=True)
+    assert cli.returncode == 2
+    from_file = driftflow.Graph.load(path)
+    with pytest.raises(driftflow.GraphError) as same:
+        from_file.validate()
+    assert str(same.value) in cli.stderr
     with pytest.raises(driftflow.GraphError):
         g.run(out=tmp_path, quiet=True)
     assert not (tmp_path / "run.json").exists()
@@ -159,10 +168,20 @@ def test_a_syntax_error_names_the_line_and_column():
 
 def test_an_array_source_nobody_fed_fails_the_run_naming_the_node(tmp_path):
     g = driftflow.Graph("unfed")
-    g.add_node("source", "array_source", outputs="x", key="nothing-here")
+    g.add_node("source", "array_source", outputs="x")
     g.add_node("sink", "null_sink", inputs="x")
-    with pytest.raises(driftflow.RunError, match="node 'source'.*no array is offered under key"):
+    with pytest.raises(driftflow.RunError, match="node 'source'.*no array to stream.*Graph.feed"):
         g.run(out=tmp_path, quiet=True)
+
+
+def run_interrupted(g, out, after_s):
+    """g.run() with SIGINT sent to this process after `after_s` seconds."""
+    timer = threading.Timer(after_s, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        return g.run(out=out, quiet=True)
+    finally:
+        timer.cancel()
 
 
 def test_ctrl_c_during_run_returns_the_partial_results_marked_partial(tmp_path):
@@ -170,12 +189,7 @@ def test_ctrl_c_during_run_returns_the_partial_results_marked_partial(tmp_path):
     g.add_node("sim", "mems_sim_source", outputs="raw", samples=10**10, batch_size=4096)
     g.add_node("center", "centering", inputs="raw", outputs="centered")
     g.add_node("sink", "null_sink", inputs="centered", quiet=True)
-    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        results = g.run(out=tmp_path, quiet=True)
-    finally:
-        timer.cancel()
+    results = run_interrupted(g, tmp_path, after_s=1.0)
     assert results.interrupted
     assert results.status == "partial"
     assert "simulation stopped after" in results.partial[0]
@@ -202,11 +216,103 @@ def test_a_callback_that_raises_stops_the_graph_naming_the_node_and_the_error(tm
     def broken(batch):
         raise ValueError("plot window closed")
 
+    # More batches than the callback queue holds: the graph waits for the
+    # callback, so it is still running when the callback raises.
     g = driftflow.Graph("live")
-    g.add_node("source", "array_source", outputs="x", array=np.arange(10_000.0), batch_size=1000)
+    g.add_node("source", "array_source", outputs="x", array=np.arange(1_000_000.0), batch_size=100)
     g.add_node("sink", "array_sink", inputs="x", callback=broken)
-    with pytest.raises(driftflow.RunError, match="node 'sink'.*ValueError: plot window closed"):
+    with pytest.raises(driftflow.RunError,
+                       match="node 'sink': its batch callback raised ValueError: plot window closed; "
+                             "the graph was stopped$") as error:
         g.run(out=tmp_path, quiet=True)
+    assert isinstance(error.value.__cause__, ValueError)
+    assert error.value.results.status == "partial"
     # The same graph object runs again once the callback is fixed.
     g.on_batch("sink", lambda batch: None)
-    assert g.run(out=tmp_path, quiet=True).streams["sink"].values.shape == (10_000, 1)
+    assert g.run(out=tmp_path, quiet=True).streams["sink"].values.shape == (1_000_000, 1)
+
+
+def test_a_numpy_graph_validates_and_prints_before_it_runs_and_stays_as_built(tmp_path):
+    g = driftflow.Graph("numpy")
+    g.add_node("source", "array_source", outputs="x", array=np.zeros(10))
+    g.add_node("sink", "array_sink", inputs="x")
+    assert g.validate() == 2
+    assert '"source" -> "sink"' in g.to_dot()
+    before = g.to_pbtxt()
+    g.run(out=tmp_path / "a", quiet=True)
+    g.run(out=tmp_path / "b", quiet=True)
+    assert g.to_pbtxt() == before
+    assert "key" not in before
+
+
+def test_arrays_of_other_layouts_and_types_arrive_as_their_float64_values(tmp_path):
+    f32 = np.linspace(-1, 1, 7, dtype=np.float32)
+    assert round_trip(f32, tmp_path / "f32").values[:, 0].tolist() == f32.astype(np.float64).tolist()
+    ints = np.array([-(2**53), 0, 2**53], dtype=np.int64)
+    assert round_trip(ints, tmp_path / "int").values[:, 0].tolist() == [-(2.0**53), 0.0, 2.0**53]
+    fortran = np.asfortranarray(np.arange(12.0).reshape(4, 3))
+    assert round_trip(fortran, tmp_path / "fortran").values.tolist() == fortran.tolist()
+    g = driftflow.Graph("bad")
+    g.add_node("source", "array_source", outputs="x")
+    with pytest.raises(TypeError, match="an array of numbers, got dtype complex128"):
+        g.feed("source", np.ones(3, dtype=complex))
+    with pytest.raises(ValueError, match="got 3 dimensions"):
+        g.feed("source", np.ones((2, 2, 2)))
+    with pytest.raises(ValueError, match="integers beyond 2\\^53"):
+        g.feed("source", np.array([2**60]))
+    with pytest.raises(ValueError, match="feed\\('sorce'\\): the graph has no array_source node"):
+        g.feed("sorce", np.ones(3)).run(out=tmp_path / "typo", quiet=True)
+
+
+def test_the_callback_runs_on_the_thread_that_called_run(tmp_path):
+    threads = set()
+    g = driftflow.Graph("thread")
+    g.add_node("source", "array_source", outputs="x", array=np.arange(5000.0), batch_size=500)
+    g.add_node("sink", "array_sink", inputs="x",
+               callback=lambda batch: threads.add(threading.current_thread()))
+    g.run(out=tmp_path, quiet=True)
+    assert threads == {threading.main_thread()}
+
+
+def test_ctrl_c_during_an_array_run_returns_what_arrived_marked_partial(tmp_path):
+    n = 50_000_000
+    g = driftflow.Graph("array")
+    g.add_node("source", "array_source", outputs="x", array=np.zeros(n), batch_size=1000)
+    g.add_node("center", "centering", inputs="x", outputs="c")
+    g.add_node("sink", "array_sink", inputs="c")
+    results = run_interrupted(g, tmp_path, after_s=0.3)
+    assert results.interrupted and results.status == "partial"
+    got = results.streams["sink"].index
+    assert 0 < len(got) < n
+    assert np.array_equal(got, np.arange(len(got), dtype=np.uint64))
+    assert f"array stopped after {len(got)} of {n} samples" in results.partial[0]
+
+
+def test_a_graph_built_in_code_is_recorded_by_the_hash_of_its_text(tmp_path):
+    g = driftflow.Graph("in_memory")
+    g.add_node("source", "array_source", outputs="x", array=np.ones(10))
+    g.add_node("center", "centering", inputs="x", outputs="c")
+    g.add_node("sink", "csv_sink", inputs="c")
+    results = g.run(out=tmp_path, quiet=True)
+    graph = results.run["graph"]
+    assert graph["kind"] == "graph given by the program, not a file"
+    assert graph["resolved_text_sha256"] == hashlib.sha256(
+        graph["resolved_text"].encode()).hexdigest()
+    assert results.json["centering.json"]["run"]["graph_text_sha256"] == graph["resolved_text_sha256"]
+    verify = subprocess.run([CLI, "verify", str(tmp_path)], capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stdout + verify.stderr
+
+
+def test_the_interpreter_exits_cleanly_after_a_run_that_failed_to_start(tmp_path):
+    script = (
+        "import numpy as np, driftflow\n"
+        "g = driftflow.Graph('x')\n"
+        "g.add_node('a', 'array_source', outputs='x', array=np.arange(10.0))\n"
+        "g.add_node('b', 'array_sink', inputs='y', callback=print)\n"
+        "try:\n"
+        "    g.run(out=%r, quiet=True)\n"
+        "except driftflow.GraphError as e:\n"
+        "    print('refused')\n" % str(tmp_path))
+    done = subprocess.run(["/usr/bin/python3", "-c", script], capture_output=True, text=True,
+                          env=os.environ, timeout=60)
+    assert done.returncode == 0 and "refused" in done.stdout, done.stderr

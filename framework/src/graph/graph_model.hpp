@@ -40,6 +40,7 @@ struct ParsedGraph {
   std::string file;
   std::vector<ParsedNode> nodes;              // parallel to config.node()
   std::vector<SourceLocation> network_where;  // parallel to config.network()
+  bool from_file = false;                     // read from `file`; else text or nodes a program gave
 };
 
 // Throws GraphError "file:line:column: message" on a syntax error.
@@ -83,6 +84,7 @@ struct ResolvedStream {
 struct ResolvedGraph {
   std::string name;
   std::string file;
+  bool from_file = false;  // ParsedGraph::from_file
   std::vector<ResolvedNode> nodes;
   std::map<std::string, ResolvedStream> streams;
   std::vector<std::size_t> topological_order;

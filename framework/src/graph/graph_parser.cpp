@@ -93,7 +93,9 @@ ParsedGraph parse_graph_file(const std::string& path) {
   if (!in) throw GraphError(path + ": cannot open graph file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_graph_text(text.str(), path);
+  ParsedGraph parsed = parse_graph_text(text.str(), path);
+  parsed.from_file = true;
+  return parsed;
 }
 
 namespace {

@@ -295,6 +295,7 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
   ResolvedGraph graph;
   graph.config = parsed.config;
   graph.file = parsed.file;
+  graph.from_file = parsed.from_file;
   graph.name = parsed.config.name().empty() ? "graph" : parsed.config.name();
   Problems problems;
   if (parsed.config.node_size() == 0) {

@@ -96,6 +96,10 @@ void mark_json_results(const fs::path& root, const std::vector<std::string>& fil
   nlohmann::json block = {{"run_id", manifest.id}, {"status", manifest.status}};
   const auto& graph = manifest.provenance.value("graph", nlohmann::json::object());
   if (graph.contains("sha256")) block["graph_sha256"] = graph["sha256"];
+  // A graph a program gave as text or built: the hash of what ran.
+  if (graph.contains("resolved_text_sha256")) {
+    block["graph_text_sha256"] = graph["resolved_text_sha256"];
+  }
   if (!manifest.partial.empty()) block["partial"] = manifest.partial;
   if (!manifest.error.empty()) block["error"] = manifest.error;
   for (const auto& name : files) {

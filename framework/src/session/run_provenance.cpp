@@ -71,7 +71,12 @@ json file_identity(const fs::path& path) {
 json graph_block(const ResolvedGraph& graph, const std::vector<std::string>& overrides) {
   std::string resolved;
   google::protobuf::TextFormat::PrintToString(graph.config, &resolved);
-  json j = file_identity(graph.file);
+  // A graph a program built or gave as text (the Python package) has no
+  // file to hash: its resolved text is what ran.
+  json j = graph.from_file ? file_identity(graph.file)
+                           : json{{"path", graph.file},
+                                  {"kind", "graph given by the program, not a file"},
+                                  {"resolved_text_sha256", results::sha256_of_text(resolved)}};
   j["name"] = graph.name;
   j["overrides"] = overrides;
   j["resolved_text"] = resolved;
