@@ -24,8 +24,6 @@ import json
 import os
 import types
 
-import numpy as np
-
 from . import _driftflow as _core
 
 __all__ = ["GraphError", "RunError", "Graph", "Results", "Stream", "plugins", "describe"]
@@ -71,8 +69,8 @@ def describe(name, plugin_path=None):
 
 def _param_text(value):
     """A parameter value as graph files write it."""
-    if isinstance(value, np.generic):
-        value = value.item()
+    if type(value).__module__ == "numpy" and hasattr(value, "item"):
+        value = value.item()  # a numpy scalar: np.float64(0.95) -> 0.95
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -202,6 +200,8 @@ class Graph:
         """The numpy array (samples, or samples x channels) array_source `node`
         streams: read in place when it is C-contiguous float64, else converted
         once here (integers only where float64 holds them exactly)."""
+        import numpy as np  # here, not at import: a graph without arrays never needs it
+
         a = np.asarray(array)
         if a.dtype.kind not in "biuf":
             raise TypeError(f"feed({node!r}): an array of numbers, got dtype {a.dtype}")
