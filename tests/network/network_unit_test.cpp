@@ -33,6 +33,10 @@ TEST(NetworkUnits, AReceiverWhoseBindingStatesAUnitRefusesAStreamInAnother) {
 // Without a stated unit the receiving graph still checks what its ports
 // accept: a stream in LSB into an Allan sink stops at the first batch.
 TEST(NetworkUnits, AReceivedStreamWithoutAStatedUnitIsCheckedAgainstThePortsAtItsFirstBatch) {
+  // The ThreadSanitizer build builds the network tests' plugins only.
+  if (!fs::exists(fs::path(DRIFTFLOW_PLUGIN_DIR) / "allan_sink.so")) {
+    GTEST_SKIP() << "allan_sink not built in this tree";
+  }
   const ScratchDir dir("network_unit_ports");
   Child sender = start_capture(dir, 2000, "  param { key: \"unit\" value: \"LSB\" }\n",
                                "insecure: true replay_seconds: 60");
