@@ -18,10 +18,6 @@ namespace py = pybind11;
 namespace driftflow::python {
 namespace {
 
-Registry registry_for(const std::vector<std::string>& plugin_path) {
-  return Registry(std::vector<std::filesystem::path>(plugin_path.begin(), plugin_path.end()));
-}
-
 const char* direction_name(PortDirection d) {
   return d == PortDirection::kInput ? "input" : "output";
 }

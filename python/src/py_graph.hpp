@@ -102,6 +102,11 @@ class PyGraph {
   ParsedGraph parsed_;
 };
 
+// The registry with the program's plugin folders searched first.
+inline Registry registry_for(const std::vector<std::string>& plugin_path) {
+  return Registry(std::vector<std::filesystem::path>(plugin_path.begin(), plugin_path.end()));
+}
+
 inline std::filesystem::path out_dir_for(const PyGraph& g, const std::string& out) {
   return out.empty() ? std::filesystem::path("out") / g.name() : std::filesystem::path(out);
 }

@@ -107,8 +107,7 @@ struct ExchangeCleanup {
 
 py::dict run_from_python(const PyGraph& g, const PythonRun& run) {
   ExchangeCleanup cleanup{run};
-  const Registry registry(
-      std::vector<std::filesystem::path>(run.plugin_path.begin(), run.plugin_path.end()));
+  const Registry registry = registry_for(run.plugin_path);
   const auto out_dir = out_dir_for(g, run.out);
   const ResolvedGraph graph = g.resolve(registry, out_dir, run.run_overrides);
   for (const auto& [key, array] : run.arrays) arrays::offer(key, source_array(array));

@@ -15,9 +15,7 @@ namespace driftflow {
 namespace {
 
 PortIndex port_index(const ResolvedNode& node, const std::string& port, PortDirection direction) {
-  for (const auto& spec : node.plugin->info().ports) {
-    if (spec.name == port && spec.direction == direction) return spec.index;
-  }
+  if (const PortSpec* spec = find_port(node.plugin->info(), port, direction)) return spec->index;
   throw std::logic_error("node '" + node.name + "' has no port '" + port + "'");
 }
 

@@ -15,10 +15,9 @@ NodeRunner::NodeRunner(const ResolvedNode& node, NodeInstance instance, RunShare
       inputs_[spec.index].name = spec.name;
       inputs_[spec.index].kind = spec.kind;
       inputs_[spec.index].accepts_units = spec.accepts_units;
-      for (const auto& other : node.plugin->info().ports) {
-        if (other.direction == PortDirection::kInput && other.name == spec.same_unit_as) {
-          inputs_[spec.index].same_unit_as = other.index;
-        }
+      if (const PortSpec* other =
+              find_port(node.plugin->info(), spec.same_unit_as, PortDirection::kInput)) {
+        inputs_[spec.index].same_unit_as = other->index;
       }
       if (const auto target = node.params.find(spec.converts_to);
           !spec.converts_to.empty() && target != node.params.end()) {

@@ -91,6 +91,9 @@ struct ResolvedGraph {
   graph::Graph config;
 };
 
+// The port of that name and direction the plugin declares; nullptr when none.
+const PortSpec* find_port(const PluginInfo& info, const std::string& name, PortDirection direction);
+
 // Validates the whole graph before anything runs; throws GraphError with one
 // line per problem found (the first line is the most important one).
 ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry);

@@ -160,13 +160,6 @@ void check_params(const graph::Node& config, const ParsedNode& parsed, const Plu
   }
 }
 
-const PortSpec* find_port(const PluginInfo& info, const std::string& name, PortDirection dir) {
-  for (const auto& port : info.ports) {
-    if (port.name == name && port.direction == dir) return &port;
-  }
-  return nullptr;
-}
-
 void wire_streams(ResolvedGraph& graph, Problems& problems) {
   for (std::size_t n = 0; n < graph.nodes.size(); ++n) {
     const auto& node = graph.nodes[n];
@@ -290,6 +283,13 @@ void check_network(const ParsedGraph& parsed, const ResolvedGraph& graph, Proble
 }
 
 }  // namespace
+
+const PortSpec* find_port(const PluginInfo& info, const std::string& name, PortDirection dir) {
+  for (const auto& port : info.ports) {
+    if (port.name == name && port.direction == dir) return &port;
+  }
+  return nullptr;
+}
 
 ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry) {
   ResolvedGraph graph;

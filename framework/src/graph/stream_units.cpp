@@ -14,13 +14,6 @@ std::string carried(const std::string& unit) {
   return unit.empty() ? "carries no unit" : "carries " + in_quotes(unit);
 }
 
-const PortSpec* find_port(const PluginInfo& info, const std::string& name, PortDirection dir) {
-  for (const auto& port : info.ports) {
-    if (port.name == name && port.direction == dir) return &port;
-  }
-  return nullptr;
-}
-
 bool has_param(const PluginInfo& info, const std::string& name) {
   return std::any_of(info.params.begin(), info.params.end(),
                      [&](const ParamSpec& p) { return p.name == name; });
