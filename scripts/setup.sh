@@ -6,7 +6,8 @@ packages="cmake ninja-build g++ pkg-config make
 libeigen3-dev libboost-dev libboost-program-options-dev libboost-filesystem-dev
 libprotobuf-dev protobuf-compiler libzmq3-dev cppzmq-dev
 libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libssl-dev valgrind
-python3-yaml pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+python3-yaml pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+chromium chromium-driver"
 # `setup.sh fuzz`: only the compiler and runtime of the libFuzzer targets
 # (scripts/fuzz.sh, docs/reliability.md).
 if [ "${1:-}" = "fuzz" ]; then

@@ -7,7 +7,7 @@ driftflow_add_bench(bench_codec SOURCES codec_bench.cpp LIBS driftflow::driftflo
 driftflow_add_bench(bench_finite_scan SOURCES finite_scan_bench.cpp LIBS driftflow::host)
 
 # The graphs load these plugins at run time; build them first when present.
-set(_graph_plugins file_source centering ar_kalman null_sink)
+set(_graph_plugins file_source centering ar_kalman null_sink monitor mems_sim_source)
 set(_missing "")
 foreach(p IN LISTS _graph_plugins)
   if(NOT TARGET ${p})

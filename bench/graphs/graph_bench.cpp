@@ -7,6 +7,11 @@
 //   BM_PassThroughStages the chain with 0 or 10 more centering stages
 //   BM_GraphStartup the chain on a one-sample file: validation, plugin
 //                   instances, threads and sockets, per run
+//   BM_Monitor      the chain alone and with a monitor on every stream
+//                   (--monitor), unpaced at batch 64 and 4096: what a live
+//                   view costs the graph
+//   BM_Paced10kHz   a simulated sensor paced at 10 kHz -> centering ->
+//                   ar_kalman -> null_sink, alone and monitored: CPU per sample
 // One iteration runs a graph to the end; wall-clock time, since the work
 // happens on the engine's threads. cpu_ns_per_sample adds the CPU time of
 // all threads of the process: on a loaded machine wall time mostly measures
@@ -26,6 +31,7 @@
 
 #include "bench_signal.hpp"
 #include "engine/engine.hpp"
+#include "graph/attach_monitor.hpp"
 #include "graph/graph_model.hpp"
 #include "host/registry.hpp"
 
@@ -84,14 +90,46 @@ std::size_t samples_for(std::size_t batch) {
   return std::size_t{1} << 23;
 }
 
-ResolvedGraph chain(const fs::path& input, std::size_t batch) {
+ParsedGraph chain_file(const fs::path& input, std::size_t batch) {
   ParsedGraph g = parse_graph_file(std::string(DRIFTFLOW_SOURCE_DIR) + "/graphs/bench_chain.pbtxt");
   apply_override(g, "source.path=" + input.string());
   apply_override(g, "source.batch_size=" + std::to_string(batch));
   apply_override(g, "center.report_file=");
   apply_override(g, "kalman.report_file=");
   apply_override(g, "sink.quiet=true");
-  return resolve_graph(g, registry());
+  return g;
+}
+
+ResolvedGraph chain(const fs::path& input, std::size_t batch) {
+  return resolve_graph(chain_file(input, batch), registry());
+}
+
+// `parsed` as is (monitor false) or with a monitor on every stream, as
+// `driftflow run --monitor 127.0.0.1:0` attaches it.
+ResolvedGraph maybe_monitored(ParsedGraph parsed, bool monitor) {
+  ResolvedGraph graph = resolve_graph(parsed, registry());
+  if (!monitor) return graph;
+  attach_monitor(parsed, graph, "127.0.0.1:0");
+  return resolve_graph(parsed, registry());
+}
+
+ParsedGraph paced_10khz() {
+  return parse_graph_text(R"(
+name: "paced_10khz"
+node { name: "source" plugin: "mems_sim_source" output_stream: "accel"
+       param { key: "sample_rate_hz" value: "10000" } param { key: "samples" value: "20000" }
+       param { key: "white_density" value: "0.005" } param { key: "ar_phi" value: "0.9" }
+       param { key: "ar_sigma" value: "0.06" } param { key: "batch_size" value: "100" }
+       param { key: "realtime" value: "true" } }
+node { name: "center" plugin: "centering" input_stream: "accel" output_stream: "centered"
+       param { key: "mode" value: "fixed" } param { key: "value" value: "0" }
+       param { key: "report_file" value: "" } }
+node { name: "kalman" plugin: "ar_kalman" input_stream: "in:centered" output_stream: "out:filtered"
+       param { key: "phi" value: "0.9" } param { key: "q" value: "0.0036" }
+       param { key: "r" value: "0.0025" } param { key: "report_file" value: "" } }
+node { name: "sink" plugin: "null_sink" input_stream: "filtered" param { key: "quiet" value: "true" } }
+)",
+                          "paced_10khz.pbtxt");
 }
 
 // The chain with `stages` more pass-through nodes (centering fixed 0)
@@ -215,6 +253,23 @@ void BM_GraphStartup(benchmark::State& state) {
   }
 }
 
+void BM_Monitor(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const bool monitor = state.range(1) != 0;
+  // Long enough that the monitor's start and end (a server, two threads,
+  // the last queued batches analysed) are a small part of a run.
+  const std::size_t n = std::size_t{1} << 24;
+  time_graph(state, n, batch,
+             [&] { return maybe_monitored(chain_file(scratch().input(n), batch), monitor); });
+  state.counters["monitor"] = monitor ? 1 : 0;
+}
+
+void BM_Paced10kHz(benchmark::State& state) {
+  const bool monitor = state.range(0) != 0;
+  time_graph(state, 20000, 100, [&] { return maybe_monitored(paced_10khz(), monitor); });
+  state.counters["monitor"] = monitor ? 1 : 0;
+}
+
 BENCHMARK(BM_BenchChain)
     ->ArgName("batch")
     ->Arg(1)
@@ -236,6 +291,22 @@ BENCHMARK(BM_PassThroughStages)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GraphStartup)->UseRealTime()->Unit(benchmark::kMillisecond);
+// Alone and monitored side by side, per batch size, so one run gives the ratio.
+BENCHMARK(BM_Monitor)
+    ->ArgNames({"batch", "monitor"})
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({4096, 0})
+    ->Args({4096, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Paced10kHz)
+    ->ArgName("monitor")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(3)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

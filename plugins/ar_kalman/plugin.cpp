@@ -16,7 +16,9 @@
 // white record never stops the graph: what cannot be identified is said.
 // Everything used is logged and written to kalman.json.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <driftflow/live_figures.hpp>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <memory>
@@ -159,6 +161,7 @@ class ArKalmanNode : public driftflow::Node {
     std::string gains;
     for (const auto& f : filters_) gains += (gains.empty() ? "" : ", ") + fmt_list(f->gain());
     ctx.log("filtered " + std::to_string(samples_in_) + " samples; final gain K = " + gains);
+    if (driftflow::live::watched()) publish_live(ctx, /*final=*/true);
     if (!report_file_.empty()) write_report(ctx);
   }
 
@@ -342,6 +345,22 @@ class ArKalmanNode : public driftflow::Node {
     for (unsigned c = 0; c < channels_; ++c) filters_[c]->run(z, y, e, n, channels_, c);
     ctx.emit(kOut, std::move(out));
     if (innovation) ctx.emit(kInnovation, std::move(*innovation));
+    if (driftflow::live::watched()) publish_live(ctx);
+  }
+
+  // The gain and model for a live view, at most four times a second, and
+  // once more at the end.
+  void publish_live(Context& ctx, bool final = false) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!final && now - last_published_ < std::chrono::milliseconds(250)) return;
+    last_published_ = now;
+    nlohmann::json j = {{"plugin", "ar_kalman"}, {"samples", samples_in_}};
+    for (unsigned c = 0; c < channels_; ++c) {
+      const auto& m = filters_[c]->model();
+      j["channels"].push_back(
+          {{"gain_k", filters_[c]->gain()}, {"phi", m.phi}, {"q", m.q}, {"r", m.r}});
+    }
+    driftflow::live::publish(ctx.node_name(), j.dump());
   }
 
   void log_models(Context& ctx, const char* verb) {
@@ -433,6 +452,7 @@ class ArKalmanNode : public driftflow::Node {
   std::vector<BatchPtr> pending_;
   std::size_t pending_samples_ = 0;
   std::uint64_t samples_in_ = 0;
+  std::chrono::steady_clock::time_point last_published_{};
   std::vector<std::vector<double>> autocov_;
   std::size_t estimate_used_ = 0;
   std::vector<std::unique_ptr<ak::KalmanFilter>> filters_;

@@ -30,9 +30,10 @@ using namespace std::chrono_literals;
 // array_source runs only when a program offers its array (the Python
 // package): here it is refused at creation, naming the node.
 const std::vector<std::string> kBundled = {
-    "allan_sink", "ar_kalman",     "array_sink",          "array_source",    "centering",
-    "combine",    "csv_sink",      "file_source",         "mems_sim_source", "model_identifier",
-    "null_sink",  "pendulum_plot", "pendulum_subtractor", "resample",        "serial_source"};
+    "allan_sink",   "ar_kalman", "array_sink",    "array_source",        "centering",
+    "combine",      "csv_sink",  "file_source",   "mems_sim_source",     "model_identifier",
+    "monitor",      "null_sink", "pendulum_plot", "pendulum_subtractor", "resample",
+    "serial_source"};
 constexpr int kSetsPerPlugin = 5;
 
 // The plugin with random parameters: each kept at its default half of the

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <map>
 
 #include "cli/verb.hpp"
 #include "engine/engine.hpp"
+#include "graph/attach_monitor.hpp"
 #include "graph/file_uses.hpp"
 #include "results/run_folder.hpp"
 #include "session/graph_run.hpp"
@@ -36,6 +38,13 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
   if ((flags & kWithOut) != 0) {
     description.add_options()("out", po::value(&options.out_dir),
                               "folder for result files (default out/<graph name>)");
+  }
+  if ((flags & kWithMonitor) != 0) {
+    description.add_options()(
+        "monitor", po::value(&options.monitor),
+        "serve a live view of every stream in a browser on HOST:PORT (PORT alone: "
+        "127.0.0.1:PORT; 0: any free port); beyond loopback a token is required and printed "
+        "(docs/monitor.md)");
   }
   po::positional_options_description positional;
   positional.add("graph", 1);
@@ -85,8 +94,32 @@ std::filesystem::path output_folder(const ResolvedGraph& graph, const GraphOptio
 std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& registry,
                                            const GraphOptions& options) {
   try {
-    for (const auto& assignment : options.sets) apply_override(parsed, assignment);
+    // With --monitor, `--set monitor.KEY=VALUE` sets KEY on every monitor
+    // node (the file has no node of that name).
+    std::vector<std::string> for_monitor;
+    for (const auto& assignment : options.sets) {
+      try {
+        apply_override(parsed, assignment);
+      } catch (const GraphError&) {
+        if (options.monitor.empty()) throw;
+        for_monitor.push_back(assignment);
+      }
+    }
     ResolvedGraph graph = resolve_graph(parsed, registry);
+    if (!options.monitor.empty()) {
+      std::map<std::string, std::string> monitor_params;
+      for (const auto& assignment : for_monitor) {
+        const auto dot = assignment.find('.'), equals = assignment.find('=');
+        if (assignment.rfind("monitor.", 0) != 0 || equals == std::string::npos || equals < dot) {
+          apply_override(parsed, assignment);  // throws the error it threw before
+          continue;
+        }
+        monitor_params[assignment.substr(dot + 1, equals - dot - 1)] =
+            assignment.substr(equals + 1);
+      }
+      attach_monitor(parsed, graph, options.monitor, monitor_params);
+      graph = resolve_graph(parsed, registry);
+    }
     const auto conflicts = file_use_conflicts(graph, output_folder(graph, options));
     if (!conflicts.empty()) {
       std::string text;
@@ -99,8 +132,6 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
     return std::nullopt;
   }
 }
-
-namespace {}  // namespace
 
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
   GraphRunOptions run;

@@ -18,6 +18,7 @@ struct GraphOptions {
   std::vector<std::string> plugin_paths;
   std::vector<std::string> sets;  // NODE.PARAM=VALUE or network.STREAM.FIELD=VALUE (--set)
   std::string out_dir;            // empty: out/<graph name>
+  std::string monitor;            // HOST:PORT of a monitor on every stream (--monitor); empty: none
 };
 
 // Adds --plugin-path (every verb that loads plugins takes it); --set and
@@ -46,7 +47,7 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
 // arguments (GRAPH, --plugin-path, and --set / --out when asked for), then
 // loads and validates the graph. Returns the exit code to stop with (help,
 // usage or graph error, already printed) or the validated graph.
-enum GraphVerbFlags { kWithSet = 1, kWithOut = 2 };
+enum GraphVerbFlags { kWithSet = 1, kWithOut = 2, kWithMonitor = 4 };
 std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>& args,
                                                  const std::string& usage, int flags,
                                                  GraphOptions& options);

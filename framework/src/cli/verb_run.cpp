@@ -10,8 +10,10 @@ namespace {
 int run_verb(const std::vector<std::string>& args) {
   GraphOptions options;
   auto loaded = load_graph_verb(
-      args, "driftflow run GRAPH [--set NODE.PARAM=VALUE ...] [--out DIR] [--plugin-path DIR]",
-      kWithSet | kWithOut, options);
+      args,
+      "driftflow run GRAPH [--set NODE.PARAM=VALUE ...] [--out DIR] [--monitor HOST:PORT] "
+      "[--plugin-path DIR]",
+      kWithSet | kWithOut | kWithMonitor, options);
   if (const int* code = std::get_if<int>(&loaded)) return *code;
   const ResolvedGraph* graph = &std::get<ResolvedGraph>(loaded);
   return run_prepared_graph(*graph, options);

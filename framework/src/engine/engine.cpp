@@ -1,5 +1,6 @@
 #include "engine/engine.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -26,6 +27,22 @@ PortIndex port_index(const ResolvedNode& node, const std::string& port, PortDire
 // sources (they may block on a device), to streams that come from the
 // network, and to nodes that read several streams (they wait for any).
 bool runs_on_producer_thread(const NodeRunner& runner) { return runner.connected_inputs() == 1; }
+
+// The order a stream's consumers get each batch: sinks that run on the
+// producer's thread first. Such a sink is done with the batch when its
+// call returns (unless it keeps it), so by the time the last consumer gets
+// it, a filter there holds the only reference and may write in place
+// instead of copying: a tap on a stream (a monitor, a counter) then costs
+// the chain no copy.
+std::vector<PortRef> delivery_order(const ResolvedGraph& graph, const ResolvedStream& stream,
+                                    const std::vector<std::unique_ptr<NodeRunner>>& runners) {
+  std::vector<PortRef> order = stream.consumers;
+  std::stable_partition(order.begin(), order.end(), [&](const PortRef& consumer) {
+    return graph.nodes[consumer.node].plugin->info().role() == NodeRole::kSink &&
+           runs_on_producer_thread(*runners[consumer.node]);
+  });
+  return order;
+}
 
 }  // namespace
 
@@ -85,7 +102,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
         network_inputs.push_back(std::make_unique<NetworkInput>(name, std::move(pull), shared));
         from_network = network_inputs.back().get();
       }
-      for (const auto& consumer : stream.consumers) {
+      for (const auto& consumer : delivery_order(graph, stream, runners)) {
         const auto& node = graph.nodes[consumer.node];
         NodeRunner& to = *runners[consumer.node];
         const PortIndex port = port_index(node, consumer.port, PortDirection::kInput);
