@@ -51,3 +51,9 @@ endif()
 # (scripts/fuzz.sh builds the plugins it runs for this target).
 driftflow_add_fuzzer(fuzz_plugin_params SOURCES fuzz_plugin_params.cpp LIBS driftflow::host)
 target_include_directories(fuzz_plugin_params PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+
+# The monitor's web server: a request as its sessions parse it (Beast),
+# then our routing and token check.
+if(TARGET monitor_core)
+  driftflow_add_fuzzer(fuzz_monitor_request SOURCES fuzz_monitor_request.cpp LIBS monitor_core)
+endif()

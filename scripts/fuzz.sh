@@ -12,14 +12,18 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 build=${FUZZ_BUILD:-build-fuzz}
 jobs=${JOBS:-2}
-all="fuzz_graph fuzz_wire_header fuzz_envelope fuzz_csv fuzz_serial fuzz_plugin_params"
+all="fuzz_graph fuzz_wire_header fuzz_envelope fuzz_csv fuzz_serial fuzz_plugin_params
+fuzz_monitor_request"
+all=$(echo $all)
 # The plugins of this build tree's registry: fuzz_graph validates graphs
 # against them, fuzz_plugin_params runs each of them on parameter sets drawn
 # from its input (serial_source among them, its core fuzz_serial's too).
 plugins="file_source null_sink csv_sink mems_sim_source centering ar_kalman allan_sink
 model_identifier combine resample pendulum_subtractor pendulum_plot serial_source"
 plugins=$(echo $plugins)
-folders="$plugins"
+# monitor: only its core, for fuzz_monitor_request (a monitor node serves
+# on a port, which the parameter fuzzer should not open by the thousand).
+folders="$plugins monitor"
 
 if [ "${1:-}" = "--ci" ]; then
   seconds=12

@@ -7,11 +7,15 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <cctype>
+#include <cstdio>
 #include <future>
 #include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "request_routing.hpp"
 
 namespace monitor {
 namespace {
@@ -25,61 +29,7 @@ using tcp = net::ip::tcp;
 // A GET has no body; a request that sends one gets 413 beyond this.
 constexpr std::size_t kMaxBodyBytes = 1024;
 
-bool same_token(const std::string& given, const std::string& expected) {
-  // Compares every byte whatever the first difference, so the time taken
-  // does not tell how much of a guess was right.
-  if (given.size() != expected.size()) return false;
-  unsigned char difference = 0;
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    difference |= static_cast<unsigned char>(given[i] ^ expected[i]);
-  }
-  return difference == 0;
-}
-
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
 }  // namespace
-
-bool is_loopback(const std::string& host) {
-  if (host == "localhost") return true;
-  boost::system::error_code ec;
-  const auto address = net::ip::make_address(host, ec);
-  return !ec && address.is_loopback();
-}
-
-std::string target_path(const std::string& target) { return target.substr(0, target.find('?')); }
-
-std::string query_value(const std::string& target, const std::string& key) {
-  const auto question = target.find('?');
-  if (question == std::string::npos) return {};
-  std::size_t at = question + 1;
-  while (at <= target.size()) {
-    const auto end = std::min(target.find('&', at), target.size());
-    const std::string pair = target.substr(at, end - at);
-    const auto equals = pair.find('=');
-    if (pair.substr(0, equals) == key && equals != std::string::npos) {
-      std::string value;
-      const std::string raw = pair.substr(equals + 1);
-      for (std::size_t i = 0; i < raw.size(); ++i) {
-        if (raw[i] == '%' && i + 2 < raw.size() + 0 && hex_digit(raw[i + 1]) >= 0 &&
-            hex_digit(raw[i + 2]) >= 0) {
-          value += static_cast<char>(hex_digit(raw[i + 1]) * 16 + hex_digit(raw[i + 2]));
-          i += 2;
-        } else {
-          value += raw[i] == '+' ? ' ' : raw[i];
-        }
-      }
-      return value;
-    }
-    at = end + 1;
-  }
-  return {};
-}
 
 struct HttpServer::State {
   ServerOptions options;
@@ -89,12 +39,21 @@ struct HttpServer::State {
   tcp::acceptor acceptor{io};
   net::steady_timer timer{io};
   std::thread thread;
+  net::steady_timer accept_retry{io};
   unsigned short bound_port = 0;
+  bool loopback = true;
   bool stopping = false;         // touched on the server's thread only
   bool stopping_pushes = false;  // after finish(): no more periodic frames
 
+  // Every open connection, HTTP or WebSocket, to close them all at the end
+  // and to cap how many there are. The server's thread only.
+  struct Connection {
+    virtual ~Connection() = default;
+    virtual void close() = 0;
+  };
+  std::vector<std::weak_ptr<Connection>> connections;
   class WebSocketSession;
-  std::vector<std::weak_ptr<WebSocketSession>> sockets;  // server's thread only
+  std::vector<std::weak_ptr<WebSocketSession>> sockets;  // open WebSockets, for the pushes
 
   std::atomic<std::size_t> clients{0}, clients_total{0}, frames_sent{0}, frames_dropped{0},
       refused{0};
@@ -102,19 +61,31 @@ struct HttpServer::State {
   void accept_next();
   void tick();
   void close_all();
-  bool authorized(const std::string& target) const {
-    return options.token.empty() || same_token(query_value(target, "token"), options.token);
+  // The snapshot, or a JSON error: whatever goes wrong making one must not
+  // end the server's thread (and with it the process).
+  std::string snapshot_text() {
+    try {
+      return snapshot();
+    } catch (...) {
+      return std::string(R"({"error":"the figures could not be formatted"})");
+    }
   }
 };
 
-class HttpServer::State::WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
+class HttpServer::State::WebSocketSession : public Connection,
+                                            public std::enable_shared_from_this<WebSocketSession> {
  public:
   WebSocketSession(State& state, beast::tcp_stream stream)
       : state_(state), socket_(std::move(stream)) {}
 
   void start(http::request<http::string_body> request) {
+    state_.connections.push_back(shared_from_this());
     beast::get_lowest_layer(socket_).expires_never();
-    socket_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // A browser sends nothing of its own: pings keep its silence from
+    // counting as an idle connection (Beast closes one after 5 minutes).
+    auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
+    timeouts.keep_alive_pings = true;
+    socket_.set_option(timeouts);
     socket_.read_message_max(state_.options.max_ws_message_bytes);
     socket_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (ec || self->state_.stopping) return;
@@ -122,7 +93,7 @@ class HttpServer::State::WebSocketSession : public std::enable_shared_from_this<
       ++self->state_.clients;
       ++self->state_.clients_total;
       self->open_ = true;
-      self->send(std::make_shared<const std::string>(self->state_.snapshot()));
+      self->send(std::make_shared<const std::string>(self->state_.snapshot_text()));
       self->read_next();
     });
   }
@@ -154,8 +125,7 @@ class HttpServer::State::WebSocketSession : public std::enable_shared_from_this<
     send(std::move(message));
   }
 
-  void close() {
-    if (!open_) return;
+  void close() override {
     beast::error_code ignored;
     beast::get_lowest_layer(socket_).socket().close(ignored);
   }
@@ -191,7 +161,12 @@ class HttpServer::State::WebSocketSession : public std::enable_shared_from_this<
 
 namespace {
 
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
+// At most this many connections at once; beyond, a new one is closed
+// unanswered, so no client can use up the process's file descriptors.
+constexpr std::size_t kMaxConnections = 64;
+
+class HttpSession : public HttpServer::State::Connection,
+                    public std::enable_shared_from_this<HttpSession> {
  public:
   using Server = HttpServer::State;
   HttpSession(Server& server, tcp::socket socket) : server_(server), stream_(std::move(socket)) {}
@@ -224,34 +199,28 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   void handle(http::request<http::string_body> request) {
-    const std::string target(request.target());
-    const std::string path = target_path(target);
-    const bool known =
-        path == "/" || path == "/index.html" || path == "/snapshot.json" || path == "/ws";
-    if (!known)
-      return refuse(http::status::not_found, "not found: " + path + "\n", request.version());
-    if (request.method() != http::verb::get && request.method() != http::verb::head) {
-      return refuse(http::status::method_not_allowed, "only GET is served\n", request.version());
+    Callers callers;
+    callers.host = std::string(request[http::field::host]);
+    callers.origin = std::string(request[http::field::origin]);
+    callers.bound_to_loopback = server_.loopback;
+    const Decision decision = route_request(
+        std::string_view(request.method_string().data(), request.method_string().size()),
+        std::string(request.target()), websocket::is_upgrade(request), server_.options.token,
+        callers);
+    if (const auto* refusal = std::get_if<Refusal>(&decision)) {
+      return refuse(static_cast<http::status>(refusal->status), refusal->text, request.version());
     }
-    if (!server_.authorized(target)) {
-      return refuse(http::status::unauthorized,
-                    "this monitor needs the token printed at its start: ?token=...\n",
-                    request.version());
-    }
-    if (path == "/ws") {
-      if (!websocket::is_upgrade(request)) {
-        return refuse(http::status::upgrade_required, "a WebSocket upgrade is expected here\n",
-                      request.version());
-      }
+    const Route route = std::get<Route>(decision);
+    if (route == Route::kWebSocket) {
       std::make_shared<Server::WebSocketSession>(server_, std::move(stream_))
           ->start(std::move(request));
       return;
     }
     auto response =
         std::make_shared<http::response<http::string_body>>(http::status::ok, request.version());
-    if (path == "/snapshot.json") {
+    if (route == Route::kSnapshot) {
       response->set(http::field::content_type, "application/json");
-      response->body() = server_.snapshot();
+      response->body() = server_.snapshot_text();
     } else {
       response->set(http::field::content_type, "text/html; charset=utf-8");
       response->body() = server_.page;
@@ -292,6 +261,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
   }
 
+ public:
+  void close() override {
+    beast::error_code ignored;
+    if (stream_.socket().is_open()) stream_.socket().close(ignored);
+  }
+
+ private:
   Server& server_;
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
@@ -303,7 +279,25 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void HttpServer::State::accept_next() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (stopping) return;
-    if (!ec) std::make_shared<HttpSession>(*this, std::move(socket))->read_next();
+    if (ec) {
+      // Out of file descriptors, say: try again in a while rather than
+      // spinning on the error.
+      accept_retry.expires_after(std::chrono::milliseconds(100));
+      accept_retry.async_wait([this](beast::error_code wait_ec) {
+        if (!wait_ec && !stopping) accept_next();
+      });
+      return;
+    }
+    std::erase_if(connections, [](const auto& c) { return c.expired(); });
+    if (connections.size() >= kMaxConnections) {
+      ++refused;
+      beast::error_code ignored;
+      socket.close(ignored);
+    } else {
+      auto session = std::make_shared<HttpSession>(*this, std::move(socket));
+      connections.push_back(session);
+      session->read_next();
+    }
     accept_next();
   });
 }
@@ -315,7 +309,7 @@ void HttpServer::State::tick() {
     if (stopping_pushes) return tick();
     std::erase_if(sockets, [](const auto& s) { return s.expired(); });
     if (!sockets.empty()) {
-      const auto message = std::make_shared<const std::string>(snapshot());
+      const auto message = std::make_shared<const std::string>(snapshot_text());
       for (const auto& weak : sockets) {
         if (auto socket = weak.lock()) socket->send(message);
       }
@@ -329,9 +323,11 @@ void HttpServer::State::close_all() {
   beast::error_code ignored;
   acceptor.close(ignored);
   timer.cancel();
-  for (const auto& weak : sockets) {
-    if (auto socket = weak.lock()) socket->close();
+  accept_retry.cancel();
+  for (const auto& weak : connections) {
+    if (auto connection = weak.lock()) connection->close();
   }
+  connections.clear();
   sockets.clear();
 }
 
@@ -351,6 +347,7 @@ HttpServer::HttpServer(ServerOptions options, SnapshotFn snapshot, std::string p
     state_->acceptor.bind(endpoint);
     state_->acceptor.listen();
     state_->bound_port = state_->acceptor.local_endpoint().port();
+    state_->loopback = is_loopback(state_->options.host);
   } catch (const boost::system::system_error& e) {
     throw std::runtime_error("cannot listen on " + where + ": " + e.code().message());
   }
@@ -371,7 +368,7 @@ HttpServer::~HttpServer() {
 void HttpServer::finish(std::chrono::milliseconds within) {
   net::post(state_->io, [state = state_.get()] {
     state->stopping_pushes = true;
-    const auto message = std::make_shared<const std::string>(state->snapshot());
+    const auto message = std::make_shared<const std::string>(state->snapshot_text());
     for (const auto& weak : state->sockets) {
       if (auto socket = weak.lock()) socket->send_last(message);
     }
@@ -387,8 +384,18 @@ unsigned short HttpServer::port() const { return state_->bound_port; }
 std::string HttpServer::url() const {
   const std::string& host = state_->options.host;
   const std::string shown = host.find(':') != std::string::npos ? "[" + host + "]" : host;
+  std::string token;  // percent-encoded but for the unreserved characters
+  for (const unsigned char c : state_->options.token) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
+      token += static_cast<char>(c);
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      token += hex;
+    }
+  }
   return "http://" + shown + ":" + std::to_string(port()) + "/" +
-         (state_->options.token.empty() ? "" : "?token=" + state_->options.token);
+         (token.empty() ? "" : "?token=" + token);
 }
 
 HttpServer::Stats HttpServer::stats() const {

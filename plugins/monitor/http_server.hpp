@@ -16,6 +16,8 @@
 #include <memory>
 #include <string>
 
+#include "request_routing.hpp"
+
 namespace monitor {
 
 struct ServerOptions {
@@ -63,13 +65,5 @@ class HttpServer {
  private:
   std::shared_ptr<State> state_;
 };
-
-// True for 127.0.0.0/8, ::1 and "localhost".
-bool is_loopback(const std::string& host);
-// The value of `key` in a request target's query ("/ws?token=ab" -> "ab"),
-// percent-decoded; empty when absent.
-std::string query_value(const std::string& target, const std::string& key);
-// The path of a request target, without the query.
-std::string target_path(const std::string& target);
 
 }  // namespace monitor

@@ -10,6 +10,7 @@
 #include <driftflow/live_figures.hpp>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -67,6 +68,16 @@ std::map<std::string, std::weak_ptr<MonitorHub>>& hubs() {
 
 }  // namespace
 
+// One stream's statistics, with the lock the analysis thread and the
+// server's take to reach them (each stream its own, so adding a stream
+// never waits for the analysis of another).
+struct AnalysisSlot {
+  std::mutex mutex;
+  std::optional<StreamAnalysis> analysis;  // set before the stream's id is handed out
+};
+
+constexpr std::size_t kMaxStreams = 1024;
+
 struct MonitorHub::State {
   HubOptions options;
   std::int64_t started_ns = monotonic_ns();
@@ -82,15 +93,21 @@ struct MonitorHub::State {
   // The hand-over to the analysis thread: the graph's threads only try_lock it.
   std::mutex handoff_mutex;
   std::deque<Job> queue;
+  std::size_t queued_values = 0;           // in `queue`
   std::vector<std::vector<double>> spare;  // buffers to reuse
-  std::vector<std::uint64_t> skipped;      // per stream: samples the analysis never saw
   bool busy = false;
   std::atomic<bool> stopping{false};
-  std::mutex stop_mutex;  // for stop_requested only
+  std::atomic<bool> hurry{false};  // the last node waits for the queue: look now
+  std::mutex stop_mutex;           // for stop_requested only
   std::condition_variable stop_requested;
 
-  std::mutex analysis_mutex;  // the analysis thread writes, the server's reads
-  std::vector<StreamAnalysis> analyses;
+  std::unique_ptr<AnalysisSlot[]> slots{new AnalysisSlot[kMaxStreams]};
+
+  // The last snapshot, reused for 50 ms: however many viewers ask, the
+  // counts are copied (under the lock the graph takes) at most 20 times a
+  // second. The server's thread only.
+  std::string last_snapshot;
+  std::atomic<std::int64_t> last_snapshot_ns{0};  // 0: take a fresh one (set by close_viewers)
 
   std::thread analyst;
   std::unique_ptr<HttpServer> server;  // last: stopped before the rest goes
@@ -101,16 +118,22 @@ struct MonitorHub::State {
   void analyse();
   void wait_until_analysed(std::chrono::milliseconds within);
   std::string snapshot();
+  std::string fresh_snapshot();
 };
 
-std::shared_ptr<MonitorHub> MonitorHub::join(const HubOptions& options) {
-  const std::string key = options.server.host + ":" + std::to_string(options.server.port);
+MonitorHub::Joined MonitorHub::join(const HubOptions& options) {
+  static std::uint64_t unshared = 0;
   const std::lock_guard lock(hubs_mutex());
-  if (auto hub = hubs()[key].lock()) return hub;
+  // Port 0 is "any free port": two nodes asking for it share a page only
+  // when they name the same page.
+  std::string key =
+      options.server.host + ":" + std::to_string(options.server.port) + "|" + options.page;
+  if (options.server.port == 0 && options.page.empty()) key += "|" + std::to_string(++unshared);
+  if (auto hub = hubs()[key].lock()) return {hub, false};
   std::shared_ptr<MonitorHub> hub(new MonitorHub(options));
-  hub->started_now_ = true;
   hubs()[key] = hub;
-  return hub;
+  std::erase_if(hubs(), [](const auto& entry) { return entry.second.expired(); });
+  return {hub, true};
 }
 
 MonitorHub::MonitorHub(const HubOptions& options) : state_(std::make_unique<State>()) {
@@ -138,11 +161,19 @@ MonitorHub::StreamId MonitorHub::add_stream(const std::string& name, bool networ
   StreamSettings settings = state_->options.stream_defaults;
   settings.name = name;
   settings.network = network;
-  const std::scoped_lock lock(state_->data_mutex, state_->handoff_mutex, state_->analysis_mutex);
+  const std::lock_guard lock(state_->data_mutex);
+  const StreamId id = state_->counts.size();
+  if (id >= kMaxStreams) {
+    throw std::runtime_error("a monitor page shows at most " + std::to_string(kMaxStreams) +
+                             " streams");
+  }
+  {
+    AnalysisSlot& slot = state_->slots[id];
+    const std::lock_guard slot_lock(slot.mutex);  // free: no job names this stream yet
+    slot.analysis.emplace(settings);
+  }
   state_->counts.emplace_back(settings);
-  state_->analyses.emplace_back(settings);
-  state_->skipped.push_back(0);
-  return state_->counts.size() - 1;
+  return id;
 }
 
 MonitorHub::StreamId MonitorHub::add_model_stream(const std::string& name) {
@@ -153,36 +184,33 @@ MonitorHub::StreamId MonitorHub::add_model_stream(const std::string& name) {
 
 void MonitorHub::add_batch(StreamId stream, const BatchView& batch, std::int64_t arrival_ns) {
   State& s = *state_;
-  {
-    const std::lock_guard lock(s.data_mutex);
-    s.counts[stream].add(batch, arrival_ns);
-  }
   // The analysis gets a copy, so the monitor holds none of the graph's
-  // batches; when its thread holds the hand-over or its queue is full, the
-  // batch is left out of the analysis (before the copy), never out of the
-  // graph, and the graph never waits.
-  std::unique_lock handoff(s.handoff_mutex, std::try_to_lock);
-  if (!handoff.owns_lock()) {
-    // Counted under the data lock instead: the hand-over's is taken.
-    const std::lock_guard lock(s.data_mutex);
-    s.counts[stream].skip_analysis(batch.samples());
-    return;
+  // batches. When its thread holds the hand-over, or the queue is full,
+  // the batch is left out of the analysis (before the copy), never out of
+  // the counts, and the graph never waits for that thread.
+  bool queued = false;
+  {
+    std::unique_lock handoff(s.handoff_mutex, std::try_to_lock);
+    if (handoff.owns_lock() &&
+        (s.queue.empty() || s.queued_values + batch.values.size() <= s.options.analysis_queue)) {
+      Job job;
+      if (!s.spare.empty()) {
+        job.values = std::move(s.spare.back());
+        s.spare.pop_back();
+      }
+      job.stream = stream;
+      job.first_index = batch.first_index;
+      job.rate_hz = batch.sample_rate_hz;
+      job.channels = batch.channels;
+      job.values.assign(batch.values.begin(), batch.values.end());
+      s.queued_values += job.values.size();
+      s.queue.push_back(std::move(job));
+      queued = true;
+    }
   }
-  if (s.queue.size() >= s.options.analysis_queue) {
-    s.skipped[stream] += batch.samples();
-    return;
-  }
-  Job job;
-  if (!s.spare.empty()) {
-    job.values = std::move(s.spare.back());
-    s.spare.pop_back();
-  }
-  job.stream = stream;
-  job.first_index = batch.first_index;
-  job.rate_hz = batch.sample_rate_hz;
-  job.channels = batch.channels;
-  job.values.assign(batch.values.begin(), batch.values.end());
-  s.queue.push_back(std::move(job));
+  const std::lock_guard lock(s.data_mutex);
+  s.counts[stream].add(batch, arrival_ns);
+  if (!queued) s.counts[stream].skip_analysis(batch.samples());
 }
 
 void MonitorHub::add_model(StreamId stream, nlohmann::json model) {
@@ -209,15 +237,18 @@ MonitorHub::Finished MonitorHub::member_finished() {
     if (++s.finished < s.members) return {};
   }
   // What is queued is analysed before the final figures go out: at most
-  // analysis_queue batches.
+  // analysis_queue values.
+  {
+    const std::lock_guard lock(s.stop_mutex);
+    s.hurry = true;
+  }
+  s.stop_requested.notify_one();
   s.wait_until_analysed(std::chrono::seconds(2));
   std::uint64_t skipped = 0;
   {
-    const std::scoped_lock lock(s.data_mutex, s.handoff_mutex);
+    const std::lock_guard lock(s.data_mutex);
     s.ended = true;
-    for (std::size_t k = 0; k < s.counts.size(); ++k) {
-      skipped += s.skipped[k] + s.counts[k].analysis_skipped();
-    }
+    for (const auto& c : s.counts) skipped += c.analysis_skipped();
   }
   Finished done;
   done.last = true;
@@ -232,12 +263,15 @@ MonitorHub::Finished MonitorHub::member_finished() {
   return done;
 }
 
-void MonitorHub::close_viewers(std::chrono::milliseconds within) { state_->server->finish(within); }
+void MonitorHub::close_viewers(std::chrono::milliseconds within) {
+  state_->last_snapshot_ns = 0;  // the final figures, not a cached snapshot
+  state_->server->finish(within);
+}
 
 void MonitorHub::State::analyse() {
   lower_to_idle_priority();
   std::deque<Job> jobs;
-  for (;;) {
+  while (!stopping.load()) {  // what is still queued at the end is dropped
     {
       // try_lock here too: were this thread to wait on the hand-over, the
       // graph's thread would pay for waking it at every batch.
@@ -248,8 +282,8 @@ void MonitorHub::State::analyse() {
       }
       for (Job& done : jobs) spare.push_back(std::move(done.values));
       jobs.clear();
-      if (queue.empty() && stopping.load()) return;
       jobs.swap(queue);
+      queued_values = 0;
       busy = !jobs.empty();
     }
     if (jobs.empty()) {
@@ -257,12 +291,13 @@ void MonitorHub::State::analyse() {
       // waking this one; 20 ms is well inside a refresh.
       std::unique_lock lock(stop_mutex);
       stop_requested.wait_for(lock, std::chrono::milliseconds(20),
-                              [this] { return stopping.load(); });
+                              [this] { return stopping.load() || hurry.exchange(false); });
       continue;
     }
     for (const Job& job : jobs) {
-      const std::lock_guard lock(analysis_mutex);
-      analyses[job.stream].add(job.view());
+      AnalysisSlot& slot = slots[job.stream];
+      const std::lock_guard lock(slot.mutex);
+      slot.analysis->add(job.view());
     }
   }
 }
@@ -278,9 +313,20 @@ void MonitorHub::State::wait_until_analysed(std::chrono::milliseconds within) {
   }
 }
 
-// On the server's thread: copies the figures under the locks (the graph
-// waits for the copy of the counts only) and formats them outside.
 std::string MonitorHub::State::snapshot() {
+  const std::int64_t now = monotonic_ns();
+  const std::int64_t taken = last_snapshot_ns.load();
+  if (taken == 0 || now - taken >= 50'000'000) {
+    last_snapshot = fresh_snapshot();
+    last_snapshot_ns = now;
+  }
+  return last_snapshot;
+}
+
+// On the server's thread: copies the counts under the lock the graph
+// takes (the graph waits for that copy only), each stream's statistics
+// under its own lock, and formats them outside both.
+std::string MonitorHub::State::fresh_snapshot() {
   std::vector<StreamCounts> counts_now;
   std::vector<ModelSeen> models_now;
   bool ended_now = false;
@@ -290,27 +336,20 @@ std::string MonitorHub::State::snapshot() {
     models_now = models;
     ended_now = ended;
   }
-  std::vector<StreamAnalysis> analyses_now;
-  std::vector<std::uint64_t> skipped_now;
-  {
-    const std::lock_guard lock(handoff_mutex);
-    skipped_now = skipped;
-  }
-  {
-    const std::lock_guard lock(analysis_mutex);
-    analyses_now = analyses;
-  }
   const std::int64_t now = monotonic_ns();
   nlohmann::json j = {{"graph", options.graph},
                       {"elapsed_s", static_cast<double>(now - started_ns) * 1e-9},
                       {"ended", ended_now}};
   j["streams"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < counts_now.size() && k < analyses_now.size(); ++k) {
+  for (std::size_t k = 0; k < counts_now.size(); ++k) {
     nlohmann::json figures;
     counts_now[k].describe(figures, now);
-    analyses_now[k].describe(figures);
-    figures["skipped_samples"] =
-        (k < skipped_now.size() ? skipped_now[k] : 0) + counts_now[k].analysis_skipped();
+    {
+      AnalysisSlot& slot = slots[k];
+      const std::lock_guard lock(slot.mutex);
+      slot.analysis->describe(figures);
+    }
+    figures["skipped_samples"] = counts_now[k].analysis_skipped();
     j["streams"].push_back(std::move(figures));
   }
   j["models"] = nlohmann::json::array();
@@ -327,7 +366,9 @@ std::string MonitorHub::State::snapshot() {
   j["server"] = {{"clients", stats.clients},
                  {"frames_sent", stats.frames_sent},
                  {"frames_dropped", stats.frames_dropped}};
-  return j.dump();
+  // Names and units come from graph files and senders: text that is not
+  // UTF-8 is shown with replacement characters rather than refused.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace monitor

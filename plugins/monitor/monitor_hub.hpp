@@ -24,25 +24,32 @@ namespace monitor {
 
 struct HubOptions {
   ServerOptions server;
-  std::string graph;                // shown on the page
-  StreamSettings stream_defaults;   // window, plot points, saturation
-  std::size_t analysis_queue = 64;  // batches waiting for the analysis thread
+  // Nodes with the same address and page share one page. With port 0
+  // ("any free port") and no page, a node gets a page of its own.
+  std::string page;
+  std::string graph;                     // shown on the page
+  StreamSettings stream_defaults;        // window, plot points, saturation
+  std::size_t analysis_queue = 1 << 16;  // values (samples x channels) waiting for analysis
 };
 
 class MonitorHub {
  public:
-  // The hub serving `options.server`'s address, started when none is yet.
-  // Throws std::runtime_error when it cannot listen.
-  static std::shared_ptr<MonitorHub> join(const HubOptions& options);
+  // The hub serving `options.server`'s address and `options.page`,
+  // started when none is yet (`started` then true: its node prints the
+  // address). Throws std::runtime_error when it cannot listen.
+  struct Joined {
+    std::shared_ptr<MonitorHub> hub;
+    bool started = false;
+  };
+  static Joined join(const HubOptions& options);
   ~MonitorHub();
   MonitorHub(const MonitorHub&) = delete;
   MonitorHub& operator=(const MonitorHub&) = delete;
 
   const HttpServer& server() const;
-  // True for the hub that join() just started (it prints the address).
-  bool started_now() const { return started_now_; }
 
   using StreamId = std::size_t;
+  // At most 1024 streams per page (std::runtime_error beyond).
   StreamId add_stream(const std::string& name, bool network);
   StreamId add_model_stream(const std::string& name);
   void add_batch(StreamId stream, const BatchView& batch, std::int64_t arrival_ns);
@@ -66,7 +73,6 @@ class MonitorHub {
   explicit MonitorHub(const HubOptions& options);
   struct State;
   std::unique_ptr<State> state_;
-  bool started_now_ = false;
 };
 
 }  // namespace monitor

@@ -28,6 +28,13 @@ void OctaveAllan::add_block(std::size_t level, double mean) {
   }
 }
 
+void OctaveAllan::break_continuity() {
+  for (Level& l : levels_) {
+    l.has_previous = false;
+    l.has_unpaired = false;
+  }
+}
+
 std::vector<OctaveAllan::Point> OctaveAllan::curve(std::uint64_t min_pairs) const {
   std::vector<Point> points;
   for (std::size_t k = 0; k < kLevels; ++k) {

@@ -6,8 +6,8 @@
 // 2^k samples, AVAR(2^k) = mean((a[i+1] - a[i])^2) / 2 (IEEE 952 eq. for
 // the non-overlapping estimator). The allan_sink's result uses the
 // overlapping estimator over every tau, which is tighter; this curve is
-// for watching, not for reporting. Samples lost in a gap are not
-// replaced: blocks on either side of one are compared as if adjacent.
+// for watching, not for reporting. Across a hole in the data (see
+// break_continuity) nothing is compared.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +28,10 @@ class OctaveAllan {
     std::uint64_t pairs = 0;
   };
   std::vector<Point> curve(std::uint64_t min_pairs) const;
+  // The next sample does not follow the last one (samples were lost or
+  // left out): blocks in progress are dropped, and no pair of blocks will
+  // straddle the hole. What was accumulated stays.
+  void break_continuity();
 
  private:
   void add_block(std::size_t level, double mean);

@@ -91,14 +91,16 @@ class MonitorNode : public driftflow::Node {
     if (beyond_loopback && options.server.token.empty()) {
       options.server.token = monitor::random_token();
     }
-    hub_ = monitor::MonitorHub::join(options);
+    options.page = p.get<std::string>("page");
+    const auto joined = monitor::MonitorHub::join(options);
+    hub_ = joined.hub;
     hub_->member_joined();
     // Named streams are listed from the start, "waiting" until data comes.
     for (PortIndex k = 0; k < stream_names_.size() && k < kMaxStreams; ++k) {
       if (!stream_names_[k].empty())
         streams_[k] = hub_->add_stream(stream_names_[k], network_.count(stream_names_[k]) > 0);
     }
-    if (hub_->started_now()) {
+    if (joined.started) {
       // Printed before any sample flows, so a viewer can open it at once.
       std::fprintf(stderr, "monitor: open %s%s\n", hub_->server().url().c_str(),
                    beyond_loopback ? " (reachable beyond this host; the token is required)" : "");
@@ -188,6 +190,9 @@ driftflow::PluginInfo describe() {
             "secret every request must carry (?token=); when bound beyond loopback and not "
             "given, a random one is made and printed with the address"),
       param("graph", ParamType::kString, "", "graph name shown on the page"),
+      param("page", ParamType::kString, "",
+            "monitor nodes with the same listen address and page share one page (with port 0, "
+            "only when they name the same page); --monitor gives each run its own"),
       param("streams", ParamType::kString, "",
             "names of the streams on in0, in1, ... (comma-separated); default: each batch's "
             "label"),
@@ -205,10 +210,11 @@ driftflow::PluginInfo describe() {
       param("saturation_run", ParamType::kInt, "10",
             "this many identical samples at the extreme seen so far count as stuck at a rail")
           .range(2, 1e12),
-      param("analysis_queue", ParamType::kInt, "64",
-            "batches queued for the statistics and plots; when the graph runs further ahead, "
-            "the oldest are left out of them (every batch is still counted)")
-          .range(1, 1e6),
+      param("analysis_queue", ParamType::kInt, "65536",
+            "values (samples x channels) queued for the statistics and plots, 8 bytes each (the "
+            "default, 512 KiB, stays in cache); beyond that, batches are left out of them until "
+            "the queue drains (every batch is still counted)")
+          .range(1, 1e9),
       param("linger_s", ParamType::kDouble, "0",
             "after every input has ended, keep serving the final figures this long")
           .range(0, 86400)};

@@ -30,6 +30,11 @@ void StreamAnalysis::add(const BatchView& batch) {
   if (batch.samples() == 0) return;
   if (!started_) start(batch);
   if (batch.channels != channels_) return;  // the engine refuses this; never mix shapes here
+  if (analysed_ > 0 && batch.first_index != next_index_) {
+    allan_.break_continuity();
+    for (Rail& r : rails_) r.run_length = 0;
+  }
+  next_index_ = batch.first_index + batch.samples();
   analysed_ += batch.samples();
   add_to_window(batch);
   add_to_trace(batch);
@@ -38,33 +43,37 @@ void StreamAnalysis::add(const BatchView& batch) {
 }
 
 void StreamAnalysis::add_to_window(const BatchView& batch) {
-  const std::size_t n = batch.samples();
-  // Batches share a slice until it holds 1/50 of the window, so the window
-  // is about 50 slices whatever the batch size.
+  // The window is made of slices of about 1/50 of it: small batches share
+  // one, a large batch is cut into several, so the window holds between
+  // one window and one window plus a slice whatever the batch size.
   const std::uint64_t slice = std::max<std::uint64_t>(1, window_ / 50);
-  if (slices_.empty() || slices_.back().samples >= slice) {
-    Summary s;
-    s.min.assign(channels_, kInf);
-    s.max.assign(channels_, -kInf);
-    s.sum.assign(channels_, 0.0);
-    slices_.push_back(std::move(s));
-  }
-  Summary& s = slices_.back();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t c = 0; c < channels_; ++c) {
-      const double v = batch.values[i * channels_ + c];
-      s.min[c] = std::min(s.min[c], v);
-      s.max[c] = std::max(s.max[c], v);
-      s.sum[c] += v;
+  const std::size_t n = batch.samples();
+  std::size_t i = 0;
+  while (i < n) {
+    if (slices_.empty() || slices_.back().samples >= slice) {
+      Summary s;
+      s.min.assign(channels_, kInf);
+      s.max.assign(channels_, -kInf);
+      s.sum.assign(channels_, 0.0);
+      slices_.push_back(std::move(s));
     }
-  }
-  s.samples += n;
-  slices_held_ += n;
-  // Whole slices leave, so the window holds between one window and one
-  // window plus a slice.
-  while (slices_.size() > 1 && slices_held_ - slices_.front().samples >= window_) {
-    slices_held_ -= slices_.front().samples;
-    slices_.pop_front();
+    Summary& s = slices_.back();
+    const std::size_t take = std::min<std::size_t>(n - i, slice - s.samples);
+    for (std::size_t k = i; k < i + take; ++k) {
+      for (std::uint32_t c = 0; c < channels_; ++c) {
+        const double v = batch.values[k * channels_ + c];
+        s.min[c] = std::min(s.min[c], v);
+        s.max[c] = std::max(s.max[c], v);
+        s.sum[c] += v;
+      }
+    }
+    s.samples += take;
+    slices_held_ += take;
+    i += take;
+    while (slices_.size() > 1 && slices_held_ - slices_.front().samples >= window_) {
+      slices_held_ -= slices_.front().samples;
+      slices_.pop_front();
+    }
   }
 }
 
@@ -119,7 +128,6 @@ void StreamAnalysis::track_rails(const BatchView& batch) {
 void StreamAnalysis::describe(nlohmann::json& j) const {
   using nlohmann::json;
   j["analysed_samples"] = analysed_;
-  j["skipped_samples"] = skipped_;
 
   json window = json::array();
   for (std::uint32_t c = 0; c < channels_ && !slices_.empty(); ++c) {

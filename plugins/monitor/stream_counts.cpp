@@ -41,14 +41,18 @@ void StreamCounts::add(const BatchView& batch, std::int64_t arrival_ns) {
     gap_ranges_.push_back({next_index_, batch.first_index - 1});
     if (gap_ranges_.size() > settings_.max_gap_ranges) gap_ranges_.pop_front();
   } else if (batch.first_index < next_index_) {
+    // A repeat, or a sender that started its count again: the stream goes
+    // on from here, so later gaps are still found.
     ++repeats_;
   }
-  next_index_ = std::max(next_index_, batch.first_index + n);
+  next_index_ = batch.first_index + n;
   samples_ += n;
   last_arrival_ns_ = arrival_ns;
-  // One arrival per 10 ms is enough for a rate over seconds, and keeps the
-  // record small however many batches a second arrive.
-  if (arrivals_.empty() || arrival_ns - arrivals_.back().first >= kArrivalSpacingNs) {
+  // One arrival per 10 ms (or per window / 1000) is enough for a rate over
+  // seconds, and keeps the record small however many batches arrive.
+  const auto spacing = std::max(
+      kArrivalSpacingNs, static_cast<std::int64_t>(settings_.window_s * 1e6));  // <= 1000 kept
+  if (arrivals_.empty() || arrival_ns - arrivals_.back().first >= spacing) {
     arrivals_.emplace_back(arrival_ns, samples_);
   }
   const auto horizon = static_cast<std::int64_t>(settings_.window_s * 1e9);
@@ -91,12 +95,15 @@ void StreamCounts::describe(nlohmann::json& j, std::int64_t now_ns) const {
   j["network"] = settings_.network;
   j["measured_rate_hz"] = nullptr;
   if (!arrivals_.empty()) {
-    // From the oldest arrival kept to the latest batch: samples that came
-    // after the first one over the time they took.
-    const double seconds = static_cast<double>(last_arrival_ns_ - arrivals_.front().first) * 1e-9;
-    if (seconds > 0) {
-      j["measured_rate_hz"] = static_cast<double>(samples_ - arrivals_.front().second) / seconds;
-    }
+    // Samples that came after the oldest arrival kept, over the time since
+    // then: up to now while the stream runs, so a stream that falls silent
+    // shows its rate falling; up to its last batch once it has ended.
+    const std::int64_t until = ended_ ? last_arrival_ns_ : std::max(now_ns, last_arrival_ns_);
+    const auto horizon = static_cast<std::int64_t>(settings_.window_s * 1e9);
+    auto from = arrivals_.begin();
+    while (std::next(from) != arrivals_.end() && until - from->first > horizon) ++from;
+    const double seconds = static_cast<double>(until - from->first) * 1e-9;
+    if (seconds > 0) j["measured_rate_hz"] = static_cast<double>(samples_ - from->second) / seconds;
   }
   j["since_last_batch_s"] =
       batches_ == 0 ? json(nullptr) : json(static_cast<double>(now_ns - last_arrival_ns_) * 1e-9);

@@ -91,9 +91,10 @@ class StreamCounts {
 class StreamAnalysis {
  public:
   explicit StreamAnalysis(StreamSettings settings) : settings_(std::move(settings)) {}
+  // Batches in index order; one that does not follow the previous one
+  // (a gap, or batches the analysis never got) breaks the runs that
+  // saturation and the Allan curve follow, so none straddles a hole.
   void add(const BatchView& batch);
-  // A batch the analysis did not reach (the graph ran ahead of it).
-  void skip(std::size_t samples) { skipped_ += samples; }
   void describe(nlohmann::json& j) const;
 
  private:
@@ -121,7 +122,8 @@ class StreamAnalysis {
   std::size_t drawn_ = 0;  // channels in the trace
   double rate_hz_ = 0;
   std::uint64_t window_ = 1;
-  std::uint64_t analysed_ = 0, skipped_ = 0;
+  std::uint64_t analysed_ = 0;
+  std::uint64_t next_index_ = 0;
   std::deque<Summary> slices_;
   std::uint64_t slices_held_ = 0;
   // The trace: a ring of plot_points points; per point its first index and,

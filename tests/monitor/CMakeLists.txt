@@ -1,6 +1,6 @@
 driftflow_add_test(test_monitor
   SOURCES octave_allan_test.cpp stream_figures_test.cpp listen_address_test.cpp
-          http_server_test.cpp monitor_cli_test.cpp
+          http_server_test.cpp monitor_hub_test.cpp monitor_cli_test.cpp
   LIBS monitor_core)
 
 # The page in headless Chromium against a live capture on the serial

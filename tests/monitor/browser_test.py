@@ -127,16 +127,24 @@ return {
 
 def slow_reader(port, stop, received):
     """A WebSocket client on a slow link: reads 256 bytes every 0.25 s."""
-    with socket.create_connection(("127.0.0.1", port)) as s:
+    with socket.socket() as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connect, to take effect
+        s.connect(("127.0.0.1", port))
         s.sendall(b"GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
                   b"Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
                   b"Sec-WebSocket-Version: 13\r\n\r\n")
-        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        head = b""
+        while b"\r\n\r\n" not in head:  # the 101 answer, not counted
+            chunk = s.recv(1)
+            if not chunk:
+                return
+            head += chunk
+        assert head.startswith(b"HTTP/1.1 101"), head
         while not stop.is_set():
             chunk = s.recv(256)
             if not chunk:
                 return
-            received[0] += len(chunk)
+            received[0] += len(chunk)  # WebSocket frames only
             time.sleep(0.25)
 
 
@@ -241,9 +249,13 @@ def main():
         # dropped ones, and the page lists the gaps where the source does.
         stats = json.load(open(os.path.join(work, "out", "serial_stats.json")))
         gap_index = [g["index"] for g in stats["gap_list"]]
-        first_frame = DROP_EVERY - gap_index[0]
-        assert all(b - a == DROP_EVERY for a, b in zip(gap_index, gap_index[1:])), gap_index
-        assert first_frame + stats["samples_out"] + stats["missing_samples"] == FRAMES, stats
+        # The frames before the capture opened the port are not its to
+        # count: it began at the frame that makes its last one the
+        # emulator's last, and every gap sits at a multiple of DROP_EVERY.
+        first_frame = FRAMES - stats["samples_out"] - stats["missing_samples"]
+        assert 0 <= first_frame < FRAMES, stats
+        assert all((first_frame + g) % DROP_EVERY == 0 for g in gap_index), (first_frame, gap_index)
+        assert len(gap_index) == (FRAMES - 1) // DROP_EVERY - first_frame // DROP_EVERY, gap_index
         rows = open(os.path.join(work, "out", "capture.csv")).read().splitlines()
         assert len(rows) - 1 == stats["samples_out"], (len(rows), stats["samples_out"])
         accel = next(s for s in final["streams"] if s["name"] == "accel")

@@ -32,12 +32,14 @@ const std::string kPage = "<!doctype html><title>driftflow monitor</title>";
 struct Served {
   explicit Served(std::string token = "",
                   std::chrono::milliseconds refresh = std::chrono::milliseconds(20),
-                  std::function<std::string()> snapshot = nullptr) {
+                  std::function<std::string()> snapshot = nullptr,
+                  std::chrono::seconds request_timeout = std::chrono::seconds(10)) {
     monitor::ServerOptions options;
     options.host = "127.0.0.1";
     options.port = 0;
     options.token = std::move(token);
     options.refresh = refresh;
+    options.request_timeout = request_timeout;
     if (!snapshot) snapshot = [this] { return "{\"tick\":" + std::to_string(++ticks) + "}"; };
     server = std::make_unique<monitor::HttpServer>(options, snapshot, kPage);
   }
@@ -156,6 +158,57 @@ TEST(MonitorServer, AClientThatNeverReadsNeitherBlocksNorGrowsTheQueue) {
   const auto before = std::chrono::steady_clock::now();
   s.server.reset();  // stops though a write to `stuck` is pending
   EXPECT_LT(std::chrono::steady_clock::now() - before, std::chrono::seconds(3));
+}
+
+TEST(MonitorServer, HeadAndKeepAlive) {
+  Served s;
+  net::io_context io;
+  tcp::socket socket(io);
+  socket.connect({net::ip::make_address("127.0.0.1"), s.server->port()});
+  beast::flat_buffer buffer;
+  // Two requests on one connection; the HEAD answer has the page's length
+  // and no body.
+  http::request<http::empty_body> head{http::verb::head, "/", 11};
+  head.set(http::field::host, "127.0.0.1");
+  http::write(socket, head);
+  http::response_parser<http::empty_body> head_answer;
+  head_answer.skip(true);  // a HEAD answer has no body, whatever its Content-Length
+  http::read(socket, buffer, head_answer);
+  EXPECT_EQ(head_answer.get().result_int(), 200u);
+  EXPECT_EQ(head_answer.get()[http::field::content_length], std::to_string(kPage.size()));
+  http::request<http::empty_body> get{http::verb::get, "/snapshot.json", 11};
+  get.set(http::field::host, "127.0.0.1");
+  http::write(socket, get);
+  http::response<http::string_body> answer;
+  http::read(socket, buffer, answer);
+  EXPECT_EQ(answer.result_int(), 200u);
+  EXPECT_EQ(answer.body().rfind("{\"tick\":", 0), 0u);
+  EXPECT_EQ(answer["Content-Security-Policy"].find("default-src 'none'"), 0u);
+}
+
+TEST(MonitorServer, ASilentConnectionIsClosed) {
+  Served s("", std::chrono::milliseconds(20), nullptr, std::chrono::seconds(1));
+  net::io_context io;
+  tcp::socket socket(io);
+  socket.connect({net::ip::make_address("127.0.0.1"), s.server->port()});
+  const auto before = std::chrono::steady_clock::now();
+  char byte = 0;
+  beast::error_code ec;
+  socket.read_some(net::buffer(&byte, 1), ec);  // blocks until the server closes
+  EXPECT_TRUE(ec == net::error::eof || ec == net::error::connection_reset) << ec.message();
+  EXPECT_GE(std::chrono::steady_clock::now() - before, std::chrono::milliseconds(900));
+}
+
+TEST(MonitorServer, ARequestForAnotherHostIsRefused) {
+  Served s;
+  // A DNS name rebound to 127.0.0.1, and a page elsewhere opening a WebSocket.
+  EXPECT_EQ(send_raw(s.server->port(), "GET / HTTP/1.1\r\nHost: evil.example:8088\r\n\r\n").first,
+            403u);
+  EXPECT_EQ(send_raw(s.server->port(),
+                     "GET /snapshot.json HTTP/1.1\r\nHost: 127.0.0.1\r\nOrigin: "
+                     "http://evil.example\r\n\r\n")
+                .first,
+            403u);
 }
 
 TEST(MonitorServer, AnAddressInUseIsNamed) {

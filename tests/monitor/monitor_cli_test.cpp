@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "http_get.hpp"
 #include "test_support.hpp"
@@ -64,6 +65,16 @@ TEST(MonitorCli, ShowsEveryStreamWhileTheGraphRuns) {
     return false;
   })) << snapshot.dump();
   EXPECT_EQ(snapshot["graph"], "static_drift_sim");
+  // Every stream of the graph is listed from the start, those held back
+  // by the centering node (mode all) as not started yet.
+  std::set<std::string> names;
+  for (const auto& s : snapshot["streams"]) names.insert(s["name"].get<std::string>());
+  EXPECT_EQ(names, (std::set<std::string>{"accel", "centered", "filtered"}));
+  for (const auto& s : snapshot["streams"]) {
+    if (s["name"] != "accel") {
+      EXPECT_EQ(s["samples"], 0) << s["name"];
+    }
+  }
   EXPECT_FALSE(snapshot["ended"].get<bool>());
   const auto& accel = snapshot["streams"][0];
   EXPECT_EQ(accel["unit"], "m/s^2");

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 namespace {
@@ -168,14 +169,73 @@ TEST(StreamMonitor, SkippedBatchesAreCountedNotAnalysed) {
   counts.add(view(0, a), 0);
   analysis.add(view(0, a));
   counts.add(view(100, b), 1);
-  analysis.skip(100);  // the analysis thread never reached it
+  counts.skip_analysis(100);  // the analysis thread never got it
   nlohmann::json j;
   counts.describe(j, 2);
   analysis.describe(j);
   EXPECT_EQ(j["samples"], 200);
   EXPECT_EQ(j["analysed_samples"], 100);
-  EXPECT_EQ(j["skipped_samples"], 100);
+  EXPECT_EQ(counts.analysis_skipped(), 100u);
   EXPECT_EQ(j["window"]["channels"][0]["max"], 99.0);  // b never reached the statistics
+}
+
+}  // namespace
+
+namespace {
+
+TEST(StreamMonitor, AfterACountRestartGapsAreStillFound) {
+  Figures m(monitor::StreamSettings{.name = "s"});
+  const auto v = ramp(100);
+  m.add(view(0, v), 0);
+  m.add(view(100, v), 1);
+  m.add(view(0, v), 2);    // the sender started again
+  m.add(view(150, v), 3);  // 100..149 missing after the restart
+  const auto j = m.snapshot(4);
+  EXPECT_EQ(j["gaps"]["repeats"], 1);
+  EXPECT_EQ(j["gaps"]["count"], 1);
+  EXPECT_EQ(j["gaps"]["recent"][0][0], 100);
+  EXPECT_EQ(j["gaps"]["recent"][0][1], 149);
+}
+
+TEST(StreamMonitor, MeasuredRateFallsWhenTheStreamFallsSilent) {
+  Figures m(monitor::StreamSettings{.name = "s", .window_s = 10});
+  const auto batch = ramp(50);
+  for (int k = 0; k < 5; ++k) m.add(view(50u * k, batch), k * 500'000'000LL);
+  // 200 samples after the first arrival, 2 s later: 100/s at 2 s; at 4 s
+  // the same samples over 4 s; 10 s after the last batch, nothing.
+  EXPECT_DOUBLE_EQ(m.snapshot(2'000'000'000LL)["measured_rate_hz"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(m.snapshot(4'000'000'000LL)["measured_rate_hz"].get<double>(), 50.0);
+  EXPECT_DOUBLE_EQ(m.snapshot(12'000'000'000LL)["measured_rate_hz"].get<double>(), 0.0);
+  // Once it has ended, the rate it had while it flowed.
+  m.counts.end();
+  EXPECT_DOUBLE_EQ(m.snapshot(12'000'000'000LL)["measured_rate_hz"].get<double>(), 100.0);
+}
+
+TEST(StreamMonitor, ALargeBatchIsCutToTheWindow) {
+  // A 1 s window at 100 Hz (100 samples, slices of 2) and one batch of 5000.
+  Figures m(monitor::StreamSettings{.name = "s", .window_s = 1.0});
+  m.add(view(0, ramp(5000)), 0);
+  const auto j = m.snapshot(1);
+  EXPECT_EQ(j["window"]["samples"], 100);
+  EXPECT_EQ(j["window"]["channels"][0]["min"], 4900.0);
+  EXPECT_EQ(j["window"]["channels"][0]["max"], 4999.0);
+}
+
+TEST(StreamMonitor, NoAllanPairStraddlesAHole) {
+  // Two runs of 64 samples of +1, -1, ... with a hole between them. Level
+  // 0 compares neighbours within each run only: 63 + 63 pairs, each a
+  // difference of 2 (AVAR(1) = 2, ADEV = sqrt 2). Across the hole the
+  // second run starts at -1 after the first ended at -1: a straddling
+  // pair would have added a difference of 0.
+  monitor::StreamAnalysis a(monitor::StreamSettings{.name = "s"});
+  std::vector<double> run(64);
+  for (int i = 0; i < 64; ++i) run[i] = i % 2 == 0 ? 1.0 : -1.0;
+  std::vector<double> second(run.rbegin(), run.rend());  // starts at -1
+  a.add(view(0, run));
+  a.add(view(100, second));
+  nlohmann::json j;
+  a.describe(j);
+  EXPECT_DOUBLE_EQ(j["allan"]["adev"][0].get<double>(), std::sqrt(2.0));
 }
 
 }  // namespace

@@ -23,12 +23,19 @@ bool watched() { return board().watchers.load(std::memory_order_relaxed) > 0; }
 
 void publish(const std::string& node, std::string figures_json) {
   Board& b = board();
-  if (b.watchers.load(std::memory_order_relaxed) == 0) return;
+  if (b.watchers.load(std::memory_order_relaxed) == 0) return;  // the common case, without the lock
   const std::lock_guard lock(b.mutex);
+  // Again under the lock: the last Watch may have ended since, and what
+  // it leaves must be an empty board for the next run.
+  if (b.watchers.load(std::memory_order_relaxed) == 0) return;
   b.figures[node] = std::move(figures_json);
 }
 
-Watch::Watch() { board().watchers.fetch_add(1); }
+Watch::Watch() {
+  Board& b = board();
+  const std::lock_guard lock(b.mutex);
+  b.watchers.fetch_add(1);
+}
 
 Watch::~Watch() {
   Board& b = board();

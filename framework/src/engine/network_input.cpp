@@ -84,7 +84,11 @@ void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
       break;
     }
     case msg::Envelope::kEnd:
-      for (auto& link : links_) link->push_end(scratch_.end().samples(), sequence);
+      // In reverse, as NodeRunner ends its outputs: the sinks that run on
+      // this thread, listed first, learn of the end last.
+      for (auto link = links_.rbegin(); link != links_.rend(); ++link) {
+        (*link)->push_end(scratch_.end().samples(), sequence);
+      }
       ended = true;
       break;
     case msg::Envelope::BODY_NOT_SET:

@@ -329,7 +329,12 @@ void NodeRunner::end_outputs() {
   for (auto& out : outputs_) {
     if (out.links.empty()) continue;
     const std::uint64_t sequence = out.sequence++;
-    for (auto& link : out.links) link->push_end(out.samples, sequence);
+    // In reverse: the links list the sinks on this thread first (for batches,
+    // engine.cpp), and a sink's end may take a while (a monitor that keeps
+    // its page up): the other consumers learn of the end before it.
+    for (auto link = out.links.rbegin(); link != out.links.rend(); ++link) {
+      (*link)->push_end(out.samples, sequence);
+    }
   }
 }
 

@@ -1,5 +1,8 @@
 #include "graph/attach_monitor.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <set>
 
 namespace driftflow {
@@ -15,6 +18,11 @@ void add_param(graph::Node& node, const std::string& key, const std::string& val
 
 void attach_monitor(ParsedGraph& parsed, const ResolvedGraph& resolved, const std::string& listen,
                     const std::map<std::string, std::string>& params) {
+  // The nodes of this run share one page, and no other run's: two graphs
+  // of one process (Python) never mix their streams on one page.
+  static std::atomic<unsigned> runs{0};
+  const std::string page =
+      resolved.name + "-" + std::to_string(::getpid()) + "-" + std::to_string(++runs);
   std::set<std::string> taken;
   for (const auto& node : resolved.nodes) taken.insert(node.name);
   for (const auto& [name, stream] : resolved.streams) {
@@ -30,6 +38,7 @@ void attach_monitor(ParsedGraph& parsed, const ResolvedGraph& resolved, const st
     node.add_input_stream((model ? "model0:" : "in0:") + name);
     add_param(node, "listen", listen);
     add_param(node, "graph", resolved.name);
+    add_param(node, "page", page);
     add_param(node, model ? "model_streams" : "streams", name);
     // A bound stream without a producer in this graph is received.
     if (stream.network_binding && !stream.producer) add_param(node, "network_streams", name);
