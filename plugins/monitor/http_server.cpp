@@ -199,6 +199,9 @@ class HttpSession : public HttpServer::State::Connection,
   }
 
   void handle(http::request<http::string_body> request) {
+    if (request.version() != 10 && request.version() != 11) {
+      return refuse(http::status::bad_request, "HTTP/1.0 or HTTP/1.1 only\n");
+    }
     Callers callers;
     callers.host = std::string(request[http::field::host]);
     callers.origin = std::string(request[http::field::origin]);

@@ -77,6 +77,7 @@ struct AnalysisSlot {
 };
 
 constexpr std::size_t kMaxStreams = 1024;
+constexpr std::size_t kJobCost = 16;  // in values: what a queued batch costs besides its values
 
 struct MonitorHub::State {
   HubOptions options;
@@ -107,7 +108,11 @@ struct MonitorHub::State {
   // counts are copied (under the lock the graph takes) at most 20 times a
   // second. The server's thread only.
   std::string last_snapshot;
-  std::atomic<std::int64_t> last_snapshot_ns{0};  // 0: take a fresh one (set by close_viewers)
+  std::int64_t last_snapshot_ns = 0;
+  std::atomic<bool> fresh_wanted{false};  // set by close_viewers: the final figures
+  // Per stream, its statistics as last described: shown again when the
+  // analysis thread (idle priority, perhaps preempted) holds its lock.
+  std::vector<nlohmann::json> last_analysis;
 
   std::thread analyst;
   std::unique_ptr<HttpServer> server;  // last: stopped before the rest goes
@@ -191,8 +196,11 @@ void MonitorHub::add_batch(StreamId stream, const BatchView& batch, std::int64_t
   bool queued = false;
   {
     std::unique_lock handoff(s.handoff_mutex, std::try_to_lock);
-    if (handoff.owns_lock() &&
-        (s.queue.empty() || s.queued_values + batch.values.size() <= s.options.analysis_queue)) {
+    // A job costs its values and a fixed part (its record and buffer), so
+    // the bound holds for small batches too.
+    const std::size_t cost = batch.values.size() + kJobCost;
+    if (!batch.values.empty() && handoff.owns_lock() &&
+        (s.queue.empty() || s.queued_values + cost <= s.options.analysis_queue)) {
       Job job;
       if (!s.spare.empty()) {
         job.values = std::move(s.spare.back());
@@ -203,7 +211,7 @@ void MonitorHub::add_batch(StreamId stream, const BatchView& batch, std::int64_t
       job.rate_hz = batch.sample_rate_hz;
       job.channels = batch.channels;
       job.values.assign(batch.values.begin(), batch.values.end());
-      s.queued_values += job.values.size();
+      s.queued_values += cost;
       s.queue.push_back(std::move(job));
       queued = true;
     }
@@ -264,7 +272,7 @@ MonitorHub::Finished MonitorHub::member_finished() {
 }
 
 void MonitorHub::close_viewers(std::chrono::milliseconds within) {
-  state_->last_snapshot_ns = 0;  // the final figures, not a cached snapshot
+  state_->fresh_wanted = true;  // the final figures, not a cached snapshot
   state_->server->finish(within);
 }
 
@@ -315,8 +323,8 @@ void MonitorHub::State::wait_until_analysed(std::chrono::milliseconds within) {
 
 std::string MonitorHub::State::snapshot() {
   const std::int64_t now = monotonic_ns();
-  const std::int64_t taken = last_snapshot_ns.load();
-  if (taken == 0 || now - taken >= 50'000'000) {
+  if (fresh_wanted.exchange(false) || last_snapshot_ns == 0 ||
+      now - last_snapshot_ns >= 50'000'000) {
     last_snapshot = fresh_snapshot();
     last_snapshot_ns = now;
   }
@@ -344,11 +352,18 @@ std::string MonitorHub::State::fresh_snapshot() {
   for (std::size_t k = 0; k < counts_now.size(); ++k) {
     nlohmann::json figures;
     counts_now[k].describe(figures, now);
+    if (last_analysis.size() <= k) last_analysis.resize(k + 1);
     {
       AnalysisSlot& slot = slots[k];
-      const std::lock_guard lock(slot.mutex);
-      slot.analysis->describe(figures);
+      // try_lock: the analysis thread runs at idle priority and may be
+      // preempted holding it; the page then shows its last figures.
+      const std::unique_lock lock(slot.mutex, std::try_to_lock);
+      if (lock.owns_lock()) {
+        last_analysis[k] = nlohmann::json::object();
+        slot.analysis->describe(last_analysis[k]);
+      }
     }
+    if (last_analysis[k].is_object()) figures.update(last_analysis[k]);
     figures["skipped_samples"] = counts_now[k].analysis_skipped();
     j["streams"].push_back(std::move(figures));
   }

@@ -24,15 +24,6 @@ int hex_digit(char c) {
   return -1;
 }
 
-// "host" of "host:port", "[v6]" of "[v6]:port".
-std::string host_of(const std::string& authority) {
-  if (!authority.empty() && authority.front() == '[') {
-    const auto close = authority.find(']');
-    return close == std::string::npos ? authority : authority.substr(0, close + 1);
-  }
-  return authority.substr(0, authority.rfind(':'));
-}
-
 // The authority of an Origin ("http://host:port"); empty for "null" and
 // other schemes.
 std::string origin_authority(const std::string& origin) {
@@ -77,6 +68,14 @@ std::string query_value(const std::string& target, const std::string& key) {
     at = end + 1;
   }
   return {};
+}
+
+std::string host_of(const std::string& authority) {
+  if (!authority.empty() && authority.front() == '[') {
+    const auto close = authority.find(']');
+    return close == std::string::npos ? authority : authority.substr(0, close + 1);
+  }
+  return authority.substr(0, authority.rfind(':'));
 }
 
 bool is_loopback(const std::string& host) {

@@ -34,6 +34,8 @@ Decision route_request(std::string_view method, const std::string& target, bool 
 
 // True for 127.0.0.0/8, ::1 (bracketed or not) and "localhost".
 bool is_loopback(const std::string& host);
+// The host of an authority: "host" of "host:port", "[v6]" of "[v6]:port".
+std::string host_of(const std::string& authority);
 
 // The value of `key` in a request target's query ("/ws?token=ab" -> "ab"),
 // percent-decoded; empty when absent.

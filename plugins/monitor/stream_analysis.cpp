@@ -16,7 +16,9 @@ void StreamAnalysis::start(const BatchView& batch) {
   rate_hz_ = batch.sample_rate_hz;
   window_ = window_samples(settings_, rate_hz_);
   drawn_ = std::min<std::size_t>(channels_, settings_.plot_channels);
-  bucket_size_ = std::max<std::uint64_t>(1, window_ / settings_.plot_points);
+  // Rounded up, so plot_points points cover at least the window.
+  bucket_size_ =
+      std::max<std::uint64_t>(1, (window_ + settings_.plot_points - 1) / settings_.plot_points);
   point_index_.assign(settings_.plot_points, 0);
   point_min_.assign(settings_.plot_points * drawn_, kInf);
   point_max_.assign(settings_.plot_points * drawn_, -kInf);

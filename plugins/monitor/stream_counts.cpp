@@ -100,10 +100,15 @@ void StreamCounts::describe(nlohmann::json& j, std::int64_t now_ns) const {
     // shows its rate falling; up to its last batch once it has ended.
     const std::int64_t until = ended_ ? last_arrival_ns_ : std::max(now_ns, last_arrival_ns_);
     const auto horizon = static_cast<std::int64_t>(settings_.window_s * 1e9);
-    auto from = arrivals_.begin();
-    while (std::next(from) != arrivals_.end() && until - from->first > horizon) ++from;
-    const double seconds = static_cast<double>(until - from->first) * 1e-9;
-    if (seconds > 0) j["measured_rate_hz"] = static_cast<double>(samples_ - from->second) / seconds;
+    if (!ended_ && until - last_arrival_ns_ > horizon) {
+      j["measured_rate_hz"] = 0.0;  // nothing in the whole window
+    } else {
+      auto from = arrivals_.begin();
+      while (std::next(from) != arrivals_.end() && until - from->first > horizon) ++from;
+      const double seconds = static_cast<double>(until - from->first) * 1e-9;
+      if (seconds > 0)
+        j["measured_rate_hz"] = static_cast<double>(samples_ - from->second) / seconds;
+    }
   }
   j["since_last_batch_s"] =
       batches_ == 0 ? json(nullptr) : json(static_cast<double>(now_ns - last_arrival_ns_) * 1e-9);

@@ -211,6 +211,29 @@ TEST(MonitorServer, ARequestForAnotherHostIsRefused) {
             403u);
 }
 
+TEST(MonitorServer, AtMost64ConnectionsAtOnce) {
+  Served s;
+  net::io_context io;
+  std::vector<tcp::socket> open;
+  for (int i = 0; i < 64; ++i) {
+    open.emplace_back(io);
+    open.back().connect({net::ip::make_address("127.0.0.1"), s.server->port()});
+  }
+  // Each of the 64 is accepted (and would be answered); the 65th is closed
+  // unanswered, and once one of the 64 goes, a new one is served again.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(get(s.server->port(), "/").first, 0u);
+  open.pop_back();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(get(s.server->port(), "/").first, 200u);
+}
+
+TEST(MonitorServer, OnlyHttp1) {
+  Served s;
+  EXPECT_EQ(send_raw(s.server->port(), "GET / HTTP/2.0\r\nHost: 127.0.0.1\r\n\r\n").first, 400u);
+  EXPECT_EQ(send_raw(s.server->port(), "GET / HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n").first, 200u);
+}
+
 TEST(MonitorServer, AnAddressInUseIsNamed) {
   Served s;
   monitor::ServerOptions options;

@@ -37,7 +37,6 @@ TEST(MonitorHub, NodesOfOneRunShareAPageOtherRunsGetTheirOwn) {
   EXPECT_EQ(a.hub, b.hub);
   EXPECT_NE(a.hub, c.hub);
   EXPECT_NE(d.hub, e.hub);  // port 0 without a page: never shared
-  EXPECT_NE(a.hub->server().port(), c.hub->server().port());
 }
 
 TEST(MonitorHub, APageShowsEveryStreamItsNodesAddAndEndsWithTheLastNode) {

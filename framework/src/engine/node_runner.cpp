@@ -326,14 +326,22 @@ void NodeRunner::emit(const Output<Model>& port, const msg::ModelUpdate& model) 
 }
 
 void NodeRunner::end_outputs() {
-  for (auto& out : outputs_) {
-    if (out.links.empty()) continue;
-    const std::uint64_t sequence = out.sequence++;
-    // In reverse: the links list the sinks on this thread first (for batches,
-    // engine.cpp), and a sink's end may take a while (a monitor that keeps
-    // its page up): the other consumers learn of the end before it.
-    for (auto link = out.links.rbegin(); link != out.links.rend(); ++link) {
-      (*link)->push_end(out.samples, sequence);
+  // The links of an output list the sinks on this thread first (for
+  // batches, engine.cpp), and such a sink's end may take a while (a monitor
+  // that keeps its page up). So every other consumer, of every output,
+  // learns of the end first: each output's links in reverse but the first,
+  // then the first link of each output.
+  std::vector<std::uint64_t> sequences;
+  for (auto& out : outputs_) sequences.push_back(out.links.empty() ? 0 : out.sequence++);
+  for (std::size_t k = 0; k < outputs_.size(); ++k) {
+    auto& links = outputs_[k].links;
+    for (std::size_t i = links.size(); i > 1; --i) {
+      links[i - 1]->push_end(outputs_[k].samples, sequences[k]);
+    }
+  }
+  for (std::size_t k = 0; k < outputs_.size(); ++k) {
+    if (!outputs_[k].links.empty()) {
+      outputs_[k].links.front()->push_end(outputs_[k].samples, sequences[k]);
     }
   }
 }
