@@ -20,12 +20,6 @@
 namespace monitor {
 namespace {
 
-std::int64_t monotonic_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 // The analysis thread runs at idle priority: it takes CPU time no other
 // thread of the machine wants, so it never competes with the graph.
 void lower_to_idle_priority() {

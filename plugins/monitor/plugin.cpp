@@ -26,12 +26,6 @@ using driftflow::PortIndex;
 constexpr PortIndex kMaxStreams = 64;
 constexpr PortIndex kMaxModels = 8;
 
-std::int64_t monotonic_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 std::vector<std::string> comma_list(const std::string& text) {
   std::vector<std::string> items;
   std::stringstream in(text);
@@ -109,7 +103,7 @@ class MonitorNode : public driftflow::Node {
   }
 
   void on_batch(PortIndex port, const Batch& batch, Context&) override {
-    const std::int64_t now = monotonic_ns();
+    const std::int64_t now = monitor::monotonic_ns();
     auto it = streams_.find(port);
     if (it == streams_.end()) {
       const std::string name = batch.label().empty() ? "in" + std::to_string(port) : batch.label();
@@ -199,7 +193,8 @@ driftflow::PluginInfo describe() {
       param("model_streams", ParamType::kString, "", "names of the streams on model0, ..."),
       param("network_streams", ParamType::kString, "",
             "streams that arrive over the network: their latency (arrival minus the sender's "
-            "timestamp, same host clock or synchronized clocks) is shown"),
+            "timestamp, both the host's monotonic clock: sender and receiver on one host) is "
+            "shown"),
       param("refresh_ms", ParamType::kInt, "250", "how often viewers get new figures")
           .range(20, 60000),
       param("window_s", ParamType::kDouble, "10",

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "stream_figures.hpp"
@@ -18,6 +19,12 @@ double percentile(const std::vector<double>& sorted, double q) {
 }
 
 }  // namespace
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 std::uint64_t window_samples(const StreamSettings& settings, double sample_rate_hz) {
   const double samples = sample_rate_hz > 0 ? settings.window_s * sample_rate_hz : 1000.0;

@@ -46,6 +46,10 @@ struct BatchView {
   std::size_t samples() const { return channels == 0 ? 0 : values.size() / channels; }
 };
 
+// The host's monotonic clock (CLOCK_MONOTONIC, as live sources stamp
+// batches), in nanoseconds: what arrival times are measured with.
+std::int64_t monotonic_ns();
+
 // The window a stream's figures cover, in samples: window_s at the nominal
 // rate, or 1000 samples when the stream has none.
 std::uint64_t window_samples(const StreamSettings& settings, double sample_rate_hz);
