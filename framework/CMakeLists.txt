@@ -41,6 +41,7 @@ set_source_files_properties(${api_srcs} PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_
 # the layers below it (src/<folder>/README.md says what each owns):
 #   runtime  <-  net  <-  graph (binding resolution only)  <-  engine  <-  cli
 #   runtime  <-  results (publishing a run's folder)  <-  session  <-  cli
+#   results (SHA-256)  <-  checkpoint (the committed checkpoint file)  <-  engine
 #   engine  <-  session (a run as a whole: provenance, publishing)  <-  cli, python
 #   host (registry)  <-  graph
 # Plugins never see any of it.
@@ -55,9 +56,11 @@ driftflow_host_layer(driftflow_runtime runtime driftflow PkgConfig::ZMQ Threads:
 driftflow_host_layer(driftflow_net net driftflow_runtime nlohmann_json::nlohmann_json)
 driftflow_host_layer(driftflow_registry host driftflow Boost::filesystem ${CMAKE_DL_LIBS})
 driftflow_host_layer(driftflow_graph graph driftflow_registry driftflow_net)
-driftflow_host_layer(driftflow_engine engine driftflow_graph driftflow_net driftflow_runtime)
 driftflow_host_layer(driftflow_results results driftflow_runtime nlohmann_json::nlohmann_json
   OpenSSL::Crypto)
+driftflow_host_layer(driftflow_checkpoint checkpoint driftflow_results)
+driftflow_host_layer(driftflow_engine engine driftflow_graph driftflow_net driftflow_runtime
+  driftflow_checkpoint)
 driftflow_host_layer(driftflow_session session driftflow_engine driftflow_results
   nlohmann_json::nlohmann_json)
 # Everything the CLI, the Python module, the tests and the benchmarks use of

@@ -12,6 +12,8 @@ struct Gain : Node {
     for (double& v : out.values()) v *= factor;
     ctx.emit(kOut, std::move(out));
   }
+  // No state between batches: it takes part in checkpoints with nothing to save.
+  bool can_checkpoint() const override { return true; }
   const double factor;
 };
 

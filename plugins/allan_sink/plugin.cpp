@@ -28,6 +28,7 @@
 #include "kalibr_yaml.hpp"
 #include "noise_fit.hpp"
 #include "noise_report.hpp"
+#include "sink_state.hpp"
 #include "svg_plot.hpp"
 
 namespace {
@@ -42,6 +43,7 @@ constexpr driftflow::Input<driftflow::Samples> kFiltered{"filtered", 1, driftflo
 constexpr driftflow::Input<driftflow::Samples> kIn{"in", 2, driftflow::kOptional};
 // Input names by index; results and files list the streams in this order.
 constexpr std::array<std::string_view, 3> kPorts = {kRaw.name, kFiltered.name, kIn.name};
+static_assert(kPorts.size() == allan::kInputs);
 
 // "a, b,c" -> {"a", "b", "c"}; "" -> {}.
 std::vector<std::string> split_list(const std::string& text) {
@@ -59,17 +61,6 @@ std::vector<std::string> per_channel(const std::string& text, unsigned channels)
   if (channels > 1 && items.size() == channels) return items;
   return {};
 }
-
-// Everything one input port has received, one series per channel (the
-// batches interleave them). Channels, rate and unit are those of the first
-// batch: the engine keeps them fixed for the whole stream.
-struct Stream {
-  std::string label;
-  std::string unit;
-  double rate = 0.0;
-  unsigned channels = 1;
-  std::vector<std::vector<double>> series;  // by channel
-};
 
 // Where one channel's result comes from, for the names and the messages.
 struct ChannelKey {
@@ -145,9 +136,9 @@ class AllanSink : public driftflow::Node {
 
   void on_batch(driftflow::PortIndex port, const driftflow::Batch& batch,
                 driftflow::Context&) override {
-    std::optional<Stream>& stream = streams_.at(port);
+    std::optional<allan::Stream>& stream = streams_.at(port);
     if (!stream) {
-      Stream& s = stream.emplace();
+      allan::Stream& s = stream.emplace();
       s.label = batch.label().empty() ? std::string(kPorts[port]) : batch.label();
       s.unit = batch.unit();
       s.rate = rate_override_.value_or(batch.sample_rate_hz());
@@ -158,15 +149,22 @@ class AllanSink : public driftflow::Node {
       channels_seen_ += s.channels;
       check_channel_lists(channels_seen_, /*complete=*/false);
     }
-    const auto v = batch.values();
-    if (stream->channels == 1) {
-      stream->series[0].insert(stream->series[0].end(), v.begin(), v.end());
-      return;
-    }
-    const std::size_t samples = v.size() / stream->channels;
-    for (unsigned c = 0; c < stream->channels; ++c) {
-      auto& series = stream->series[c];
-      for (std::size_t i = 0; i < samples; ++i) series.push_back(v[i * stream->channels + c]);
+    stream->append(batch.values());
+  }
+
+  // Nothing is written before finish(), so nothing needs making durable: the
+  // state is the record so far (sink_state.hpp).
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, driftflow::Context&) override {
+    allan::save_streams(streams_, out);
+  }
+  void restore(driftflow::StateReader& in, driftflow::Context&) override {
+    streams_ = allan::restore_streams(in);
+    // What on_batch() counted as each stream started (the same parameters
+    // checked it then).
+    channels_seen_ = 0;
+    for (const auto& stream : streams_) {
+      if (stream) channels_seen_ += stream->channels;
     }
   }
 
@@ -249,7 +247,7 @@ class AllanSink : public driftflow::Node {
     }
   }
 
-  void add_results(std::size_t port, Stream& s, std::vector<allan::StreamResult>& out) {
+  void add_results(std::size_t port, allan::Stream& s, std::vector<allan::StreamResult>& out) {
     const std::string port_name(kPorts[port]);
     if (!(s.rate > 0.0)) {
       throw std::runtime_error("input " + port_name +
@@ -314,9 +312,9 @@ class AllanSink : public driftflow::Node {
   allan::FitOptions fit_options_;
   std::string kalibr_file_;
   allan::KalibrOptions kalibr_;
-  std::array<std::optional<Stream>, kPorts.size()> streams_;  // by input index
-  std::vector<ChannelKey> keys_;                              // where each result comes from
-  std::size_t channels_seen_ = 0;                             // of the streams started so far
+  allan::Streams streams_;         // by input index
+  std::vector<ChannelKey> keys_;   // where each result comes from
+  std::size_t channels_seen_ = 0;  // of the streams started so far
 };
 
 driftflow::PluginInfo describe() {

@@ -1,6 +1,7 @@
 #include "kalman_filter.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -97,6 +98,34 @@ class Filter final : public KalmanFilter {
     return options_.gain == Gain::kSteady ? steady_prior_ : p_prior_(0, 0);
   }
   double state() const override { return x_(0); }
+
+  // x_prior_ and tmp_ are scratch that run() writes before it reads them;
+  // phi_ follows from the model.
+  FilterSnapshot snapshot() const override {
+    FilterSnapshot s;
+    s.x.assign(x_.data(), x_.data() + x_.size());
+    s.p.assign(p_.data(), p_.data() + p_.size());
+    s.p_prior.assign(p_prior_.data(), p_prior_.data() + p_prior_.size());
+    s.k.assign(k_.data(), k_.data() + k_.size());
+    s.steady_prior = steady_prior_;
+    s.converged = converged_;
+    return s;
+  }
+
+  void restore(const FilterSnapshot& s) override {
+    const std::size_t p = static_cast<std::size_t>(x_.size());
+    if (s.x.size() != p || s.k.size() != p || s.p.size() != p * p || s.p_prior.size() != p * p) {
+      throw std::invalid_argument("KalmanFilter::restore: a snapshot of " +
+                                  std::to_string(s.x.size()) + " states for order " +
+                                  std::to_string(p));
+    }
+    std::copy(s.x.begin(), s.x.end(), x_.data());
+    std::copy(s.p.begin(), s.p.end(), p_.data());
+    std::copy(s.p_prior.begin(), s.p_prior.end(), p_prior_.data());
+    std::copy(s.k.begin(), s.k.end(), k_.data());
+    steady_prior_ = s.steady_prior;
+    converged_ = s.converged;
+  }
 
  private:
   void install(const ArModel& model, bool reset_covariance) {

@@ -44,6 +44,18 @@ struct FilterOptions {
   double p0 = -1.0;
 };
 
+// What run() carries from one sample to the next beyond the model and the
+// options, for checkpoints (docs/checkpoint.md): the state estimate, the
+// covariances and the gain, exactly.
+struct FilterSnapshot {
+  std::vector<double> x;        // state estimate s, p values
+  std::vector<double> p;        // posterior covariance P, p x p, column-major
+  std::vector<double> p_prior;  // the last prior covariance P- (prior_variance())
+  std::vector<double> k;        // gain K (steady: the constant one)
+  double steady_prior = 0.0;    // steady gain: P-(0,0) of the DARE solution
+  bool converged = false;       // adaptive AR(1): P reached its fixed point
+};
+
 class KalmanFilter {
  public:
   virtual ~KalmanFilter() = default;
@@ -60,6 +72,12 @@ class KalmanFilter {
   virtual std::vector<double> gain() const = 0;
   virtual double prior_variance() const = 0;
   virtual double state() const = 0;
+
+  virtual FilterSnapshot snapshot() const = 0;
+  // Into a filter make_filter() made with the same model and options: it
+  // then filters the rest of the input bit for bit as the one the snapshot
+  // was taken from. Throws std::invalid_argument for another order.
+  virtual void restore(const FilterSnapshot& snapshot) = 0;
 };
 
 // p = 0 (phi empty) is the white state of white_state_filter.hpp: the

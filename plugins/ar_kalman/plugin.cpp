@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "ar_model.hpp"
+#include "filter_state.hpp"
 #include "kalman_filter.hpp"
 #include "model_reading.hpp"
 
@@ -62,7 +63,8 @@ std::string fmt_list(const std::vector<double>& v) {
   return "[" + s + "]";
 }
 
-class ArKalmanNode : public driftflow::Node {
+// The members a checkpoint saves are those of ar_kalman::NodeState.
+class ArKalmanNode : public driftflow::Node, private ak::NodeState {
  public:
   explicit ArKalmanNode(const driftflow::Params& p)
       : param_phi_(p.optional<std::vector<double>>("phi").value_or(std::vector<double>{})),
@@ -163,6 +165,17 @@ class ArKalmanNode : public driftflow::Node {
     ctx.log("filtered " + std::to_string(samples_in_) + " samples; final gain K = " + gains);
     if (driftflow::live::watched()) publish_live(ctx, /*final=*/true);
     if (!report_file_.empty()) write_report(ctx);
+  }
+
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, Context&) override { ak::save(*this, out); }
+  void restore(driftflow::StateReader& in, Context& ctx) override {
+    ak::restore(*this, in, options_);
+    if (!pending_.empty()) {
+      ctx.log("resumed with " + std::to_string(pending_samples_) + " samples held");
+    } else if (!filters_.empty()) {
+      ctx.log("resumed after " + std::to_string(samples_in_) + " filtered samples");
+    }
   }
 
  private:
@@ -305,6 +318,7 @@ class ArKalmanNode : public driftflow::Node {
     }
     pending_.clear();
     pending_.shrink_to_fit();
+    restored_pool_.reset();  // the restored batches' memory, all recycled there by now
     pending_samples_ = 0;
   }
 
@@ -437,27 +451,8 @@ class ArKalmanNode : public driftflow::Node {
   std::size_t estimate_samples_;
   std::string report_file_;
   ak::FilterOptions options_;
-
-  unsigned channels_ = 1;
-  double rate_ = 0.0;
-  std::string unit_;
-  bool waiting_for_model_ = false;
-  bool emit_innovation_ = false;
-  bool input_ended_ = false;
-  bool model_ended_ = false;
-  bool said_buffering_ = false;
-  std::optional<ModelUpdate> model_;
-  ak::ModelReading reading_;  // of model_
-  unsigned models_received_ = 0;
-  std::vector<BatchPtr> pending_;
-  std::size_t pending_samples_ = 0;
-  std::uint64_t samples_in_ = 0;
+  // Live figures only: not saved (a resumed run publishes at once).
   std::chrono::steady_clock::time_point last_published_{};
-  std::vector<std::vector<double>> autocov_;
-  std::size_t estimate_used_ = 0;
-  std::vector<std::unique_ptr<ak::KalmanFilter>> filters_;
-  std::vector<std::string> source_ = {"parameter", "parameter", "parameter"};
-  std::vector<std::string> notes_;
 };
 
 driftflow::PluginInfo describe() {

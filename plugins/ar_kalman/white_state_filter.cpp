@@ -22,6 +22,8 @@ class WhiteStateFilter final : public KalmanFilter {
   std::vector<double> gain() const override { return inner_->gain(); }
   double prior_variance() const override { return inner_->prior_variance(); }
   double state() const override { return inner_->state(); }
+  FilterSnapshot snapshot() const override { return inner_->snapshot(); }
+  void restore(const FilterSnapshot& snapshot) override { inner_->restore(snapshot); }
 
  private:
   static ArModel as_ar1(const ArModel& model) {

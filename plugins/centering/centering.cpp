@@ -199,4 +199,35 @@ Report Centering::report() const {
   return r;
 }
 
+Centering::Snapshot Centering::snapshot() const {
+  return {ready_, observed_, applied_, sum_, compensation_, sum_exponent_, mean_, average_removed_};
+}
+
+void Centering::restore(Snapshot s) {
+  const std::size_t nch = config_.channels;
+  for (const std::size_t size : {s.sum.size(), s.compensation.size(), s.sum_exponent.size(),
+                                 s.mean.size(), s.average_removed.size()}) {
+    if (size != nch) {
+      throw std::invalid_argument("Centering::restore: a snapshot of " + std::to_string(size) +
+                                  " channels for " + std::to_string(nch));
+    }
+  }
+  if (config_.mode == Mode::kFirst && s.observed > config_.first_samples) {
+    throw std::invalid_argument(
+        "Centering::restore: " + std::to_string(s.observed) +
+        " samples observed, more than first_samples = " + std::to_string(config_.first_samples));
+  }
+  // Running and fixed modes are ready from the start; only all/first wait.
+  const bool waits = config_.mode == Mode::kAll || config_.mode == Mode::kFirst;
+  if (!waits && !s.ready) throw std::invalid_argument("Centering::restore: not ready");
+  ready_ = s.ready;
+  observed_ = s.observed;
+  applied_ = s.applied;
+  sum_ = std::move(s.sum);
+  compensation_ = std::move(s.compensation);
+  sum_exponent_ = std::move(s.sum_exponent);
+  mean_ = std::move(s.mean);
+  average_removed_ = std::move(s.average_removed);
+}
+
 }  // namespace centering

@@ -64,6 +64,24 @@ class Centering {
   Report report() const;
   const Config& config() const { return config_; }
 
+  // Everything observe(), apply(), finalize() and report() carry from one
+  // call to the next, for checkpoints: a Centering built from the same
+  // Config and given a snapshot goes on exactly (bit for bit) as the one it
+  // was taken from. The rest (alpha) follows from the Config.
+  struct Snapshot {
+    bool ready = false;
+    std::uint64_t observed = 0;
+    std::uint64_t applied = 0;
+    std::vector<double> sum, compensation;
+    std::vector<int> sum_exponent;
+    std::vector<double> mean;
+    std::vector<double> average_removed;
+  };
+  Snapshot snapshot() const;
+  // Throws std::invalid_argument when the snapshot does not fit the Config
+  // (another channel count, more observed samples than `first` uses).
+  void restore(Snapshot snapshot);
+
  private:
   void compute_mean();
   Config config_;

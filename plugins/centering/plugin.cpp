@@ -7,12 +7,12 @@
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "centering.hpp"
+#include "checkpoint.hpp"
 
 namespace {
 
@@ -33,7 +33,8 @@ std::string format_values(const std::vector<double>& v, const std::string& unit)
   return (v.size() > 1 ? "[" + out + "]" : out) + (unit.empty() ? "" : " " + unit);
 }
 
-class CenteringNode : public driftflow::Node {
+// The members a checkpoint saves are those of centering::NodeState.
+class CenteringNode : public driftflow::Node, private centering::NodeState {
  public:
   explicit CenteringNode(const driftflow::Params& p)
       : mode_(centering::parse_mode(p.get<std::string>("mode"), p.get<std::string>("running"))),
@@ -110,6 +111,22 @@ class CenteringNode : public driftflow::Node {
     driftflow::write_file_atomically(ctx.output_dir() / report_file_, j.dump(2) + "\n");
   }
 
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, Context&) override { centering::save(*this, out); }
+  void restore(driftflow::StateReader& in, Context& ctx) override {
+    centering::restore(*this, in);
+    if (center_ && center_->config().mode != mode_) {
+      throw std::runtime_error(std::string("the checkpoint was saved in mode '") +
+                               centering::to_string(center_->config().mode) + "', this node is '" +
+                               centering::to_string(mode_) + "'");
+    }
+    if (!pending_.empty()) {
+      std::uint64_t held = 0;
+      for (const BatchPtr& b : pending_) held += b->samples();
+      ctx.log("resumed with " + std::to_string(held) + " samples held until their mean is known");
+    }
+  }
+
  private:
   void start(const Batch& batch, Context& ctx) {
     channels_ = batch.channels();
@@ -146,6 +163,7 @@ class CenteringNode : public driftflow::Node {
     }
     pending_.clear();
     pending_.shrink_to_fit();
+    restored_pool_.reset();  // the restored batches' memory, all recycled there by now
   }
 
   centering::Mode mode_;
@@ -153,11 +171,6 @@ class CenteringNode : public driftflow::Node {
   double time_constant_s_;
   std::vector<double> fixed_;
   std::string report_file_;
-  unsigned channels_ = 1;
-  double rate_ = 0.0;
-  std::string unit_;
-  std::optional<centering::Centering> center_;
-  std::vector<BatchPtr> pending_;
 };
 
 driftflow::PluginInfo describe() {

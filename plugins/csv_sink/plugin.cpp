@@ -3,15 +3,21 @@
 // as pandas type the column int64; time and values in the shortest form that
 // reads back to the same double (-0 and 1e-300 included), so a
 // file -> csv_sink round trip is exact.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <driftflow/plugin.hpp>
 #include <driftflow/text.hpp>
 #include <driftflow/units.hpp>
 #include <filesystem>
-#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,9 +50,9 @@ class CsvSink : public Node {
 
   ~CsvSink() override {
     // The graph failed before finish(): keep what was written, clearly marked.
-    if (out_.is_open()) {
-      out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
-      out_.close();
+    if (fd_ >= 0) {
+      write_pending();
+      ::close(fd_);
       std::error_code ec;
       std::filesystem::rename(temp_, final_.string() + ".partial", ec);
     }
@@ -55,7 +61,7 @@ class CsvSink : public Node {
   void on_batch(PortIndex, const Batch& batch, Context& ctx) override {
     // The engine keeps channels fixed for the stream, so the header of the
     // first batch fits every row.
-    if (!out_.is_open()) {
+    if (fd_ < 0) {
       open(batch.channels(), batch.label(), ctx);
       convert_from(batch.unit(), ctx);
     }
@@ -81,17 +87,110 @@ class CsvSink : public Node {
   }
 
   void finish(Context& ctx) override {
-    if (!out_.is_open()) {
+    if (fd_ < 0) {
       // No batch arrived: an empty stream still gives a header, of one column.
       open(1, "", ctx);
     }
     flush();
-    out_.close();
-    if (!out_) throw std::runtime_error("cannot write " + temp_.string() + " (disk full?)");
+    const int closed = ::close(fd_);
+    fd_ = -1;
+    if (closed != 0) throw write_error();
     std::error_code ec;
     std::filesystem::rename(temp_, final_, ec);
     if (ec) throw std::runtime_error("cannot rename " + temp_.string() + ": " + ec.message());
     ctx.log("wrote " + std::to_string(rows_) + " rows to " + final_.string());
+  }
+
+  // A checkpoint: the rows so far are made durable in the .tmp file, and
+  // its length saved; a restore cuts the file back to that length (rows
+  // written after the checkpoint are written again by the resumed run) and
+  // appends. The header and the unit conversions come from the stream's
+  // first batch, which a resumed run does not see: they are saved too.
+  bool can_checkpoint() const override { return true; }
+
+  void save(StateWriter& out, Context&) override {
+    out.value<std::uint8_t>(fd_ >= 0 ? 1 : 0);
+    if (fd_ < 0) return;  // nothing written yet: the resumed run starts the file
+    flush();
+    if (::fsync(fd_) != 0) {
+      throw std::runtime_error("cannot sync " + temp_.string() + ": " + std::strerror(errno));
+    }
+    if (!directory_synced_) {
+      // The file's entry in its folder must survive a crash as well.
+      sync_directory(temp_.parent_path());
+      directory_synced_ = true;
+    }
+    out.value<std::uint64_t>(written_);
+    out.value<std::uint32_t>(channels_);
+    out.value<std::uint64_t>(rows_);
+    out.values(conversions_);
+  }
+
+  void restore(StateReader& in, Context& ctx) override {
+    if (in.value<std::uint8_t>() == 0) {
+      // This run starts the file, as the uninterrupted one did; what a run
+      // that failed after the checkpoint kept of it must not stay beside it.
+      locate(ctx);
+      std::error_code ec;
+      std::filesystem::remove(final_.string() + ".partial", ec);
+      return;
+    }
+    const auto committed = in.value<std::uint64_t>();
+    channels_ = in.value<std::uint32_t>();
+    rows_ = in.value<std::uint64_t>();
+    conversions_ = in.values<UnitConversion>();
+    if (!conversions_.empty() && conversions_.size() != channels_) {
+      throw std::runtime_error("saved state has " + std::to_string(conversions_.size()) +
+                               " unit conversions for " + std::to_string(channels_) + " channels");
+    }
+    locate(ctx);
+    // A run that failed after the checkpoint renamed the file to .partial
+    // (the destructor): that is still the checkpoint's file, cut back below.
+    const std::filesystem::path partial = final_.string() + ".partial";
+    std::error_code ec;
+    if (!std::filesystem::exists(temp_, ec) && std::filesystem::exists(partial, ec)) {
+      std::filesystem::rename(partial, temp_, ec);
+      if (ec) {
+        throw std::runtime_error("cannot rename " + partial.string() + " back to " +
+                                 temp_.string() + ": " + ec.message());
+      }
+      ctx.log("resuming " + temp_.string() + " from " + partial.string());
+    }
+    // A run killed after this sink had finished (its file renamed into
+    // place in the staging folder, which only this run writes) but before
+    // the run was published: that file is the checkpoint's too.
+    const bool in_staging = final_.parent_path() == ctx.output_dir() ||
+                            !std::filesystem::path(file_name_).is_absolute();
+    if (in_staging && !std::filesystem::exists(temp_, ec) && std::filesystem::exists(final_, ec)) {
+      std::filesystem::rename(final_, temp_, ec);
+      if (ec) {
+        throw std::runtime_error("cannot rename " + final_.string() + " back to " + temp_.string() +
+                                 ": " + ec.message());
+      }
+      ctx.log("resuming " + temp_.string() + " from " + final_.string());
+    }
+    // Held here until the file is cut back: a restore that fails leaves the
+    // file as it is (the destructor would rename it), for another attempt.
+    const int fd = ::open(temp_.c_str(), O_WRONLY | O_CLOEXEC);
+    const auto fail = [&](const std::string& why) {
+      const std::string reason = why.empty() ? std::string(std::strerror(errno)) : why;
+      if (fd >= 0) ::close(fd);
+      return std::runtime_error("cannot resume " + temp_.string() + ", of which the checkpoint " +
+                                "wrote " + std::to_string(committed) + " bytes: " + reason);
+    };
+    if (fd < 0) throw fail("");
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) throw fail("");
+    if (static_cast<std::uint64_t>(st.st_size) < committed) {
+      throw fail("it has only " + std::to_string(st.st_size) + " bytes (changed since?)");
+    }
+    // Rows written after the checkpoint are written again by this run.
+    if (::ftruncate(fd, static_cast<off_t>(committed)) != 0 ||
+        ::lseek(fd, static_cast<off_t>(committed), SEEK_SET) < 0) {
+      throw fail("");
+    }
+    fd_ = fd;
+    written_ = committed;
   }
 
  private:
@@ -124,13 +223,21 @@ class CsvSink : public Node {
     }
   }
 
-  void open(std::uint32_t channels, const std::string& label, Context& ctx) {
+  // final_ and temp_; the same paths in a resumed run (the same output folder).
+  void locate(Context& ctx) {
     final_ = std::filesystem::path(file_name_).is_absolute() ? std::filesystem::path(file_name_)
                                                              : ctx.output_dir() / file_name_;
-    if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
     temp_ = final_.string() + ".tmp";
-    out_.open(temp_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot open " + temp_.string() + " for writing");
+  }
+
+  void open(std::uint32_t channels, const std::string& label, Context& ctx) {
+    locate(ctx);
+    if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) {
+      throw std::runtime_error("cannot open " + temp_.string() +
+                               " for writing: " + std::strerror(errno));
+    }
     channels_ = channels;
     if (header_) {
       if (index_and_time_) pending_ += "index,time_s";
@@ -152,9 +259,44 @@ class CsvSink : public Node {
   }
 
   void flush() {
-    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
-    if (!out_) throw std::runtime_error("cannot write " + temp_.string() + " (disk full?)");
-    pending_.clear();
+    if (!write_pending()) throw write_error();
+  }
+
+  // Writes pending_ to fd_ (write() may take part of it at a time) and
+  // empties it; false, with errno set, on failure, with what is still to
+  // be written left in pending_ (so the destructor does not write a part
+  // twice).
+  bool write_pending() {
+    std::size_t done = 0;
+    bool ok = true;
+    while (done < pending_.size()) {
+      const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        ok = false;
+        break;
+      }
+      done += static_cast<std::size_t>(n);
+      written_ += static_cast<std::uint64_t>(n);
+    }
+    const int error = errno;
+    pending_.erase(0, done);
+    errno = error;
+    return ok;
+  }
+
+  std::runtime_error write_error() const {
+    return std::runtime_error("cannot write " + temp_.string() + " (disk full?)");
+  }
+
+  static void sync_directory(const std::filesystem::path& dir) {
+    const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0 || ::fsync(fd) != 0) {
+      const int error = errno;
+      if (fd >= 0) ::close(fd);
+      throw std::runtime_error("cannot sync folder " + dir.string() + ": " + std::strerror(error));
+    }
+    ::close(fd);
   }
 
   std::string file_name_;
@@ -162,7 +304,10 @@ class CsvSink : public Node {
   bool index_and_time_ = true;
   std::filesystem::path final_;
   std::filesystem::path temp_;
-  std::ofstream out_;
+  // A file descriptor rather than a stream: a checkpoint needs fsync.
+  int fd_ = -1;
+  std::uint64_t written_ = 0;  // bytes in the file (pending_ not yet)
+  bool directory_synced_ = false;
   std::string pending_;
   std::uint32_t channels_ = 1;
   std::uint64_t rows_ = 0;

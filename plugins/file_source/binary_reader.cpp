@@ -43,6 +43,20 @@ BinaryReader::BinaryReader(const std::string& path, SampleFormat format, std::si
   total_samples_ = size / sample_bytes;
 }
 
+void BinaryReader::seek(std::uint64_t sample) {
+  if (sample > total_samples_) {
+    throw std::runtime_error(path_ + ": cannot go on from sample " + std::to_string(sample) +
+                             ": the file has " + std::to_string(total_samples_));
+  }
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(sample * sample_bytes()));
+  if (!in_) throw std::runtime_error(path_ + ": cannot seek to sample " + std::to_string(sample));
+  floats_.clear();  // the chunk read before is not the one there
+  doubles_.clear();
+  chunk_first_ = 0;
+  read_samples_ = sample;
+}
+
 template <class Float>
 std::size_t BinaryReader::read_chunked(std::vector<Float>& chunk, std::span<double> out) {
   constexpr std::size_t kChunkBytes = 256 * 1024;

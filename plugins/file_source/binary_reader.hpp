@@ -25,6 +25,10 @@ class BinaryReader {
   // The same, appended to `values`.
   std::size_t read(std::size_t max_samples, std::vector<double>& values);
   std::uint64_t total_samples() const { return total_samples_; }
+  std::size_t sample_bytes() const { return width_ * channels_; }
+  // Goes on from sample `sample` (for checkpoints); throws
+  // std::runtime_error naming the file when it cannot.
+  void seek(std::uint64_t sample);
 
  private:
   std::ifstream in_;

@@ -64,6 +64,9 @@ std::string CsvReader::where() const { return name_ + ":" + std::to_string(line_
 
 bool CsvReader::next_data_line(std::string& text) {
   while (std::getline(in_, text)) {
+    // Counted as read, before the line end and a byte-order mark go: a
+    // last line without a line end (eof) has one byte less.
+    offset_ += text.size() + (in_.eof() ? 0 : 1);
     ++line_;
     if (!text.empty() && text.back() == '\r') text.pop_back();  // CRLF files
     if (line_ == 1) strip_byte_order_mark(text);
@@ -75,6 +78,26 @@ bool CsvReader::next_data_line(std::string& text) {
     return true;
   }
   return false;
+}
+
+CsvPosition CsvReader::position() const {
+  return {offset_, line_, malformed_, delimiter_, started_, column_index_, header_text_};
+}
+
+void CsvReader::seek(const CsvPosition& position) {
+  in_.clear();
+  in_.seekg(static_cast<std::streamoff>(position.offset));
+  if (!in_) {
+    throw std::runtime_error(name_ + ": cannot seek to byte " + std::to_string(position.offset));
+  }
+  offset_ = position.offset;
+  line_ = position.line;
+  malformed_ = position.malformed;
+  delimiter_ = position.delimiter;
+  started_ = position.started;
+  column_index_ = position.column_index;
+  header_text_ = position.header_text;
+  header_.clear();  // split from header_text_ when the data starts
 }
 
 void CsvReader::split(const std::string& text, std::vector<std::string>& fields) const {

@@ -2,6 +2,7 @@
 // Streaming reader of delimiter-separated numeric text: selected columns of
 // each data row become one multi-channel sample. Knows nothing of graphs.
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <string>
 #include <vector>
@@ -18,6 +19,18 @@ struct CsvOptions {
   // With skip_lines 0: a first line in which no field is a number is taken
   // as the header (column names), as spreadsheet tools do.
   bool auto_header = true;
+};
+
+// Where a reader stands, for checkpoints: CsvReader::seek() on a reader of
+// the same text and options makes it go on exactly as this one would.
+struct CsvPosition {
+  std::uint64_t offset = 0;  // bytes of the input consumed
+  std::size_t line = 0;
+  std::size_t malformed = 0;
+  char delimiter = 0;
+  bool started = false;  // the first data line (and the header) is behind
+  std::vector<std::size_t> column_index;
+  std::string header_text;
 };
 
 struct CsvRow {
@@ -41,6 +54,11 @@ class CsvReader {
   std::size_t line() const { return line_; }
   char delimiter() const { return delimiter_; }
 
+  CsvPosition position() const;
+  // Seeks the input to `position.offset` (throws std::runtime_error naming
+  // the input when it cannot) and takes up the rest of the position.
+  void seek(const CsvPosition& position);
+
  private:
   bool next_data_line(std::string& text);
   void strip_byte_order_mark(std::string& text) const;
@@ -53,6 +71,7 @@ class CsvReader {
   std::string name_;
   CsvOptions options_;
   char delimiter_ = 0;
+  std::uint64_t offset_ = 0;  // bytes consumed, line ends included
   std::size_t line_ = 0;
   std::size_t malformed_ = 0;
   std::vector<std::size_t> column_index_;  // 0-based

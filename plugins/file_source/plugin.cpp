@@ -4,11 +4,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <driftflow/plugin.hpp>
+#include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "binary_reader.hpp"
 #include "csv_reader.hpp"
@@ -18,6 +23,7 @@ namespace {
 using namespace driftflow;
 using file_source::BinaryReader;
 using file_source::CsvOptions;
+using file_source::CsvPosition;
 using file_source::CsvReader;
 using file_source::CsvRow;
 
@@ -58,6 +64,58 @@ std::string check_params(const Params& p) {
          std::to_string(kMaxBatchValues) + " (128 MiB): lower batch_size";
 }
 
+// What a checkpoint notes of the file, so that a resume refuses a file that
+// changed: its size, its modification time and a hash of its first bytes
+// (cheap, and catches a file replaced by another of the same size).
+struct FileIdentity {
+  std::uint64_t size = 0;
+  std::int64_t modified = 0;  // file_clock ticks
+  std::uint64_t head_hash = 0;
+};
+
+FileIdentity identify(const std::string& path) {
+  FileIdentity id;
+  std::error_code ec;
+  id.size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot read size: " + ec.message());
+  id.modified = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+  if (ec) throw std::runtime_error(path + ": cannot read modification time: " + ec.message());
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> head(static_cast<std::size_t>(std::min<std::uint64_t>(id.size, 64 * 1024)));
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  id.head_hash = 0xcbf29ce484222325ull;  // FNV-1a
+  for (const char c : head) {
+    id.head_hash = (id.head_hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  }
+  return id;
+}
+
+// `position`: the byte the checkpoint goes on from.
+void expect_same_file(const std::string& path, const FileIdentity& saved, std::uint64_t position) {
+  const FileIdentity now = identify(path);
+  const std::string at_checkpoint = " at the checkpoint";
+  if (now.size < position) {
+    throw std::runtime_error(path + ": the file is shorter than" + at_checkpoint + ": " +
+                             std::to_string(now.size) + " bytes, was " +
+                             std::to_string(saved.size) + ", and the replay goes on from byte " +
+                             std::to_string(position) + "; cannot resume");
+  }
+  std::string what;
+  if (now.size != saved.size) {
+    what = "it has " + std::to_string(now.size) + " bytes, " + std::to_string(saved.size) +
+           at_checkpoint;
+  } else if (now.head_hash != saved.head_hash) {
+    what = "its first bytes differ from those" + at_checkpoint;
+  } else if (now.modified != saved.modified) {
+    what = "it was modified after the checkpoint";
+  }
+  if (!what.empty()) {
+    throw std::runtime_error(path + ": the file changed since the checkpoint (" + what +
+                             "); cannot resume a replay of another file");
+  }
+}
+
 class FileSource : public Node {
  public:
   explicit FileSource(const Params& p)
@@ -70,6 +128,9 @@ class FileSource : public Node {
         allow_empty_(p.get<bool>("allow_empty")),
         time_tolerance_(p.get<double>("time_tolerance")),
         nonuniform_is_error_(p.get<std::string>("on_nonuniform") == "error") {
+    // A pipe or a device cannot be read again from a position.
+    std::error_code ec;
+    seekable_ = std::filesystem::is_regular_file(path_, ec);
     const std::string& format = p.get<std::string>("format");
     if (format == "csv") {
       text_.open(path_, std::ios::binary);
@@ -143,6 +204,62 @@ class FileSource : public Node {
     return true;
   }
 
+  // A checkpoint holds the position after the last batch emitted (the
+  // sample index, and the byte offset with what the text reader learned
+  // from the header), the time-step check's state, and the file's
+  // identity. The pacing clock is not saved: a paced replay goes on from
+  // the resume at the declared rate, on the same batch grid.
+  bool can_checkpoint() const override { return seekable_; }
+
+  void save(StateWriter& out, Context&) override {
+    out.value<std::uint64_t>(next_index_);
+    out.value<std::uint8_t>(at_end_ ? 1 : 0);
+    out.value<std::uint8_t>(have_previous_time_ ? 1 : 0);
+    out.value<double>(previous_time_);
+    out.value<std::uint64_t>(nonuniform_steps_);
+    const FileIdentity id = identify(path_);
+    out.value<std::uint64_t>(id.size);
+    out.value<std::int64_t>(id.modified);
+    out.value<std::uint64_t>(id.head_hash);
+    if (csv_) {
+      const CsvPosition at = csv_->position();
+      out.value<std::uint64_t>(at.offset);
+      out.value<std::uint64_t>(at.line);
+      out.value<std::uint64_t>(at.malformed);
+      out.value<char>(at.delimiter);
+      out.value<std::uint8_t>(at.started ? 1 : 0);
+      out.values(at.column_index);
+      out.text(at.header_text);
+    }
+  }
+
+  void restore(StateReader& in, Context&) override {
+    next_index_ = in.value<std::uint64_t>();
+    at_end_ = in.value<std::uint8_t>() != 0;
+    have_previous_time_ = in.value<std::uint8_t>() != 0;
+    previous_time_ = in.value<double>();
+    nonuniform_steps_ = in.value<std::uint64_t>();
+    FileIdentity id;
+    id.size = in.value<std::uint64_t>();
+    id.modified = in.value<std::int64_t>();
+    id.head_hash = in.value<std::uint64_t>();
+    if (csv_) {
+      CsvPosition at;
+      at.offset = in.value<std::uint64_t>();
+      at.line = static_cast<std::size_t>(in.value<std::uint64_t>());
+      at.malformed = static_cast<std::size_t>(in.value<std::uint64_t>());
+      at.delimiter = in.value<char>();
+      at.started = in.value<std::uint8_t>() != 0;
+      at.column_index = in.values<std::size_t>();
+      at.header_text = in.text();
+      expect_same_file(path_, id, at.offset);
+      csv_->seek(at);
+    } else {
+      expect_same_file(path_, id, next_index_ * binary_->sample_bytes());
+      binary_->seek(next_index_);
+    }
+  }
+
   void finish(Context& ctx) override {
     // Stopped before the end of the file (Ctrl-C, SIGTERM): said, so that
     // no one takes the results for those of the whole record.
@@ -206,7 +323,14 @@ class FileSource : public Node {
   // or, when stopped first, those whose time had come.
   std::size_t pace(std::size_t count, const Context& ctx) {
     using Clock = std::chrono::steady_clock;
-    if (!start_) start_ = Clock::now();
+    // The clock of sample 0. After a restore it is set so that the next
+    // sample is due now: the replay goes on at the declared rate from the
+    // resume, without rushing to catch up with the time it was down.
+    if (!start_) {
+      start_ = Clock::now() -
+               std::chrono::duration_cast<Clock::duration>(
+                   std::chrono::duration<double>(static_cast<double>(next_index_) / rate_));
+    }
     const auto due = std::chrono::time_point_cast<Clock::duration>(
         *start_ + std::chrono::duration<double>(static_cast<double>(next_index_ + count) / rate_));
     while (Clock::now() < due) {
@@ -245,6 +369,7 @@ class FileSource : public Node {
     return p;
   }
 
+  bool seekable_ = false;  // a regular file: a checkpoint can go on from a position
   bool have_previous_time_ = false;
   double previous_time_ = 0;
   std::uint64_t nonuniform_steps_ = 0;

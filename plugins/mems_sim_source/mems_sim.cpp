@@ -1,8 +1,11 @@
 #include "mems_sim.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <locale>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -224,6 +227,90 @@ std::size_t Simulator::generate(std::span<double> out, std::size_t count) {
   }
   produced_ += n;
   return n;
+}
+
+namespace {
+
+constexpr const char* kStateTag = "mems_sim_state_1";
+
+// Doubles by their bits: decimal text of a double need not read back to it.
+void save_double(std::ostream& out, double x) { out << std::bit_cast<std::uint64_t>(x) << ' '; }
+double restore_double(std::istream& in) {
+  std::uint64_t bits = 0;
+  in >> bits;
+  return std::bit_cast<double>(bits);
+}
+
+// The count a saved list had; it must be the one the config gives.
+void expect_count(std::istream& in, std::size_t want, const std::string& what) {
+  std::size_t count = 0;
+  in >> count;
+  if (!in || count != want) {
+    throw std::runtime_error("simulator state has " + std::to_string(count) + " " + what +
+                             " where the parameters give " + std::to_string(want) +
+                             " (saved with other parameters?)");
+  }
+}
+
+}  // namespace
+
+std::string Simulator::save_state() const {
+  std::ostringstream out;
+  // The classic locale: a global one with digit grouping would write
+  // numbers the restoring stream may not read back.
+  out.imbue(std::locale::classic());
+  out << kStateTag << ' ' << produced_ << ' ' << channels_.size() << '\n';
+  const auto save_gm = [&](const GmState& gm) {
+    save_double(out, gm.x);
+    gm.normal.save(out);
+  };
+  for (const ChannelState& ch : channels_) {
+    ch.white.save(out);
+    save_gm(ch.ar);
+    out << ch.gm.size() << ' ';
+    for (const GmState& gm : ch.gm) save_gm(gm);
+    out << ch.bank.size() << ' ';
+    for (const GmState& gm : ch.bank) save_gm(gm);
+    ch.rrw.save(out);
+    save_double(out, ch.rrw_value);
+    out << '\n';
+  }
+  return out.str();
+}
+
+void Simulator::restore_state(const std::string& state) {
+  std::istringstream in(state);
+  in.imbue(std::locale::classic());
+  std::string tag;
+  std::uint64_t produced = 0;
+  in >> tag >> produced;
+  if (!in || tag != kStateTag) throw std::runtime_error("not a simulator state");
+  if (produced > config_.samples) {
+    throw std::runtime_error("simulator state is at sample " + std::to_string(produced) +
+                             ", past the record's " + std::to_string(config_.samples));
+  }
+  expect_count(in, channels_.size(), "channels");
+  // Read into a copy: a state that turns out bad leaves this one as it was.
+  std::vector<ChannelState> channels = channels_;
+  const auto restore_gm = [&](GmState& gm) {
+    gm.x = restore_double(in);
+    gm.normal.restore(in);
+  };
+  for (ChannelState& ch : channels) {
+    ch.white.restore(in);
+    restore_gm(ch.ar);
+    expect_count(in, ch.gm.size(), "bias-instability terms");
+    for (GmState& gm : ch.gm) restore_gm(gm);
+    expect_count(in, ch.bank.size(), "bias-instability bank terms");
+    for (GmState& gm : ch.bank) restore_gm(gm);
+    ch.rrw.restore(in);
+    ch.rrw_value = restore_double(in);
+  }
+  if (!in) throw std::runtime_error("simulator state is truncated or damaged");
+  in >> std::ws;
+  if (!in.eof()) throw std::runtime_error("simulator state has more than the parameters give");
+  channels_ = std::move(channels);
+  produced_ = produced;
 }
 
 }  // namespace mems_sim

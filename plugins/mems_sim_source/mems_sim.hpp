@@ -147,6 +147,13 @@ class Simulator {
   std::uint64_t remaining() const { return config_.samples - produced_; }
   const SimConfig& config() const { return config_; }
 
+  // Checkpoints: the position and the state of every term of every channel,
+  // as text. restore_state() on a Simulator built from the same config
+  // makes it generate exactly the samples this one would generate next;
+  // it throws std::runtime_error on text that does not fit the config.
+  std::string save_state() const;
+  void restore_state(const std::string& state);
+
  private:
   struct GmState {
     GaussMarkov model;

@@ -4,7 +4,10 @@
 // polar method. std::normal_distribution is not used on purpose: each
 // standard library implements it differently, so the same seed would give
 // different samples with libstdc++, libc++ and MSVC.
+#include <bit>
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <random>
 
 #include "portable_math.hpp"
@@ -44,6 +47,18 @@ class NormalStream {
     spare_ = v * f;
     has_spare_ = true;
     return u * f;
+  }
+
+  // For checkpoints: the engine in the text form the standard defines for
+  // it (its only portable serialization), the kept value by its bits, so
+  // that a restored stream goes on with exactly the numbers this one would.
+  void save(std::ostream& out) const {
+    out << engine_ << ' ' << std::bit_cast<std::uint64_t>(spare_) << ' ' << has_spare_ << ' ';
+  }
+  void restore(std::istream& in) {
+    std::uint64_t spare_bits = 0;
+    in >> engine_ >> spare_bits >> has_spare_;
+    spare_ = std::bit_cast<double>(spare_bits);
   }
 
  private:

@@ -135,7 +135,13 @@ class MemsSimSource : public driftflow::Node {
       // stamped on the host's monotonic clock (as serial_source's host
       // timestamps), so a sink downstream can tell how late it is.
       using Clock = std::chrono::steady_clock;
-      if (!start_) start_ = Clock::now();
+      // The clock of sample 0. After a restore it is set so that the next
+      // sample is due now: pacing goes on from the resume, without rushing
+      // to catch up with the time the run was down.
+      if (!start_) {
+        start_ =
+            Clock::now() - std::chrono::nanoseconds(offset_ns(sim_.produced(), c.sample_rate_hz));
+      }
       const auto due =
           *start_ + std::chrono::nanoseconds(offset_ns(sim_.produced() + n - 1, c.sample_rate_hz));
       while (Clock::now() < due) {
@@ -155,6 +161,16 @@ class MemsSimSource : public driftflow::Node {
     sim_.generate(batch.values(), n);
     ctx.emit(kOut, std::move(batch));
     return sim_.remaining() > 0;
+  }
+
+  // The simulator's position and generator states are all there is: the
+  // pacing clock is set afresh on the first paced batch after a restore.
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, driftflow::Context&) override {
+    out.text(sim_.save_state());
+  }
+  void restore(driftflow::StateReader& in, driftflow::Context&) override {
+    sim_.restore_state(in.text());
   }
 
   void finish(driftflow::Context& ctx) override {

@@ -8,7 +8,10 @@
 // it belongs to a window that has been identified, so a downstream
 // ar_kalman receives the model before the samples it was fitted on. In
 // whole-record mode the record is buffered and forwarded after the model.
-#include <deque>
+//
+// Checkpoints save everything the node holds between messages
+// (identifier_state.hpp).
+#include <algorithm>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <driftflow/units.hpp>
@@ -17,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "identifier_state.hpp"
 #include "identify.hpp"
 #include "identify_json.hpp"
 
@@ -61,18 +65,26 @@ model_identifier::IdentifyOptions options_from(const driftflow::Params& p) {
   return o;
 }
 
+WindowPlan plan_from(const driftflow::Params& p) {
+  WindowPlan plan;
+  plan.window = static_cast<std::size_t>(p.get<std::int64_t>("window"));
+  plan.sliding = p.get_enum<WindowMode>("window_mode") == WindowMode::kSliding;
+  plan.hop = static_cast<std::size_t>(p.get<std::int64_t>("hop"));
+  if (plan.hop == 0) plan.hop = plan.window / 2 == 0 ? 1 : plan.window / 2;
+  return plan;
+}
+
 class ModelIdentifier : public driftflow::Node {
  public:
   explicit ModelIdentifier(const driftflow::Params& p)
       : options_(options_from(p)),
-        window_(static_cast<std::size_t>(p.get<std::int64_t>("window"))),
-        sliding_(p.get_enum<WindowMode>("window_mode") == WindowMode::kSliding),
-        hop_(static_cast<std::size_t>(p.get<std::int64_t>("hop"))),
+        window_(plan_from(p).window),
         channel_(static_cast<std::uint32_t>(p.get<std::int64_t>("channel"))),
         file_(p.get<std::string>("report_file")),
         reference_ar1_(p.optional<double>("reference_ar1")),
         reference_source_(p.get<std::string>("reference_source")),
-        abandon_on_stop_(p.get<std::string>("on_stop") == "abandon") {
+        abandon_on_stop_(p.get<std::string>("on_stop") == "abandon"),
+        state_(plan_from(p), channel_) {
     if (window_ != 0 && window_ < minimum_samples(options_.max_p, options_.max_q)) {
       throw std::runtime_error("parameter window: " + std::to_string(window_) +
                                " samples is fewer than ARMA(" + std::to_string(options_.max_p) +
@@ -80,7 +92,6 @@ class ModelIdentifier : public driftflow::Node {
                                std::to_string(minimum_samples(options_.max_p, options_.max_q)) +
                                ")");
     }
-    if (hop_ == 0) hop_ = window_ / 2 == 0 ? 1 : window_ / 2;
   }
 
   void on_batch(driftflow::PortIndex, const driftflow::Batch& batch,
@@ -90,39 +101,39 @@ class ModelIdentifier : public driftflow::Node {
       throw std::runtime_error("parameter channel: " + std::to_string(channel_) +
                                " but the stream has " + std::to_string(channels) + " channel(s)");
     }
-    const auto v = batch.values();
-    if (samples_seen_ == 0) {
-      first_index_ = batch.first_index();
-      unit_ = batch.unit();
-    }
-    for (std::size_t i = channel_; i < v.size(); i += channels) series_.push_back(v[i]);
-    samples_seen_ += batch.samples();
-    // Held by reference until released, then forwarded as is: no copy.
-    held_.emplace_back(&batch);
+    state_.append(batch);
     if (window_ == 0) return;  // whole record: everything happens in finish()
     // Identify every complete window (tumbling: disjoint; sliding: every hop).
-    while (next_window_end_() <= samples_seen_) {
-      const std::size_t end = next_window_end_();
-      identify_window(end - window_, ctx);
-      released_ = end;
-      ++windows_done_;
+    while (const auto begin = state_.next_window()) {
+      identify_window(*begin, ctx);
+      state_.window_done(*begin);
     }
     forward_released(ctx);
   }
 
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, driftflow::Context&) override { state_.save(out); }
+  void restore(driftflow::StateReader& in, driftflow::Context& ctx) override {
+    state_.restore(in);
+    // A window a stop abandoned before the checkpoint stays without a
+    // result: the resumed run's results cover less than its input too.
+    for (const auto& why : state_.abandoned()) ctx.mark_partial(why);
+  }
+
   void finish(driftflow::Context& ctx) override {
     if (window_ == 0) {
-      if (samples_seen_ == 0) throw std::runtime_error("no samples arrived on input 'in'");
+      if (state_.samples_seen() == 0) throw std::runtime_error("no samples arrived on input 'in'");
       identify_window(0, ctx);
-    } else if (windows_done_ == 0) {
-      ctx.log("record of " + std::to_string(samples_seen_) + " samples is shorter than window " +
-              std::to_string(window_) + ": no model identified");
+    } else if (state_.windows_done() == 0) {
+      ctx.log("record of " + std::to_string(state_.samples_seen()) +
+              " samples is shorter than window " + std::to_string(window_) +
+              ": no model identified");
     }
-    released_ = samples_seen_;
+    state_.release_all();
     forward_released(ctx);
-    if (!results_.empty()) {
-      nlohmann::json out = results_.back();
-      if (window_ != 0) out["windows"] = results_;
+    if (!state_.results().empty()) {
+      nlohmann::json out = state_.results().back();
+      if (window_ != 0) out["windows"] = state_.results();
       // A published value to compare with travels in the result file, so the
       // reader (driftflow report) prints what the graph declared.
       if (reference_ar1_) {
@@ -136,13 +147,10 @@ class ModelIdentifier : public driftflow::Node {
   }
 
  private:
-  std::size_t next_window_end_() const {
-    return sliding_ ? window_ + windows_done_ * hop_ : window_ * (windows_done_ + 1);
-  }
-
   void identify_window(std::size_t begin, driftflow::Context& ctx) {
-    const std::size_t count = window_ == 0 ? series_.size() : window_;
-    const std::span<const double> x(series_.data() + (begin - dropped_), count);
+    const std::size_t count = window_ == 0 ? state_.samples_seen() : window_;
+    const std::span<const double> x = state_.values(begin, count);
+    const std::uint64_t first_index = state_.first_index();
     Identification id;
     IdentifyOptions options = options_;
     if (abandon_on_stop_) options.stop = [&ctx] { return ctx.stop_requested(); };
@@ -152,24 +160,25 @@ class ModelIdentifier : public driftflow::Node {
       // Ctrl-C while the grid is fitted: no model rather than a wait of
       // seconds (or minutes for a large grid); the log says so.
       const std::string stopped = "stop requested during the ARMA fits of the window of samples " +
-                                  std::to_string(first_index_ + begin) + ".." +
-                                  std::to_string(first_index_ + begin + count - 1) +
+                                  std::to_string(first_index + begin) + ".." +
+                                  std::to_string(first_index + begin + count - 1) +
                                   ": no model identified";
       ctx.log(stopped);
       ctx.mark_partial(stopped);
+      state_.add_abandoned(stopped);
       return;
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string(e.what()) + " (window of samples " +
-                               std::to_string(first_index_ + begin) + ".." +
-                               std::to_string(first_index_ + begin + count - 1) + ")");
+                               std::to_string(first_index + begin) + ".." +
+                               std::to_string(first_index + begin + count - 1) + ")");
     }
     nlohmann::json j = to_json(id);
-    j["window"] = {{"first_index", first_index_ + begin}, {"samples", count}};
+    j["window"] = {{"first_index", first_index + begin}, {"samples", count}};
     // Of the channel identified, which the numbers belong to.
-    const std::string unit = driftflow::channel_unit(unit_, channel_);
+    const std::string unit = driftflow::channel_unit(state_.unit(), channel_);
     j["unit"] = unit;
     j["units"] = value_units(unit);
-    results_.push_back(std::move(j));
+    state_.add_result(std::move(j));
     const ArmaFit& best = id.candidates[id.best];
     if (ctx.connected(kModel)) {
       driftflow::msg::ModelUpdate m;
@@ -188,7 +197,7 @@ class ModelIdentifier : public driftflow::Node {
       m.set_mean(id.mean);
       m.set_aic(best.aic);
       m.set_bic(best.bic);
-      m.set_window_first_index(first_index_ + begin);
+      m.set_window_first_index(first_index + begin);
       m.set_window_samples(count);
       ctx.emit(kModel, m);
     }
@@ -196,29 +205,35 @@ class ModelIdentifier : public driftflow::Node {
     std::snprintf(line, sizeof line, "window %zu samples: best ARMA(%d,%d) trend %s, AIC %.3f",
                   count, best.p, best.q, best.constant ? "c" : "n", best.aic);
     ctx.log(line);
-    // Sliding and tumbling windows never look back before the next start.
-    const std::size_t keep_from = sliding_ ? begin + hop_ : begin + count;
-    if (window_ != 0 && keep_from > dropped_) {
-      series_.erase(series_.begin(), series_.begin() + (keep_from - dropped_));
-      dropped_ = keep_from;
-    }
   }
 
   void forward_released(driftflow::Context& ctx) {
-    while (!held_.empty()) {
-      const driftflow::Batch& b = *held_.front();
-      const std::size_t end = forwarded_ + b.samples();
-      if (end > released_) break;
-      if (ctx.connected(kOut)) ctx.forward(kOut, b);
-      forwarded_ = end;
-      held_.pop_front();
+    const bool connected = ctx.connected(kOut);
+    state_.pop_released([&](const HeldBatch& held) {
+      if (connected) send(held, ctx);
+    });
+  }
+
+  // A batch as received goes on without a copy; one a checkpoint restored
+  // goes as a new batch equal to it, so that the stream is the same.
+  static void send(const HeldBatch& held, driftflow::Context& ctx) {
+    if (const driftflow::Batch* b = held.received()) {
+      ctx.forward(kOut, *b);
+      return;
     }
+    const BatchCopy& c = held.saved();
+    driftflow::OutputBatch out = ctx.allocate(kOut, c.samples(), c.channels);
+    std::copy(c.values.begin(), c.values.end(), out.values().begin());
+    out.set_first_index(c.first_index);
+    out.set_first_timestamp_ns(c.first_timestamp_ns);
+    out.set_sample_rate_hz(c.sample_rate_hz);
+    out.set_unit(c.unit);
+    out.set_label(c.label);
+    ctx.emit(kOut, std::move(out));
   }
 
   IdentifyOptions options_;
   std::size_t window_;
-  bool sliding_;
-  std::size_t hop_;
   std::uint32_t channel_;
   std::string file_;
   std::optional<double> reference_ar1_;
@@ -227,13 +242,7 @@ class ModelIdentifier : public driftflow::Node {
   // identified as a whole ("finish"); where the record is a file the user
   // no longer wants analysed (driftflow identify), it abandons the fits.
   bool abandon_on_stop_;
-  std::vector<double> series_;  // channel values from sample `dropped_` on
-  std::size_t dropped_ = 0;
-  std::deque<driftflow::BatchPtr> held_;
-  std::size_t samples_seen_ = 0, released_ = 0, forwarded_ = 0, windows_done_ = 0;
-  std::uint64_t first_index_ = 0;
-  std::string unit_;
-  std::vector<nlohmann::json> results_;
+  IdentifierState state_;  // everything that changes as batches arrive
 };
 
 driftflow::PluginInfo describe() {

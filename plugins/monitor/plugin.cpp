@@ -128,6 +128,11 @@ class MonitorNode : public driftflow::Node {
     if (const auto it = streams_.find(port); it != streams_.end()) hub_->end_stream(it->second);
   }
 
+  // A monitor writes no result: it shows what flows now. It takes part in
+  // checkpoints with no state of its own, so a checkpointed capture can be
+  // watched; after a resume its figures start from the resumed samples.
+  bool can_checkpoint() const override { return true; }
+
   void finish(Context& ctx) override {
     const auto done = hub_->member_finished();
     if (!done.last) return;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <utility>
 
 namespace null_sink {
 namespace {
@@ -28,6 +30,17 @@ bool LatencyRecorder::add(std::int64_t first_timestamp_ns, std::uint64_t samples
   }
   latencies_us_.push_back(latency_us);
   return true;
+}
+
+void LatencyRecorder::restore(std::vector<double> latencies_us, std::size_t skipped,
+                              std::size_t rejected) {
+  if (latencies_us.size() > capacity_) {
+    throw std::runtime_error("saved latencies: " + std::to_string(latencies_us.size()) +
+                             " batches, more than the capacity of " + std::to_string(capacity_));
+  }
+  latencies_us_ = std::move(latencies_us);
+  skipped_ = skipped;
+  rejected_ = rejected;
 }
 
 std::optional<LatencySummary> LatencyRecorder::summary() const {

@@ -35,6 +35,11 @@ class LatencyRecorder {
   // nullopt when nothing was recorded.
   std::optional<LatencySummary> summary() const;
 
+  // For checkpoints: what was recorded, and the same put back (throws
+  // std::runtime_error when it is more than the capacity holds).
+  const std::vector<double>& latencies_us() const { return latencies_us_; }
+  void restore(std::vector<double> latencies_us, std::size_t skipped, std::size_t rejected);
+
  private:
   std::size_t capacity_;
   std::vector<double> latencies_us_;

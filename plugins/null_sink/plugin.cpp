@@ -2,11 +2,13 @@
 // end of stream. The cheapest possible consumer, for measuring a graph;
 // with `latency`, also how late samples arrive (latency_recorder.hpp).
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 
 #include "latency_recorder.hpp"
 
@@ -24,7 +26,12 @@ class NullSink : public driftflow::Node {
 
   void on_batch(driftflow::PortIndex, const driftflow::Batch& batch, driftflow::Context&) override {
     const auto now = std::chrono::steady_clock::now();
-    if (!started_) started_ = now;
+    // After a restore, the time counted before the checkpoint carries on
+    // (the warm-up and the rate cover the time spent running, not the
+    // time the run was down).
+    if (!started_) {
+      started_ = now - resumed_elapsed_.value_or(std::chrono::steady_clock::duration{});
+    }
     const std::uint64_t n = batch.samples();
     samples_ += n;
     if (latency_ && n > 0 && now - *started_ >= warmup_) {
@@ -37,10 +44,7 @@ class NullSink : public driftflow::Node {
   void finish(driftflow::Context& ctx) override {
     if (latency_) report_latency(ctx);
     if (quiet_) return;
-    const double seconds =
-        started_
-            ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *started_).count()
-            : 0.0;
+    const double seconds = std::chrono::duration<double>(running()).count();
     char line[160];
     std::snprintf(line, sizeof line, "%llu samples in %.3f s (%.4g samples/s)",
                   static_cast<unsigned long long>(samples_), seconds,
@@ -48,7 +52,41 @@ class NullSink : public driftflow::Node {
     ctx.log(line);
   }
 
+  // The count, the running time so far and the latencies measured: the
+  // latencies of the batches still to come are measured live after the
+  // restore, as they would have been.
+  bool can_checkpoint() const override { return true; }
+  void save(driftflow::StateWriter& out, driftflow::Context&) override {
+    out.value<std::uint64_t>(samples_);
+    out.value<std::uint8_t>(started_ ? 1 : 0);
+    out.value<std::int64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(running()).count());
+    out.values(recorder_.latencies_us());
+    out.value<std::uint64_t>(recorder_.skipped());
+    out.value<std::uint64_t>(recorder_.rejected());
+  }
+  void restore(driftflow::StateReader& in, driftflow::Context&) override {
+    samples_ = in.value<std::uint64_t>();
+    const bool started = in.value<std::uint8_t>() != 0;
+    const std::chrono::nanoseconds elapsed(in.value<std::int64_t>());
+    if (started) {
+      resumed_elapsed_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(elapsed);
+    }
+    auto latencies = in.values<double>();
+    const auto skipped = in.value<std::uint64_t>();
+    const auto rejected = in.value<std::uint64_t>();
+    recorder_.restore(std::move(latencies), static_cast<std::size_t>(skipped),
+                      static_cast<std::size_t>(rejected));
+  }
+
  private:
+  // Time since the first batch (before a restore: since the first batch
+  // of the run that took the checkpoint, its downtime left out).
+  std::chrono::steady_clock::duration running() const {
+    if (started_) return std::chrono::steady_clock::now() - *started_;
+    return resumed_elapsed_.value_or(std::chrono::steady_clock::duration{});
+  }
+
   // <out>/<node>_latency.json, and one line in the log.
   void report_latency(driftflow::Context& ctx) {
     const auto summary = recorder_.summary();
@@ -80,8 +118,10 @@ class NullSink : public driftflow::Node {
   bool quiet_;
   bool latency_;
   std::chrono::steady_clock::duration warmup_;
-  unsigned long long samples_ = 0;
+  std::uint64_t samples_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_;
+  // Restored: the time since the first batch at the checkpoint.
+  std::optional<std::chrono::steady_clock::duration> resumed_elapsed_;
   null_sink::LatencyRecorder recorder_;
 };
 

@@ -1,6 +1,6 @@
 driftflow_add_test(test_allan_sink
   SOURCES allan_reference_test.cpp allan_closed_form_test.cpp allan_summary_test.cpp
-          noise_fit_test.cpp
+          noise_fit_test.cpp sink_state_test.cpp
           allan_cli_test.cpp
   LIBS allan_sink_core nlohmann_json::nlohmann_json)
 # The bias-instability test simulates its record with the simulator's core.

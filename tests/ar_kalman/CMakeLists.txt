@@ -1,5 +1,6 @@
 driftflow_add_test(test_ar_kalman SOURCES scalar_filter_test.cpp optimality_test.cpp
-  companion_test.cpp estimation_test.cpp white_state_test.cpp model_reading_test.cpp LIBS ar_kalman_core mems_sim_source_core)
+  companion_test.cpp estimation_test.cpp white_state_test.cpp model_reading_test.cpp
+  checkpoint_test.cpp LIBS ar_kalman_core ar_kalman_checkpoint mems_sim_source_core)
 # Its own executable: it replaces the global operator new to count allocations.
 driftflow_add_test(test_ar_kalman_alloc SOURCES no_allocation_test.cpp LIBS ar_kalman_core)
 # End to end through the CLI: needs the executable and the graph's plugins built.

@@ -1,1 +1,2 @@
-driftflow_add_test(test_centering SOURCES centering_test.cpp LIBS centering_core)
+driftflow_add_test(test_centering SOURCES centering_test.cpp checkpoint_test.cpp
+  LIBS centering_checkpoint)

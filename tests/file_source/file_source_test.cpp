@@ -208,3 +208,60 @@ TEST(CsvReader, AUtf8ByteOrderMarkIsSkippedAndUtf16IsRefused) {
 
 }  // namespace
 }  // namespace driftflow
+
+namespace driftflow {
+namespace {
+
+using file_source::CsvPosition;
+
+// A checkpoint's position, taken after each batch, put into a reader of the
+// same text: the rest reads as in the uninterrupted reader, whatever the
+// header, line ends, blank lines or skipped rows before it.
+TEST(CsvReader, APositionGoesOnWhereTheReaderWas) {
+  const std::string text =
+      "\xEF\xBB\xBF"
+      "t,x\r\n0,1\r\n\r\n1,oops\r\n2,3\r\n3,4\r\n4,5\r\n5,6";  // no final line end
+  CsvOptions o;
+  o.columns = {"x"};
+  o.skip_malformed = true;
+  const auto whole = read_all(text, o);
+  ASSERT_EQ(whole, (std::vector<double>{1, 3, 4, 5, 6}));
+  for (std::size_t batches = 0; batches <= 3; ++batches) {
+    std::istringstream in(text);
+    CsvReader reader(in, "t.csv", o);
+    std::vector<double> values;
+    for (std::size_t b = 0; b < batches; ++b) reader.read(2, values);
+    const CsvPosition at = reader.position();
+    std::istringstream again(text);
+    CsvReader resumed(again, "t.csv", o);
+    resumed.seek(at);
+    while (resumed.read(2, values) > 0) {
+    }
+    EXPECT_EQ(values, whole) << "after " << batches << " batches";
+    EXPECT_EQ(resumed.malformed_rows(), 1u);
+    EXPECT_EQ(resumed.position().offset, text.size());
+  }
+}
+
+TEST(BinaryReader, SeekGoesOnFromASample) {
+  const testing::ScratchDir dir("binary_seek");
+  std::vector<double> samples(3000);
+  for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = 0.5 * static_cast<double>(i);
+  {
+    std::ofstream out(dir / "x.f64", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(samples.data()),
+              static_cast<std::streamsize>(samples.size() * sizeof(double)));
+  }
+  BinaryReader reader((dir / "x.f64").string(), file_source::SampleFormat::kFloat64, 2);
+  std::vector<double> values;
+  reader.read(700, values);  // past the reader's first chunk read-ahead
+  reader.seek(1000);
+  values.clear();
+  while (reader.read(300, values) > 0) {
+  }
+  EXPECT_EQ(values, std::vector<double>(samples.begin() + 2000, samples.end()));
+  EXPECT_THROW(reader.seek(1501), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace driftflow

@@ -96,6 +96,45 @@ TEST(MemsSim, SameSeedSameSamplesWhateverTheBatchSize) {
   EXPECT_EQ(equal, 0u);
 }
 
+// A checkpoint in the middle of a record, at an odd sample so that the
+// polar method holds a spare value: a fresh simulator restored from it
+// generates bit for bit the rest of the uninterrupted record.
+TEST(MemsSim, RestoredStateGoesOnWithTheSameSamples) {
+  SimConfig c;
+  c.samples = 2001;
+  c.channels = 2;
+  c.gyro_channels = 1;
+  c.seed = 5;
+  c.white_density = 0.003;
+  c.ar_drift = {0.7, 0.02};
+  c.bias_instability = {{0.999, 0.001}};
+  c.bias_instability_coefficient = 0.0004;
+  c.rate_random_walk = 1e-4;
+  c.gyro.white_density = 0.001;
+  c.gyro.rate_random_walk = 2e-5;
+  const std::size_t nch = c.total_channels();
+  std::vector<double> whole(c.samples * nch);
+  Simulator(c).generate(whole, c.samples);
+
+  Simulator first(c);
+  std::vector<double> resumed(c.samples * nch);
+  first.generate(resumed, 777);
+  const std::string state = first.save_state();
+  Simulator second(c);
+  second.restore_state(state);
+  EXPECT_EQ(second.produced(), 777u);
+  EXPECT_EQ(second.save_state(), state);
+  second.generate(std::span(resumed).subspan(777 * nch), c.samples);
+  EXPECT_EQ(resumed, whole);  // bit-identical
+
+  SimConfig fewer = c;
+  fewer.channels = 1;
+  Simulator other(fewer);
+  EXPECT_THROW(other.restore_state(state), std::runtime_error);
+  EXPECT_THROW(Simulator(c).restore_state(state.substr(0, state.size() / 2)), std::runtime_error);
+  EXPECT_THROW(Simulator(c).restore_state(state + " 1"), std::runtime_error);
+}
+
 TEST(MemsSim, ChannelsAreIndependentRealizations) {
   SimConfig c;
   c.samples = 20000;

@@ -70,4 +70,26 @@ TEST(LatencyRecorder, CountsWhatItHasNoRoomFor) {
   EXPECT_EQ(recorder.summary()->batches, 2u);
 }
 
+// A checkpoint's copy of what was recorded, put into a fresh recorder,
+// gives the summary and counts of one that never stopped.
+TEST(LatencyRecorder, RestoredRecordsGiveTheUninterruptedSummary) {
+  LatencyRecorder whole(6), first(6);
+  const auto add = [](LatencyRecorder& r, int i) {
+    r.add(0, 1, 100.0, i % 4 == 3 ? -1 : 1000 * (i * 7 % 11 + 1));  // every 4th rejected
+  };
+  for (int i = 0; i < 12; ++i) add(whole, i);
+  for (int i = 0; i < 5; ++i) add(first, i);
+  LatencyRecorder second(6);
+  second.restore(first.latencies_us(), first.skipped(), first.rejected());
+  for (int i = 5; i < 12; ++i) add(second, i);
+  EXPECT_EQ(second.latencies_us(), whole.latencies_us());
+  EXPECT_EQ(second.skipped(), whole.skipped());
+  EXPECT_EQ(second.rejected(), whole.rejected());
+  ASSERT_TRUE(second.summary().has_value());
+  EXPECT_EQ(second.summary()->p99_us, whole.summary()->p99_us);
+  EXPECT_EQ(second.summary()->mean_us, whole.summary()->mean_us);
+  LatencyRecorder small(2);
+  EXPECT_THROW(small.restore(whole.latencies_us(), 0, 0), std::runtime_error);
+}
+
 }  // namespace

@@ -11,9 +11,11 @@
 // (Context::mark_partial), so a run stopped early is published as partial.
 // Version 5: ports declare units (the classes an input accepts, where an
 // output's unit comes from), so validation refuses a unit mismatch.
+// Version 6: checkpoints: Node::save(StateWriter&, Context&) and
+// restore(StateReader&, Context&) (driftflow/state.hpp).
 #include <cstdint>
 
-#define DRIFTFLOW_ABI_VERSION 5u
+#define DRIFTFLOW_ABI_VERSION 6u
 
 namespace driftflow {
 inline constexpr std::uint32_t kAbiVersion = DRIFTFLOW_ABI_VERSION;

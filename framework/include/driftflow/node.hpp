@@ -20,6 +20,7 @@
 #include "driftflow/batch.hpp"
 #include "driftflow/messages.pb.h"
 #include "driftflow/ports.hpp"
+#include "driftflow/state.hpp"
 
 namespace driftflow {
 
@@ -70,20 +71,6 @@ class Context {
   virtual const std::string& node_name() const = 0;
 };
 
-// A node's saved state, for checkpoints: opaque bytes the node writes and
-// reads back itself (a protobuf of its own, or plain values).
-class StateWriter {
- public:
-  virtual ~StateWriter() = default;
-  virtual void write(std::span<const std::byte> bytes) = 0;
-};
-class StateReader {
- public:
-  virtual ~StateReader() = default;
-  // Exactly `bytes.size()` bytes, or throws.
-  virtual void read(std::span<std::byte> bytes) = 0;
-};
-
 class Node {
  public:
   virtual ~Node() = default;
@@ -98,11 +85,22 @@ class Node {
   // Everything has arrived: flush buffers, write result files.
   virtual void finish(Context& /*ctx*/) {}
 
-  // Checkpoints: a node that can save and restore its state says so; the
-  // engine refuses to checkpoint a graph with a node that cannot.
+  // Checkpoints (docs/checkpoint.md). A node that can save and restore its
+  // state says so; the engine refuses to checkpoint a graph with a node
+  // that cannot, and names it.
   virtual bool can_checkpoint() const { return false; }
-  virtual void save(StateWriter& /*out*/) const {}
-  virtual void restore(StateReader& /*in*/) {}
+  // Called between two messages, once the checkpoint marker has arrived on
+  // every input (a source: between two produce() calls): write everything
+  // the rest of the run depends on, so that restore() and the remaining
+  // input give exactly the results of a run that never stopped. A sink
+  // first makes what it has written durable (flush, fsync) and saves how
+  // much that is; a source saves its position.
+  virtual void save(StateWriter& /*out*/, Context& /*ctx*/) {}
+  // Called once, before the first produce() / on_batch(), with the bytes
+  // save() wrote in an earlier process of the same graph: a source goes on
+  // from the saved position, a sink cuts its output back to the saved
+  // length and appends from there.
+  virtual void restore(StateReader& /*in*/, Context& /*ctx*/) {}
 };
 
 }  // namespace driftflow

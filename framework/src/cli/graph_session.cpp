@@ -1,6 +1,8 @@
 #include "cli/graph_session.hpp"
 
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -46,10 +48,31 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
         "127.0.0.1:PORT; 0: any free port); beyond loopback a token is required and printed "
         "(docs/monitor.md)");
   }
+  if ((flags & kWithCheckpoint) != 0) {
+    description.add_options()(
+        "checkpoint", po::value(&options.checkpoint_dir),
+        "take aligned checkpoints into DIR: every node's state and the sinks' output, "
+        "committed whole, so that a killed run can go on with --resume (docs/checkpoint.md)")(
+        "checkpoint-every", po::value(&options.checkpoint_every),
+        "time between checkpoints: 10s (default), 500ms, 2min, or seconds")(
+        "resume", po::bool_switch(&options.resume),
+        "go on from DIR's last committed checkpoint: every node restored, sinks' output cut "
+        "back to it, sources continue from their saved positions");
+  }
   po::positional_options_description positional;
   positional.add("graph", 1);
   po::variables_map vm;
   if (auto code = parse_verb_args(args, usage, description, positional, vm)) return *code;
+  if (options.checkpoint_dir.empty() && (options.resume || vm.count("checkpoint-every") != 0)) {
+    std::cerr << "driftflow: " << (options.resume ? "--resume" : "--checkpoint-every")
+              << " needs --checkpoint DIR\nusage: " << usage << "\n(see --help)\n";
+    return kExitUsage;
+  }
+  if (!options.checkpoint_dir.empty() && !parse_duration(options.checkpoint_every)) {
+    std::cerr << "driftflow: --checkpoint-every '" << options.checkpoint_every
+              << "': give a time > 0 such as 10s, 500ms or 2min\n";
+    return kExitUsage;
+  }
   const Registry registry = make_registry(options);
   try {
     if (auto graph = prepare_graph(parse_graph_file(graph_file), registry, options)) {
@@ -133,12 +156,40 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
   }
 }
 
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text) {
+  double value = 0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  const std::string unit = text.substr(used);
+  const double seconds = unit.empty() || unit == "s" ? value
+                         : unit == "ms"              ? value * 1e-3
+                         : unit == "min"             ? value * 60
+                         : unit == "h"               ? value * 3600
+                                                     : -1;
+  // At least a millisecond, at most a year: a marker per batch, or never,
+  // is not what anyone means.
+  if (!std::isfinite(seconds) || seconds < 1e-3 || seconds > 3.2e7) return std::nullopt;
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(seconds * 1e9));
+}
+
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) {
   GraphRunOptions run;
   run.out_dir = output_folder(graph, options);
   run.overrides = options.sets;
   run.stop_signal = &stop_signal();
+  if (!options.checkpoint_dir.empty()) {
+    run.checkpoint = CheckpointRequest{options.checkpoint_dir,
+                                       *parse_duration(options.checkpoint_every), options.resume};
+  }
   const GraphRunOutcome outcome = run_and_publish(graph, run);
+  if (!outcome.refused.empty()) {
+    std::cerr << "driftflow: " << outcome.refused << '\n';
+    return outcome.exit_code;
+  }
   if (outcome.output_folder_problem) {
     std::cerr << "driftflow: " << outcome.folder_error << " (give another with --out)\n";
     return outcome.exit_code;

@@ -3,6 +3,7 @@
 // graph under the hood such as allan and identify) share: common options,
 // loading + validation with exit code 2 on a graph error, and running.
 #include <boost/program_options.hpp>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,6 +20,9 @@ struct GraphOptions {
   std::vector<std::string> sets;  // NODE.PARAM=VALUE or network.STREAM.FIELD=VALUE (--set)
   std::string out_dir;            // empty: out/<graph name>
   std::string monitor;            // HOST:PORT of a monitor on every stream (--monitor); empty: none
+  std::string checkpoint_dir;     // --checkpoint DIR; empty: no checkpoints
+  std::string checkpoint_every = "10s";
+  bool resume = false;
 };
 
 // Adds --plugin-path (every verb that loads plugins takes it); --set and
@@ -47,10 +51,14 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
 // arguments (GRAPH, --plugin-path, and --set / --out when asked for), then
 // loads and validates the graph. Returns the exit code to stop with (help,
 // usage or graph error, already printed) or the validated graph.
-enum GraphVerbFlags { kWithSet = 1, kWithOut = 2, kWithMonitor = 4 };
+enum GraphVerbFlags { kWithSet = 1, kWithOut = 2, kWithMonitor = 4, kWithCheckpoint = 8 };
 std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>& args,
                                                  const std::string& usage, int flags,
                                                  GraphOptions& options);
+
+// "10s", "500ms", "2min", "1h" or plain seconds, between 1 ms and a year;
+// nullopt otherwise.
+std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text);
 
 // Runs and reports; returns the exit code.
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options);

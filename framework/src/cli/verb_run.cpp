@@ -12,8 +12,8 @@ int run_verb(const std::vector<std::string>& args) {
   auto loaded = load_graph_verb(
       args,
       "driftflow run GRAPH [--set NODE.PARAM=VALUE ...] [--out DIR] [--monitor HOST:PORT] "
-      "[--plugin-path DIR]",
-      kWithSet | kWithOut | kWithMonitor, options);
+      "[--checkpoint DIR [--checkpoint-every T] [--resume]] [--plugin-path DIR]",
+      kWithSet | kWithOut | kWithMonitor | kWithCheckpoint, options);
   if (const int* code = std::get_if<int>(&loaded)) return *code;
   const ResolvedGraph* graph = &std::get<ResolvedGraph>(loaded);
   return run_prepared_graph(*graph, options);

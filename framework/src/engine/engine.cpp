@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <zmq.hpp>
 
@@ -42,6 +43,57 @@ std::vector<PortRef> delivery_order(const ResolvedGraph& graph, const ResolvedSt
            runs_on_producer_thread(*runners[consumer.node]);
   });
   return order;
+}
+
+// Every node takes part (a node that cannot save its state is refused,
+// named), restored first when resuming. False when the run cannot start.
+bool take_part_in_checkpoints(const ResolvedGraph& graph, const CheckpointPlan& plan,
+                              const std::vector<std::unique_ptr<NodeRunner>>& runners,
+                              RunShared& shared,
+                              std::optional<CheckpointCoordinator>& coordinator) {
+  std::vector<CheckpointCoordinator::NodeIdentity> identities;
+  for (std::size_t k = 0; k < runners.size(); ++k) {
+    const auto& node = graph.nodes[k];
+    const auto& info = node.plugin->info();
+    if (!runners[k]->can_checkpoint()) {
+      shared.fail(node.name, "cannot take part in checkpoints: plugin '" + info.name + "' " +
+                                 info.version + " does not save its state (run without " +
+                                 "--checkpoint, or leave this node out)");
+      return false;
+    }
+    identities.push_back({node.name, info.name, info.version});
+  }
+  if (plan.resume_from) {
+    for (std::size_t k = 0; k < runners.size(); ++k) {
+      const auto& node = graph.nodes[k];
+      const auto& nodes = plan.resume_from->nodes;
+      const auto saved = std::find_if(nodes.begin(), nodes.end(),
+                                      [&](const auto& n) { return n.name == node.name; });
+      const auto& wanted = identities[k];
+      if (saved == nodes.end()) {
+        shared.fail(node.name, "the checkpoint holds no state for this node");
+        return false;
+      }
+      if (saved->plugin != wanted.plugin || saved->version != wanted.version) {
+        shared.fail(node.name, "the checkpoint was saved by plugin '" + saved->plugin + "' " +
+                                   saved->version + ", this run has '" + wanted.plugin + "' " +
+                                   wanted.version + ": its state cannot be restored");
+        return false;
+      }
+      try {
+        runners[k]->restore_state(saved->state);
+      } catch (const std::exception& e) {
+        shared.fail(node.name,
+                    std::string("cannot restore its state from the checkpoint: ") + e.what());
+        return false;
+      }
+    }
+  }
+  coordinator.emplace(plan, std::move(identities), shared);
+  for (std::size_t k = 0; k < runners.size(); ++k) {
+    runners[k]->take_part_in_checkpoints(*coordinator, k);
+  }
+  return true;
 }
 
 }  // namespace
@@ -138,6 +190,12 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
     return shared.result();
   } catch (const std::exception& e) {
     shared.fail("(network)", e.what());
+    return shared.result();
+  }
+
+  std::optional<CheckpointCoordinator> checkpoints;
+  if (options.checkpoint != nullptr &&
+      !take_part_in_checkpoints(graph, *options.checkpoint, runners, shared, checkpoints)) {
     return shared.result();
   }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 
+#include "engine/checkpoint_coordinator.hpp"
 #include "graph/graph_model.hpp"
 #include "runtime/run_state.hpp"
 
@@ -28,6 +29,9 @@ struct RunOptions {
   // own, before its producer waits: a few batches, so they are still in
   // cache when read.
   std::size_t queue_bytes = 256 * 1024;
+  // Aligned checkpoints into plan->dir, and a resumption from one
+  // (docs/checkpoint.md); null: none.
+  const CheckpointPlan* checkpoint = nullptr;
 };
 
 RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options);

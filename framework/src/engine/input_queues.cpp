@@ -1,5 +1,6 @@
 #include "engine/input_queues.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace driftflow {
@@ -11,7 +12,11 @@ constexpr auto kAbortPoll = std::chrono::milliseconds(50);
 }  // namespace
 
 InputQueues::InputQueues(std::size_t inputs, std::size_t capacity_bytes, const RunShared& shared)
-    : capacity_bytes_(capacity_bytes), shared_(shared), queues_(inputs), queued_bytes_(inputs, 0) {}
+    : capacity_bytes_(capacity_bytes),
+      shared_(shared),
+      queues_(inputs),
+      queued_bytes_(inputs, 0),
+      held_(inputs, 0) {}
 
 std::size_t InputQueues::bytes_of(const QueuedMessage& message) {
   return message.batch ? message.batch->values().size_bytes() : sizeof(QueuedMessage);
@@ -37,7 +42,7 @@ QueuedMessage InputQueues::pop() {
   while (true) {
     for (std::size_t k = 0; k < queues_.size(); ++k) {
       const std::size_t port = (next_ + k) % queues_.size();
-      if (queues_[port].empty()) continue;
+      if (queues_[port].empty() || held_[port] != 0) continue;
       QueuedMessage message = std::move(queues_[port].front());
       queues_[port].pop_front();
       queued_bytes_[port] -= bytes_of(message);
@@ -49,6 +54,16 @@ QueuedMessage InputQueues::pop() {
     if (shared_.abort) throw Aborted{};
     has_data_.wait_for(lock, kAbortPoll);
   }
+}
+
+void InputQueues::hold(PortIndex port) {
+  std::lock_guard lock(mutex_);
+  held_[port] = 1;
+}
+
+void InputQueues::release_all() {
+  std::lock_guard lock(mutex_);
+  std::fill(held_.begin(), held_.end(), 0);
 }
 
 }  // namespace driftflow

@@ -17,13 +17,14 @@
 namespace driftflow {
 
 struct QueuedMessage {
-  enum class Kind { kBatch, kModel, kEnd };
+  enum class Kind { kBatch, kModel, kEnd, kCheckpoint };
   Kind kind = Kind::kBatch;
   PortIndex port = 0;
   std::uint64_t sequence = 0;
   BatchPtr batch;
   ModelPtr model;
-  std::uint64_t samples = 0;  // kEnd
+  std::uint64_t samples = 0;     // kEnd
+  std::uint64_t checkpoint = 0;  // kCheckpoint: the marker's id
 };
 
 class InputQueues {
@@ -35,6 +36,11 @@ class InputQueues {
   void push(QueuedMessage message);
   // Blocks until some input has a message; throws Aborted on abort.
   QueuedMessage pop();
+  // Aligning a checkpoint: a held input is not read (its producer may fill
+  // its queue and wait) until release_all(), once the marker has arrived
+  // on every input.
+  void hold(PortIndex port);
+  void release_all();
 
  private:
   static std::size_t bytes_of(const QueuedMessage& message);
@@ -45,6 +51,7 @@ class InputQueues {
   std::condition_variable has_room_;
   std::vector<std::deque<QueuedMessage>> queues_;
   std::vector<std::size_t> queued_bytes_;
+  std::vector<char> held_;
   std::size_t next_ = 0;  // round robin
 };
 

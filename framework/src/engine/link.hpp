@@ -26,6 +26,10 @@ class Link {
   virtual void push_model(const ModelPtr& model, std::uint64_t sequence) = 0;
   // `samples`: how many the stream carried in all.
   virtual void push_end(std::uint64_t samples, std::uint64_t sequence) = 0;
+  // Checkpoint marker `id` (docs/checkpoint.md): everything pushed before
+  // it belongs to that checkpoint, everything after to the next. Markers
+  // carry no sequence number: they are not part of the stream's data.
+  virtual void push_checkpoint(std::uint64_t id) = 0;
 };
 
 // Hands one batch to every link of a stream: all but the last share it,

@@ -65,21 +65,6 @@ InputQueues& NodeRunner::make_queues(std::size_t capacity_bytes) {
   return *queues_;
 }
 
-template <class Call>
-void NodeRunner::guarded(Call&& call) {
-  try {
-    call();
-  } catch (const NodeFailure&) {
-    throw;  // a consumer's, passing through
-  } catch (const Aborted&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw NodeFailure{name_, e.what()};
-  } catch (...) {
-    throw NodeFailure{name_, "unknown exception"};
-  }
-}
-
 void NodeRunner::run_source() {
   try {
     Node& node = *instance_.node;
@@ -87,7 +72,9 @@ void NodeRunner::run_source() {
     while (more && !shared_.stopping()) {
       if (shared_.abort) throw Aborted{};
       guarded([&] { more = node.produce(*this); });
+      if (more) inject_due_checkpoint();
     }
+    finished_for_checkpoints();
     guarded([&] { node.finish(*this); });
     end_outputs();
   } catch (const Aborted&) {
@@ -110,6 +97,9 @@ void NodeRunner::run_queued() {
           break;
         case QueuedMessage::Kind::kEnd:
           deliver_end(message.port, message.sequence);
+          break;
+        case QueuedMessage::Kind::kCheckpoint:
+          deliver_checkpoint(message.port, message.checkpoint);
           break;
       }
     }
@@ -243,7 +233,11 @@ void NodeRunner::input_ended(InputState& in, PortIndex port) {
   --open_inputs_;
   Node& node = *instance_.node;
   guarded([&] { node.on_input_end(port, *this); });
+  // An input that ended counts as aligned: the marker being aligned (which
+  // can no longer be committed) must not hold the others.
+  if (checkpoint_aligning_ != 0) take_checkpoint_when_aligned();
   if (open_inputs_ == 0) {
+    finished_for_checkpoints();
     guarded([&] { node.finish(*this); });
     end_outputs();
   }
@@ -399,6 +393,12 @@ void QueueLink::push_model(const ModelPtr& model, std::uint64_t sequence) {
 void QueueLink::push_end(std::uint64_t samples, std::uint64_t sequence) {
   QueuedMessage m = message(QueuedMessage::Kind::kEnd, sequence);
   m.samples = samples;
+  queues_.push(std::move(m));
+}
+
+void QueueLink::push_checkpoint(std::uint64_t id) {
+  QueuedMessage m = message(QueuedMessage::Kind::kCheckpoint, 0);
+  m.checkpoint = id;
   queues_.push(std::move(m));
 }
 

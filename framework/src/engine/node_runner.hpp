@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "driftflow/units.hpp"
+#include "engine/checkpoint_coordinator.hpp"
 #include "engine/engine.hpp"
 #include "engine/input_queues.hpp"
 #include "engine/link.hpp"
@@ -37,6 +39,7 @@ class NodeRunner final : public Context {
   // whose inputs are all unconnected just finishes).
   bool is_source() const { return connected_inputs() == 0; }
   std::size_t connected_inputs() const;
+  bool can_checkpoint() const { return instance_.node->can_checkpoint(); }
 
   void add_input(PortIndex port, const std::string& name, const ResolvedStream& stream);
   void add_link(PortIndex output, const std::string& stream, std::unique_ptr<Link> link);
@@ -53,6 +56,14 @@ class NodeRunner final : public Context {
   void deliver_batch(PortIndex port, BatchPtr&& batch, std::uint64_t sequence);
   void deliver_model(PortIndex port, const ModelPtr& model, std::uint64_t sequence);
   void deliver_end(PortIndex port, std::uint64_t sequence);
+  void deliver_checkpoint(PortIndex port, std::uint64_t id);
+
+  // Checkpoints (node_checkpoint.cpp): this runner is node `index` of
+  // `coordinator`'s run.
+  void take_part_in_checkpoints(CheckpointCoordinator& coordinator, std::size_t index);
+  // Before any thread starts: the engine's counters and the node's state
+  // from a committed checkpoint (bytes as take_checkpoint() gave them).
+  void restore_state(std::span<const std::byte> state);
 
   // Nodes, and the batches queued for them, go first at the end of a run:
   // they may hold batches of other runners' pools.
@@ -107,6 +118,7 @@ class NodeRunner final : public Context {
     std::string unit_hint;
     std::optional<PortIndex> same_unit_as;  // PortSpec::same_unit_as
     std::string converts_to;                // the unit PortSpec::converts_to names, if given
+    std::uint64_t checkpoint_seen = 0;      // the last marker that arrived here
   };
   struct OutputState {
     std::string name;
@@ -129,9 +141,27 @@ class NodeRunner final : public Context {
   void refuse_non_finite(const OutputState& output, const OutputBatch& batch) const;
   void end_outputs();
   void input_ended(InputState& input, PortIndex port);
+  // Checkpoint marker `id` has reached every open input (a source: it is
+  // due): save, hand the state over, pass the marker on.
+  void take_checkpoint(std::uint64_t id);
+  void take_checkpoint_when_aligned();
+  void inject_due_checkpoint();
+  void finished_for_checkpoints();
   // Runs one call into the node; its exceptions become this node's failure.
   template <class Call>
-  void guarded(Call&& call);
+  void guarded(Call&& call) {
+    try {
+      call();
+    } catch (const NodeFailure&) {
+      throw;  // a consumer's, passing through
+    } catch (const Aborted&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw NodeFailure{name_, e.what()};
+    } catch (...) {
+      throw NodeFailure{name_, "unknown exception"};
+    }
+  }
 
   std::string name_;
   NodeInstance instance_;
@@ -145,6 +175,10 @@ class NodeRunner final : public Context {
   BatchPtr current_;
   std::filesystem::path output_dir_;
   bool output_dir_ready_ = false;
+  CheckpointCoordinator* checkpoints_ = nullptr;
+  std::size_t checkpoint_index_ = 0;
+  std::uint64_t checkpoint_last_ = 0;      // the last marker taken (a source: injected)
+  std::uint64_t checkpoint_aligning_ = 0;  // the marker being aligned, 0 when none
 };
 
 // The consumer runs on the producer's thread.
@@ -160,6 +194,7 @@ class DirectLink final : public Link {
   void push_end(std::uint64_t /*samples*/, std::uint64_t sequence) override {
     consumer_.deliver_end(port_, sequence);
   }
+  void push_checkpoint(std::uint64_t id) override { consumer_.deliver_checkpoint(port_, id); }
 
  private:
   NodeRunner& consumer_;
@@ -173,6 +208,7 @@ class QueueLink final : public Link {
   void push_batch(BatchPtr&& batch, std::uint64_t sequence) override;
   void push_model(const ModelPtr& model, std::uint64_t sequence) override;
   void push_end(std::uint64_t samples, std::uint64_t sequence) override;
+  void push_checkpoint(std::uint64_t id) override;
 
  private:
   QueuedMessage message(QueuedMessage::Kind kind, std::uint64_t sequence) const;

@@ -248,9 +248,32 @@ RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log)
   fs::create_directory(staging_);
 }
 
+RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log, Resume resume)
+    : output_dir_(std::move(output_dir)),
+      graph_(std::move(graph_name)),
+      id_(std::move(resume.run_id)),
+      started_(std::chrono::system_clock::now()),
+      log_(std::move(log)) {
+  const std::string own = std::string(kStagingPrefix) + id_;
+  staging_ = output_dir_ / own;
+  std::error_code ec;
+  if (!fs::is_directory(staging_, ec)) {
+    throw std::runtime_error("the checkpoint's run " + id_ + " left no " + staging_.string() +
+                             " (its results were published, or a later run set them aside in " +
+                             (output_dir_ / kFailedRunFolder).string() +
+                             "): nothing to resume into");
+  }
+  staging_lock_ = lock_staging(staging_, false);
+  if (staging_lock_ < 0) {
+    throw std::runtime_error(staging_.string() + " is in use by a run that is still going");
+  }
+  FolderLock lock(output_dir_);
+  set_aside_abandoned_staging(output_dir_, own, log_);
+}
+
 RunFolder::~RunFolder() {
   std::error_code ec;
-  if (!finished_) fs::remove_all(staging_, ec);
+  if (!finished_ && !keep_on_failure_) fs::remove_all(staging_, ec);
   // Released last: until then no other run takes the folder for abandoned.
   fs::remove(staging_.string() + ".lock", ec);
   if (staging_lock_ >= 0) ::close(staging_lock_);
@@ -273,6 +296,11 @@ void RunFolder::finish(const RunResult& result) {
   finished_ = true;
   manifest.provenance = provenance_;
   add_network_counts(staging_, manifest);
+  if (manifest.status == "failed" && keep_on_failure_) {
+    log_("driftflow: the run failed; " + staging_.string() +
+         " keeps the output of its last checkpoint (continue with --resume)");
+    return;
+  }
   if (manifest.status == "failed") {
     set_aside(manifest);
     return;

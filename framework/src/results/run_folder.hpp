@@ -27,6 +27,14 @@ class RunFolder {
   // run which is gone left behind is set aside as failed-run/. Throws
   // std::runtime_error when either folder cannot be made.
   RunFolder(std::filesystem::path output_dir, std::string graph_name, Log log);
+  // Resuming a checkpointed run (docs/checkpoint.md): takes over the staging
+  // folder that run `run_id` left when it was killed, with the sinks'
+  // output up to its last checkpoint, and publishes under that run's id.
+  // Throws std::runtime_error when that folder is gone or still in use.
+  struct Resume {
+    std::string run_id;
+  };
+  RunFolder(std::filesystem::path output_dir, std::string graph_name, Log log, Resume resume);
   // Removes the staging folder unless finish() was called.
   ~RunFolder();
   RunFolder(const RunFolder&) = delete;
@@ -36,6 +44,12 @@ class RunFolder {
   const std::string& run_id() const { return id_; }
   // Written into run.json beside the files (cli/run_provenance.hpp).
   void set_provenance(nlohmann::json provenance) { provenance_ = std::move(provenance); }
+
+  // A checkpointed run: when it fails, its staging folder stays where it is
+  // (with the output its last checkpoint covers) for `run --resume`,
+  // instead of being set aside; a later run that does not resume sets it
+  // aside then.
+  void keep_staging_on_failure() { keep_on_failure_ = true; }
 
   // Publishes the run or sets it aside, by `result` (see above). Throws
   // std::runtime_error when the files cannot be moved or the manifest
@@ -58,6 +72,7 @@ class RunFolder {
   nlohmann::json provenance_ = nlohmann::json::object();
   int staging_lock_ = -1;  // flock held on <staging>.lock while this run lives
   bool finished_ = false;
+  bool keep_on_failure_ = false;
 };
 
 }  // namespace driftflow::results

@@ -4,8 +4,10 @@
 // folder, its provenance, and the results published (results/run_folder)
 // when it ends, also when stopped by a signal or failed.
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,11 +16,19 @@
 
 namespace driftflow {
 
+// --checkpoint DIR [--checkpoint-every T] [--resume] (docs/checkpoint.md).
+struct CheckpointRequest {
+  std::filesystem::path dir;
+  std::chrono::nanoseconds every{std::chrono::seconds(10)};
+  bool resume = false;
+};
+
 struct GraphRunOptions {
   std::filesystem::path out_dir;
   std::vector<std::string> overrides;             // as given, for run.json
   const std::atomic<int>* stop_signal = nullptr;  // non-zero: sources stop, graph drains
   std::function<void(const std::string&)> log;    // one line per call; default stderr
+  std::optional<CheckpointRequest> checkpoint;
 };
 
 struct GraphRunOutcome {
@@ -30,6 +40,9 @@ struct GraphRunOutcome {
   // folder would do), or publishing failed after it (exit 1).
   std::string folder_error;
   bool output_folder_problem = false;
+  // Why the run was refused before anything ran (exit 2): a checkpoint
+  // that does not fit (another graph's, finished, damaged, missing).
+  std::string refused;
 };
 
 GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOptions& options);

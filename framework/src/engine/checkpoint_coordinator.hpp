@@ -1,0 +1,70 @@
+#pragma once
+// Aligned checkpoints of one run (docs/checkpoint.md). Sources ask it when
+// to inject the next marker; every node hands it its state when the marker
+// has reached it on every input; when the last node's state for a marker
+// is in (the sinks have synced their output by then), the checkpoint is
+// committed as one file. Called from every worker thread.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "checkpoint/snapshot_file.hpp"
+#include "runtime/run_state.hpp"
+
+namespace driftflow {
+
+struct CheckpointPlan {
+  std::filesystem::path dir;
+  std::chrono::nanoseconds interval{std::chrono::seconds(10)};
+  std::string graph_sha256;
+  std::string run_id;  // the run folder's: its staging folder holds the sinks' output
+  // Set when resuming: every node is restored from it, markers go on from its id.
+  std::optional<checkpoint::Snapshot> resume_from;
+};
+
+class CheckpointCoordinator {
+ public:
+  struct NodeIdentity {
+    std::string name;
+    std::string plugin;
+    std::string version;
+  };
+  CheckpointCoordinator(const CheckpointPlan& plan, std::vector<NodeIdentity> nodes,
+                        RunShared& shared);
+
+  // For a source that injected `last` so far: the marker to inject now, or
+  // 0 when none is due. Every source injects 1, 2, 3, ... in turn (a
+  // source that was blocked catches up one per call), so the markers of
+  // one id meet at every join.
+  std::uint64_t due(std::uint64_t last) const;
+  // The id the run's markers start after (the resumed checkpoint's).
+  std::uint64_t first_id() const { return base_; }
+  // Node `node`'s state at marker `id`; commits the checkpoint when it is
+  // the last one missing. A commit that fails fails the run.
+  void deliver(std::size_t node, std::uint64_t id, std::vector<std::byte> state);
+  // The node has finished: no later checkpoint can hold its state, so
+  // none after its last one is committed.
+  void node_done(std::size_t node);
+  std::uint64_t committed() const;
+
+ private:
+  void commit(std::uint64_t id, std::vector<std::optional<std::vector<std::byte>>>& states);
+
+  CheckpointPlan plan_;
+  std::vector<NodeIdentity> nodes_;
+  RunShared& shared_;
+  std::uint64_t base_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  mutable std::mutex mutex_;
+  std::map<std::uint64_t, std::vector<std::optional<std::vector<std::byte>>>> pending_;
+  std::vector<bool> done_;
+  std::uint64_t committed_ = 0;
+};
+
+}  // namespace driftflow
