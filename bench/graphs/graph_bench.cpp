@@ -12,6 +12,10 @@
 //                   view costs the graph
 //   BM_Paced10kHz   a simulated sensor paced at 10 kHz -> centering ->
 //                   ar_kalman -> null_sink, alone and monitored: CPU per sample
+//   BM_Checkpoint   the chain without checkpoints and with one every 10 ms
+//                   (--checkpoint-every 10ms: markers, every node's state,
+//                   one file written and synced each time), at batch 64
+//                   and 4096: what checkpoints cost the graph
 // One iteration runs a graph to the end; wall-clock time, since the work
 // happens on the engine's threads. cpu_ns_per_sample adds the CPU time of
 // all threads of the process: on a loaded machine wall time mostly measures
@@ -20,6 +24,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -181,9 +186,11 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-void run(benchmark::State& state, const ResolvedGraph& graph) {
+void run(benchmark::State& state, const ResolvedGraph& graph,
+         const CheckpointPlan* checkpoint = nullptr) {
   RunOptions options;
   options.output_dir = scratch().dir();
+  options.checkpoint = checkpoint;
   std::string last_log;
   options.log = [&](const std::string& line) { last_log = line; };
   const RunResult result = run_graph(graph, options);
@@ -206,13 +213,14 @@ void per_sample(benchmark::State& state, std::size_t n, std::size_t batch, doubl
 
 // Runs `make()` to the end once per iteration, wall and CPU time per sample.
 template <class MakeGraph>
-void time_graph(benchmark::State& state, std::size_t n, std::size_t batch, MakeGraph make) {
+void time_graph(benchmark::State& state, std::size_t n, std::size_t batch, MakeGraph make,
+                const CheckpointPlan* checkpoint = nullptr) {
   try {
     const ResolvedGraph graph = make();
     double cpu_s = 0.0;
     for (auto _ : state) {
       const double t0 = process_cpu_seconds();
-      run(state, graph);
+      run(state, graph, checkpoint);
       cpu_s += process_cpu_seconds() - t0;
     }
     per_sample(state, n, batch, cpu_s);
@@ -270,6 +278,21 @@ void BM_Paced10kHz(benchmark::State& state) {
   state.counters["monitor"] = monitor ? 1 : 0;
 }
 
+void BM_Checkpoint(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const bool on = state.range(1) != 0;
+  const std::size_t n = std::size_t{1} << 23;
+  CheckpointPlan plan;
+  plan.dir = scratch().dir() / "checkpoint";
+  plan.interval = std::chrono::milliseconds(10);
+  plan.graph_sha256 = "bench";
+  plan.run_id = "bench";
+  time_graph(
+      state, n, batch, [&] { return chain(scratch().input(n), batch); },
+      on ? &plan : nullptr);
+  state.counters["checkpoint_every_ms"] = on ? 10 : 0;
+}
+
 BENCHMARK(BM_BenchChain)
     ->ArgName("batch")
     ->Arg(1)
@@ -294,6 +317,15 @@ BENCHMARK(BM_GraphStartup)->UseRealTime()->Unit(benchmark::kMillisecond);
 // Alone and monitored side by side, per batch size, so one run gives the ratio.
 BENCHMARK(BM_Monitor)
     ->ArgNames({"batch", "monitor"})
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({4096, 0})
+    ->Args({4096, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+// Without and with checkpoints side by side, per batch size: one run gives the ratio.
+BENCHMARK(BM_Checkpoint)
+    ->ArgNames({"batch", "checkpoint"})
     ->Args({64, 0})
     ->Args({64, 1})
     ->Args({4096, 0})
