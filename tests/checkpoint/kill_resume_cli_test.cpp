@@ -3,6 +3,8 @@
 // that was never interrupted: filtered.csv byte for byte, and every JSON
 // result (allan.json's curves, kalman.json, centering.json,
 // identify.json) equal value for value (docs/checkpoint.md).
+#include <signal.h>
+
 #include <chrono>
 #include <random>
 #include <thread>
@@ -28,6 +30,10 @@ std::uint64_t committed_id(const fs::path& dir) {
 struct KillPlan {
   int kills = 3;
   std::string every = "100ms";
+  // Each kill comes at a random moment up to this long after that
+  // process's first checkpoint of its own: the kills of one test together
+  // take less than the paced run, so each lands before its end.
+  std::chrono::milliseconds latest = 400ms;
 };
 
 // Runs `graph_args` (the graph and its --set options) once uninterrupted
@@ -44,9 +50,7 @@ void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::str
     all.insert(all.end(), extra.begin(), extra.end());
     return all;
   };
-  const auto started = std::chrono::steady_clock::now();
   const auto reference = testing::run_cli(args(plain, {}));
-  const auto plain_time = std::chrono::steady_clock::now() - started;
   ASSERT_EQ(reference.exit_code, 0) << reference.out;
 
   const unsigned seed = std::random_device{}();
@@ -60,29 +64,20 @@ void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::str
     if (k > 0) extra.push_back("--resume");
     const fs::path log = scratch / ("run" + std::to_string(k) + ".log");
     testing::Child child = testing::spawn_cli(args(killed, extra), log);
-    // The first run is killed after its first checkpoint, a resumed one
-    // once it has restored its nodes; each at a random moment of the rest
-    // of a run (half an uninterrupted run's length at most).
+    // Each process is killed after a checkpoint of its own (so every
+    // resumed run commits too), at a random moment after it.
     ASSERT_TRUE(testing::wait_until(
-        [&] {
-          const bool ready =
-              k == 0 ? committed_id(state) > 0
-                     : testing::read_text(log).find("resuming run") != std::string::npos;
-          return ready || !testing::running(child);
-        },
-        120s))
+        [&] { return committed_id(state) > last || !testing::running(child); }, 120s))
         << testing::read_text(log);
     ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before it could be killed:\n"
                                          << testing::read_text(log);
-    std::uniform_real_distribution<double> fraction(0.0, 0.5);
-    std::this_thread::sleep_for(
-        std::chrono::duration_cast<std::chrono::milliseconds>(plain_time * fraction(rng)));
+    std::uniform_int_distribution<long> moment(0, plan.latest.count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(moment(rng)));
     ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before its kill:\n"
                                          << testing::read_text(log);
     testing::kill_hard(child);
     const std::uint64_t now = committed_id(state);
-    ASSERT_GE(now, last) << testing::read_text(log);
-    ASSERT_GT(now, 0u) << testing::read_text(log);
+    ASSERT_GT(now, last) << testing::read_text(log);
     last = now;
   }
   std::vector<std::string> extra(checkpointed.begin(), checkpointed.end());
@@ -119,13 +114,17 @@ TEST(KillResume, StreamingChainKilledThreeTimesEqualsAnUninterruptedRun) {
   kill_resume_and_compare(scratch.path(),
                           {(scratch.path() / "g.pbtxt").string(), "--set", "source.realtime=true",
                            "--set", "source.sample_rate_hz=250000"},
-                          {3, "100ms"});
+                          {3, "100ms", 400ms});
   // The stream was cut at each kill: the csv goes on from the committed row.
   const auto rows = testing::read_sink_samples(scratch.path() / "killed" / "filtered.csv");
   ASSERT_EQ(rows.size(), 1'000'000u);
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
 }
 
+// graphs/static_drift.pbtxt with a running mean and the identifier on
+// windows of 50,000 samples: a model reaches ar_kalman's model input every
+// window while samples flow, so checkpoints hold the identifier's window,
+// ar_kalman's model and filters, the held batches and allan's record.
 TEST(KillResume, StaticDriftGraphKilledTwiceEqualsAnUninterruptedRun) {
   if (!plugins_built({"file_source", "centering", "model_identifier", "ar_kalman", "allan_sink",
                       "csv_sink"})) {
@@ -133,12 +132,121 @@ TEST(KillResume, StaticDriftGraphKilledTwiceEqualsAnUninterruptedRun) {
   }
   testing::ScratchDir scratch("kill_static");
   write_record(scratch.path() / "record.csv", 200'000);
-  kill_resume_and_compare(
-      scratch.path(),
-      {std::string(DRIFTFLOW_SOURCE_DIR) + "/graphs/static_drift.pbtxt", "--set",
-       "source.path=" + (scratch.path() / "record.csv").string(), "--set", "source.realtime=true",
-       "--set", "source.sample_rate_hz=200000"},
-      {2, "100ms"});
+  kill_resume_and_compare(scratch.path(),
+                          {std::string(DRIFTFLOW_SOURCE_DIR) + "/graphs/static_drift.pbtxt",
+                           "--set", "source.path=" + (scratch.path() / "record.csv").string(),
+                           "--set", "source.realtime=true", "--set", "source.sample_rate_hz=100000",
+                           "--set", "center.mode=running", "--set", "identify.window=50000"},
+                          {2, "100ms", 300ms});
+}
+
+// Two sources on threads of their own meet at allan_sink: markers of one
+// checkpoint align across independent threads (a paced record and a
+// paced simulator, in batches of other sizes).
+TEST(KillResume, AJoinOfTwoSourcesKilledTwiceEqualsAnUninterruptedRun) {
+  if (!plugins_built({"file_source", "mems_sim_source", "allan_sink", "csv_sink"})) {
+    GTEST_SKIP() << "the join graph's plugins are not built";
+  }
+  testing::ScratchDir scratch("kill_join");
+  write_record(scratch.path() / "record.csv", 200'000);
+  testing::write_text(scratch.path() / "g.pbtxt", R"(name: "join"
+node { name: "record" plugin: "file_source" output_stream: "a"
+  param { key: "path" value: ")" + (scratch.path() / "record.csv").string() +
+                                                      R"(" }
+  param { key: "sample_rate_hz" value: "100000" } param { key: "unit" value: "m/s^2" }
+  param { key: "batch_size" value: "1000" } param { key: "realtime" value: "true" } }
+node { name: "sim" plugin: "mems_sim_source" output_stream: "b"
+  param { key: "sample_rate_hz" value: "100000" } param { key: "samples" value: "150000" }
+  param { key: "white_density" value: "0.002" } param { key: "ar_phi" value: "0.9" }
+  param { key: "ar_sigma" value: "0.001" } param { key: "seed" value: "7" }
+  param { key: "batch_size" value: "250" } param { key: "realtime" value: "true" } }
+node { name: "allan" plugin: "allan_sink" input_stream: "raw:a" input_stream: "filtered:b"
+  param { key: "tau" value: "octave" } }
+node { name: "csv" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "a.csv" } }
+)");
+  kill_resume_and_compare(scratch.path(), {(scratch.path() / "g.pbtxt").string()},
+                          {2, "100ms", 300ms});
+}
+
+// SIGTERM (a host shutting down) before the end of a replay: nothing is
+// published as partial; the run is kept, and --resume finishes it.
+TEST(KillResume, SigtermBeforeTheEndKeepsTheRunForResume) {
+  if (!plugins_built(kStreamingPlugins))
+    GTEST_SKIP() << "the streaming chain's plugins are not built";
+  testing::ScratchDir scratch("sigterm");
+  const fs::path dir = scratch.path();
+  write_record(dir / "record.csv", 400'000);
+  testing::write_text(dir / "g.pbtxt", streaming_graph(dir / "record.csv"));
+  const std::vector<std::string> graph{"run",   (dir / "g.pbtxt").string(),
+                                       "--set", "source.realtime=true",
+                                       "--set", "source.sample_rate_hz=100000"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> all = graph;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  };
+  ASSERT_EQ(testing::run_cli(with({"--out", (dir / "plain").string()})).exit_code, 0);
+  const std::vector<std::string> checkpointed{"--out",
+                                              (dir / "out").string(),
+                                              "--checkpoint",
+                                              (dir / "state").string(),
+                                              "--checkpoint-every",
+                                              "100ms"};
+  testing::Child child = testing::spawn_cli(with(checkpointed), dir / "term.log");
+  ASSERT_TRUE(testing::wait_until([&] { return committed_id(dir / "state") > 0; }, 60s));
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(testing::running(child));
+  ::kill(child.pid, SIGTERM);
+  EXPECT_EQ(testing::wait_exit(child), 143);
+  EXPECT_NE(testing::read_text(dir / "term.log")
+                .find("before the end of its input; nothing published: continue it with --resume"),
+            std::string::npos)
+      << testing::read_text(dir / "term.log");
+  EXPECT_FALSE(fs::exists(dir / "out" / "run.json"));
+  auto resume = checkpointed;
+  resume.push_back("--resume");
+  const auto resumed = testing::run_cli(with(resume));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_EQ(published_results(dir / "out"), published_results(dir / "plain"));
+}
+
+// Killed after publishing but before the checkpoint said so: --resume
+// finds the run's results in OUT, runs nothing and marks DIR finished.
+TEST(KillResume, ARunKilledAfterPublishingIsNotRunAgain) {
+  if (!plugins_built(kStreamingPlugins))
+    GTEST_SKIP() << "the streaming chain's plugins are not built";
+  testing::ScratchDir scratch("published");
+  const fs::path dir = scratch.path();
+  write_record(dir / "record.csv", 100'000);
+  testing::write_text(dir / "g.pbtxt", streaming_graph(dir / "record.csv"));
+  const std::vector<std::string> args{"run",
+                                      (dir / "g.pbtxt").string(),
+                                      "--set",
+                                      "source.realtime=true",
+                                      "--set",
+                                      "source.sample_rate_hz=100000",
+                                      "--out",
+                                      (dir / "out").string(),
+                                      "--checkpoint",
+                                      (dir / "state").string(),
+                                      "--checkpoint-every",
+                                      "100ms"};
+  testing::Child child = testing::spawn_cli(args, dir / "run.log");
+  ASSERT_TRUE(testing::wait_until([&] { return committed_id(dir / "state") > 0; }, 60s));
+  const std::string unfinished = testing::read_text(dir / "state" / "checkpoint");
+  ASSERT_EQ(testing::wait_exit(child), 0) << testing::read_text(dir / "run.log");
+  const std::string published = testing::read_text(dir / "out" / "run.json");
+  // The state of a kill between the last rename into OUT and DIR's update.
+  testing::write_text(dir / "state" / "checkpoint", unfinished);
+  auto resume = args;
+  resume.push_back("--resume");
+  const auto r = testing::run_cli(resume);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("had published its results"), std::string::npos) << r.out;
+  EXPECT_EQ(testing::read_text(dir / "out" / "run.json"), published);
+  const auto again = testing::run_cli(resume);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.out.find("finished and published its results"), std::string::npos) << again.out;
 }
 
 }  // namespace

@@ -35,7 +35,16 @@ class Refusal : public ::testing::Test {
         testing::spawn_cli({"run", graph().string(), "--out", out().string(), "--checkpoint",
                             state().string(), "--checkpoint-every", "20ms"},
                            dir() / "killed.log");
-    ASSERT_TRUE(testing::wait_until([&] { return fs::exists(state() / "checkpoint"); }, 60s))
+    ASSERT_TRUE(testing::wait_until(
+        [&] {
+          try {
+            const auto snapshot = checkpoint::read_snapshot(state());
+            return snapshot && snapshot->id > 0;
+          } catch (const std::exception&) {
+            return false;
+          }
+        },
+        60s))
         << testing::read_text(dir() / "killed.log");
     testing::kill_hard(child);
     const auto snapshot = checkpoint::read_snapshot(state());
@@ -98,6 +107,22 @@ TEST_F(Refusal, TheKilledRunsOutputSetAsideByAnotherRun) {
   ASSERT_EQ(run({}).exit_code, 0);
   expect_refused(run({"--checkpoint", state().string(), "--resume"}), 2,
                  "cannot resume: the checkpoint's run");
+}
+
+TEST_F(Refusal, AFolderAnotherRunIsUsing) {
+  testing::Child child =
+      testing::spawn_cli({"run", graph().string(), "--out", out().string(), "--checkpoint",
+                          state().string(), "--set", "source.realtime=true"},
+                         dir() / "first.log");
+  ASSERT_TRUE(testing::wait_until([&] { return fs::exists(state() / "checkpoint"); }, 60s));
+  expect_refused(testing::run_cli({"run", graph().string(), "--out", (dir() / "other").string(),
+                                   "--checkpoint", state().string()}),
+                 2, "is in use by another run (one checkpoint folder per run)");
+  testing::kill_hard(child);
+  // Killed before its first checkpoint (10 s): nothing to resume, and a
+  // fresh start may replace it.
+  expect_refused(run({"--checkpoint", state().string(), "--resume"}), 2,
+                 "stopped before its first one), so there is nothing to resume");
 }
 
 TEST_F(Refusal, ANodeThatCannotSaveItsState) {

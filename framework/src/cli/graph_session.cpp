@@ -198,7 +198,12 @@ int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options) 
     std::cerr << "driftflow: graph '" << graph.name << "' failed: " << outcome.run.error << '\n';
   }
   if (!outcome.folder_error.empty()) std::cerr << "driftflow: " << outcome.folder_error << '\n';
-  if (outcome.exit_code > 128) {
+  if (outcome.kept_for_resume) {
+    std::cerr << "driftflow: stopped by signal " << outcome.exit_code - 128
+              << " before the end of its input; nothing published: continue it with --resume "
+              << "(checkpoint " << outcome.run.checkpoint_committed << " in "
+              << options.checkpoint_dir << ")\n";
+  } else if (outcome.exit_code > 128) {
     std::cerr << "driftflow: stopped by signal " << outcome.exit_code - 128
               << "; sources stopped, results written\n";
   }

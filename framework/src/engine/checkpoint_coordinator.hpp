@@ -39,29 +39,37 @@ class CheckpointCoordinator {
                         RunShared& shared);
 
   // For a source that injected `last` so far: the marker to inject now, or
-  // 0 when none is due. Every source injects 1, 2, 3, ... in turn (a
-  // source that was blocked catches up one per call), so the markers of
-  // one id meet at every join.
-  std::uint64_t due(std::uint64_t last) const;
+  // 0 when none is due. One checkpoint is in flight at a time: the next is
+  // triggered an interval after the previous one, once that one has been
+  // committed, and every source injects the triggered one. So the markers
+  // of one id meet at every join, and a fast source waits at a join for a
+  // slow one at most once per interval, never once per batch.
+  std::uint64_t due(std::uint64_t last);
   // The id the run's markers start after (the resumed checkpoint's).
   std::uint64_t first_id() const { return base_; }
   // Node `node`'s state at marker `id`; commits the checkpoint when it is
   // the last one missing. A commit that fails fails the run.
   void deliver(std::size_t node, std::uint64_t id, std::vector<std::byte> state);
   // The node has finished: no later checkpoint can hold its state, so
-  // none after its last one is committed.
+  // none is triggered or committed after it.
   void node_done(std::size_t node);
   std::uint64_t committed() const;
 
  private:
-  void commit(std::uint64_t id, std::vector<std::optional<std::vector<std::byte>>>& states);
+  void commit(std::uint64_t id, std::vector<std::optional<std::vector<std::byte>>> states);
 
-  CheckpointPlan plan_;
+  // What commits need of the plan (not its resume snapshot, which can be large).
+  std::filesystem::path dir_;
+  std::chrono::nanoseconds interval_;
+  std::string graph_sha256_;
+  std::string run_id_;
   std::vector<NodeIdentity> nodes_;
   RunShared& shared_;
   std::uint64_t base_ = 0;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   mutable std::mutex mutex_;
+  std::uint64_t triggered_ = 0;
+  std::chrono::steady_clock::time_point triggered_at_ = std::chrono::steady_clock::now();
+  bool any_done_ = false;  // then nothing can be committed any more
   std::map<std::uint64_t, std::vector<std::optional<std::vector<std::byte>>>> pending_;
   std::vector<bool> done_;
   std::uint64_t committed_ = 0;

@@ -47,7 +47,7 @@ std::vector<PortRef> delivery_order(const ResolvedGraph& graph, const ResolvedSt
 
 // Every node takes part (a node that cannot save its state is refused,
 // named), restored first when resuming. False when the run cannot start.
-bool take_part_in_checkpoints(const ResolvedGraph& graph, const CheckpointPlan& plan,
+bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
                               const std::vector<std::unique_ptr<NodeRunner>>& runners,
                               RunShared& shared,
                               std::optional<CheckpointCoordinator>& coordinator) {
@@ -57,8 +57,9 @@ bool take_part_in_checkpoints(const ResolvedGraph& graph, const CheckpointPlan& 
     const auto& info = node.plugin->info();
     if (!runners[k]->can_checkpoint()) {
       shared.fail(node.name, "cannot take part in checkpoints: plugin '" + info.name + "' " +
-                                 info.version + " does not save its state (run without " +
-                                 "--checkpoint, or leave this node out)");
+                                 info.version + " cannot save its state, or not as configured " +
+                                 "(file_source reading a pipe, say); run without --checkpoint, " +
+                                 "or leave this node out");
       return false;
     }
     identities.push_back({node.name, info.name, info.version});
@@ -90,6 +91,7 @@ bool take_part_in_checkpoints(const ResolvedGraph& graph, const CheckpointPlan& 
     }
   }
   coordinator.emplace(plan, std::move(identities), shared);
+  plan.resume_from.reset();
   for (std::size_t k = 0; k < runners.size(); ++k) {
     runners[k]->take_part_in_checkpoints(*coordinator, k);
   }
@@ -227,6 +229,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
   pools.clear();
   RunResult result = shared.result();
   result.threads = threads;
+  if (checkpoints) result.checkpoint_committed = checkpoints->committed();
   return result;
 }
 

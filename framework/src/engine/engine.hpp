@@ -30,8 +30,9 @@ struct RunOptions {
   // cache when read.
   std::size_t queue_bytes = 256 * 1024;
   // Aligned checkpoints into plan->dir, and a resumption from one
-  // (docs/checkpoint.md); null: none.
-  const CheckpointPlan* checkpoint = nullptr;
+  // (docs/checkpoint.md); null: none. Its resume_from is released once the
+  // nodes are restored (it holds every node's state).
+  CheckpointPlan* checkpoint = nullptr;
 };
 
 RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options);

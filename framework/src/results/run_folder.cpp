@@ -246,6 +246,8 @@ RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log)
   }
   fs::remove_all(staging_);
   fs::create_directory(staging_);
+  // Its entry must survive a crash: a checkpoint may point into it.
+  sync_folder(output_dir_);
 }
 
 RunFolder::RunFolder(fs::path output_dir, std::string graph_name, Log log, Resume resume)
@@ -297,8 +299,8 @@ void RunFolder::finish(const RunResult& result) {
   manifest.provenance = provenance_;
   add_network_counts(staging_, manifest);
   if (manifest.status == "failed" && keep_on_failure_) {
-    log_("driftflow: the run failed; " + staging_.string() +
-         " keeps the output of its last checkpoint (continue with --resume)");
+    log_("driftflow: " + staging_.string() +
+         " keeps the failed run's output up to its last checkpoint (continue with --resume)");
     return;
   }
   if (manifest.status == "failed") {

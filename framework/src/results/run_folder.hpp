@@ -50,6 +50,11 @@ class RunFolder {
   // instead of being set aside; a later run that does not resume sets it
   // aside then.
   void keep_staging_on_failure() { keep_on_failure_ = true; }
+  // Publishes nothing and keeps the staging folder as it is, for --resume.
+  void keep_for_resume() {
+    keep_on_failure_ = true;
+    finished_ = true;
+  }
 
   // Publishes the run or sets it aside, by `result` (see above). Throws
   // std::runtime_error when the files cannot be moved or the manifest

@@ -5,6 +5,7 @@
 // either.
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -21,6 +22,9 @@ struct RunResult {
   // "node 'source': replay stopped after N of M samples", one per report of
   // a node whose results cover less than its input; empty for a whole run.
   std::vector<std::string> partial;
+  // With checkpoints: the last checkpoint committed for this run (the
+  // resumed one when none was committed since), 0 when none ever was.
+  std::uint64_t checkpoint_committed = 0;
 };
 
 struct RunShared {

@@ -1,17 +1,14 @@
 #include "session/graph_run.hpp"
 
-#include <google/protobuf/text_format.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <optional>
 
-#include "checkpoint/snapshot_file.hpp"
 #include "engine/engine.hpp"
 #include "results/run_folder.hpp"
-#include "results/sha256.hpp"
+#include "session/checkpoint_session.hpp"
 #include "session/quoted.hpp"
 #include "session/run_provenance.hpp"
 
@@ -36,49 +33,6 @@ std::optional<std::string> unusable_output_folder(const std::filesystem::path& d
 // A Graphviz quoted string; a line break in the text becomes Graphviz's \n.
 std::string dot_id(const std::string& text) { return quoted(text); }
 
-// What a checkpoint belongs to: the graph as resolved (its parameters,
-// --set overrides applied), so a checkpoint of other parameters is refused.
-std::string graph_sha256(const ResolvedGraph& graph) {
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(graph.config, &text);
-  return results::sha256_of_text(text);
-}
-
-// The checkpoint a run with --checkpoint starts from (nullopt: from the
-// beginning); throws std::runtime_error with what the user must do when
-// DIR does not fit the request.
-std::optional<checkpoint::Snapshot> checkpoint_to_resume(const CheckpointRequest& request,
-                                                         const std::string& graph_hash,
-                                                         const std::filesystem::path& out_dir) {
-  const std::string dir = request.dir.string();
-  auto existing = checkpoint::read_snapshot(request.dir);
-  if (!request.resume) {
-    if (existing && !existing->finished) {
-      throw std::runtime_error(dir + " holds checkpoint " + std::to_string(existing->id) +
-                               " of run " + existing->run_id +
-                               ", which did not finish: continue it with --resume, or remove " +
-                               dir + " to start over");
-    }
-    return std::nullopt;
-  }
-  if (!existing) {
-    throw std::runtime_error(dir +
-                             " holds no committed checkpoint, so there is nothing to resume " +
-                             "(run without --resume to start from the beginning)");
-  }
-  if (existing->finished) {
-    throw std::runtime_error("the run of " + dir + " (" + existing->run_id +
-                             ") finished and published its results in " + out_dir.string() +
-                             ": nothing to resume");
-  }
-  if (existing->graph_sha256 != graph_hash) {
-    throw std::runtime_error(dir + " is a checkpoint of another graph or other parameters " +
-                             "(its graph's SHA-256 " + existing->graph_sha256 + ", this one's " +
-                             graph_hash + "): it cannot be resumed with this graph");
-  }
-  return existing;
-}
-
 }  // namespace
 
 GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOptions& options) {
@@ -94,53 +48,60 @@ GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOption
                                : std::function<void(const std::string&)>(
                                      [](const std::string& line) { std::cerr << line << '\n'; });
   std::optional<results::RunFolder> folder;
-  CheckpointPlan plan;
+  std::optional<CheckpointSession> checkpoints;
   if (options.checkpoint) {
-    const auto refuse = [&](const std::string& why) {
-      outcome.exit_code = 2;
-      outcome.refused = why;
-      return outcome;
-    };
-    for (const auto& [name, stream] : graph.streams) {
-      if (stream.network_binding) {
-        return refuse("stream '" + name + "' is a network stream: checkpoints cover graphs " +
-                      "without network streams for now (docs/checkpoint.md)");
-      }
-    }
-    plan.dir = options.checkpoint->dir;
-    plan.interval = options.checkpoint->every;
-    plan.graph_sha256 = graph_sha256(graph);
     try {
-      plan.resume_from =
-          checkpoint_to_resume(*options.checkpoint, plan.graph_sha256, options.out_dir);
-    } catch (const std::exception& e) {
-      return refuse(e.what());
+      checkpoints.emplace(*options.checkpoint, graph, options.out_dir);
+    } catch (const CheckpointRefused& e) {
+      outcome.exit_code = 2;
+      outcome.refused = e.what();
+      return outcome;
+    }
+    if (checkpoints->already_published()) {
+      // Killed after publishing, before DIR was told: nothing is left to run.
+      try {
+        checkpoints->published();
+      } catch (const std::exception& e) {
+        outcome.exit_code = 1;
+        outcome.folder_error = "checkpoint: cannot mark the run finished: " + std::string(e.what());
+        return outcome;
+      }
+      log("driftflow: run " + checkpoints->resumed_run() + " had published its results in " +
+          options.out_dir.string() + " before it stopped; " + options.checkpoint->dir.string() +
+          " now says it finished");
+      return outcome;
     }
   }
   try {
-    if (plan.resume_from) {
+    if (checkpoints && checkpoints->resuming()) {
       folder.emplace(options.out_dir, graph.name, log,
-                     results::RunFolder::Resume{plan.resume_from->run_id});
+                     results::RunFolder::Resume{checkpoints->resumed_run()});
     } else {
       folder.emplace(options.out_dir, graph.name, log);
     }
   } catch (const std::exception& e) {
-    if (!plan.resume_from) return folder_problem(e.what());
+    if (!checkpoints || !checkpoints->resuming()) return folder_problem(e.what());
     outcome.exit_code = 2;
     outcome.refused = "cannot resume: " + std::string(e.what());
     return outcome;
   }
   auto provenance = run_provenance(graph, options.overrides);
-  if (options.checkpoint) {
-    folder->keep_staging_on_failure();
-    plan.run_id = folder->run_id();
+  if (checkpoints) {
     provenance["checkpoint"] = {
         {"dir", options.checkpoint->dir.string()},
         {"every_s", std::chrono::duration<double>(options.checkpoint->every).count()},
-        {"resumed_from", plan.resume_from ? plan.resume_from->id : 0}};
-    if (plan.resume_from) {
-      log("driftflow: resuming run " + plan.run_id + " from checkpoint " +
-          std::to_string(plan.resume_from->id) + " in " + plan.dir.string());
+        {"resumed_from", checkpoints->resumed_id()}};
+    try {
+      if (checkpoints->resuming()) {
+        log("driftflow: resuming run " + checkpoints->resumed_run() + " from checkpoint " +
+            std::to_string(checkpoints->resumed_id()) + " in " + options.checkpoint->dir.string());
+      } else {
+        checkpoints->started(folder->run_id());
+      }
+    } catch (const std::exception& e) {
+      outcome.exit_code = 2;
+      outcome.refused = "checkpoint: " + std::string(e.what());
+      return outcome;
     }
   }
   folder->set_provenance(std::move(provenance));
@@ -148,9 +109,20 @@ GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOption
   run.output_dir = folder->staging();
   run.stop_signal = options.stop_signal;
   if (options.log) run.log = options.log;
-  if (options.checkpoint) run.checkpoint = &plan;
+  if (checkpoints) run.checkpoint = &checkpoints->plan();
   outcome.run = run_graph(graph, run);
   outcome.exit_code = outcome.run.exit_code;
+  const bool has_checkpoint =
+      checkpoints && (outcome.run.checkpoint_committed > 0 || checkpoints->resuming());
+  // A replay stopped by a signal before its end, with a checkpoint to go on
+  // from: kept for --resume rather than published as partial (a host that
+  // shuts down sends SIGTERM before SIGKILL).
+  if (has_checkpoint && outcome.exit_code > 128 && !outcome.run.partial.empty()) {
+    folder->keep_for_resume();
+    outcome.kept_for_resume = true;
+    return outcome;
+  }
+  if (has_checkpoint) folder->keep_staging_on_failure();
   try {
     folder->finish(outcome.run);
   } catch (const std::exception& e) {
@@ -158,14 +130,11 @@ GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOption
     outcome.folder_error = "output folder " + options.out_dir.string() + ": " + e.what();
   }
   // Published: the checkpoint says so, and a --resume is refused.
-  if (options.checkpoint && outcome.exit_code != 1) {
+  if (checkpoints && outcome.exit_code != 1) {
     try {
-      checkpoint::Snapshot done;
-      done.graph_sha256 = plan.graph_sha256;
-      done.run_id = plan.run_id;
-      done.finished = true;
-      checkpoint::write_snapshot(plan.dir, done);
+      checkpoints->published();
     } catch (const std::exception& e) {
+      outcome.exit_code = 1;
       outcome.folder_error = "checkpoint: cannot mark the run finished: " + std::string(e.what());
     }
   }

@@ -43,6 +43,9 @@ struct GraphRunOutcome {
   // Why the run was refused before anything ran (exit 2): a checkpoint
   // that does not fit (another graph's, finished, damaged, missing).
   std::string refused;
+  // Stopped by a signal before the end of its input, with a checkpoint: not
+  // published, its staging folder kept for --resume.
+  bool kept_for_resume = false;
 };
 
 GraphRunOutcome run_and_publish(const ResolvedGraph& graph, const GraphRunOptions& options);
