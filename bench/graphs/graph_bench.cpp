@@ -187,7 +187,7 @@ double process_cpu_seconds() {
 }
 
 void run(benchmark::State& state, const ResolvedGraph& graph,
-         const CheckpointPlan* checkpoint = nullptr) {
+         CheckpointPlan* checkpoint = nullptr) {
   RunOptions options;
   options.output_dir = scratch().dir();
   options.checkpoint = checkpoint;
@@ -214,7 +214,7 @@ void per_sample(benchmark::State& state, std::size_t n, std::size_t batch, doubl
 // Runs `make()` to the end once per iteration, wall and CPU time per sample.
 template <class MakeGraph>
 void time_graph(benchmark::State& state, std::size_t n, std::size_t batch, MakeGraph make,
-                const CheckpointPlan* checkpoint = nullptr) {
+                CheckpointPlan* checkpoint = nullptr) {
   try {
     const ResolvedGraph graph = make();
     double cpu_s = 0.0;
@@ -288,8 +288,7 @@ void BM_Checkpoint(benchmark::State& state) {
   plan.graph_sha256 = "bench";
   plan.run_id = "bench";
   time_graph(
-      state, n, batch, [&] { return chain(scratch().input(n), batch); },
-      on ? &plan : nullptr);
+      state, n, batch, [&] { return chain(scratch().input(n), batch); }, on ? &plan : nullptr);
   state.counters["checkpoint_every_ms"] = on ? 10 : 0;
 }
 

@@ -45,6 +45,13 @@ Streams restore_streams(driftflow::StateReader& in) {
     s.rate = in.value<double>();
     s.channels = in.value<std::uint32_t>();
     if (s.channels == 0) throw std::runtime_error("saved state has a stream without channels");
+    // Each channel's run takes at least its 8-byte length: a count the
+    // remaining bytes cannot hold is refused before reserve() allocates.
+    if (s.channels > in.remaining() / sizeof(std::uint64_t)) {
+      throw std::runtime_error("saved state: " + std::to_string(s.channels) +
+                               " channels in stream '" + s.label + "', more than its " +
+                               std::to_string(in.remaining()) + " remaining bytes can hold");
+    }
     s.series.reserve(s.channels);
     for (unsigned c = 0; c < s.channels; ++c) {
       s.series.push_back(in.values<double>());

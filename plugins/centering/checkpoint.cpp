@@ -1,17 +1,35 @@
 #include "checkpoint.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <driftflow/batch_state.hpp>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 namespace centering {
 namespace {
 
 using driftflow::StateReader;
 using driftflow::StateWriter;
+using ModeValue = std::underlying_type_t<Mode>;
+
+// A flag is saved as one byte, 0 or 1: anything else is not a state this
+// plugin wrote, and is refused rather than read into a bool.
+void save_flag(StateWriter& out, bool flag) { out.value<std::uint8_t>(flag ? 1 : 0); }
+
+bool restore_flag(StateReader& in, const char* what) {
+  const auto byte = in.value<std::uint8_t>();
+  if (byte > 1) {
+    throw std::runtime_error(std::string("saved state: ") + what + " is " + std::to_string(byte) +
+                             ", not 0 or 1");
+  }
+  return byte == 1;
+}
 
 void save_config(StateWriter& out, const Config& c) {
-  out.value(c.mode);
+  out.value<ModeValue>(static_cast<ModeValue>(c.mode));
   out.value(c.channels);
   out.value(c.first_samples);
   out.value(c.time_constant_s);
@@ -21,8 +39,22 @@ void save_config(StateWriter& out, const Config& c) {
 
 Config restore_config(StateReader& in) {
   Config c;
-  c.mode = in.value<Mode>();
+  const auto mode = in.value<ModeValue>();
+  if (mode < static_cast<ModeValue>(Mode::kAll) || mode > static_cast<ModeValue>(Mode::kFixed)) {
+    throw std::runtime_error("saved state: centering mode " + std::to_string(mode) +
+                             " is not one of the modes");
+  }
+  c.mode = static_cast<Mode>(mode);
   c.channels = in.value<unsigned>();
+  // The Centering constructor allocates five vectors of `channels`; the
+  // snapshot that follows holds five of them too (a double or an int per
+  // channel each), so a channel count the remaining bytes cannot hold is
+  // not one save() wrote.
+  if (c.channels > in.remaining() / sizeof(double)) {
+    throw std::runtime_error("saved state: " + std::to_string(c.channels) +
+                             " channels, more than its " + std::to_string(in.remaining()) +
+                             " remaining bytes can hold");
+  }
   c.first_samples = in.value<std::uint64_t>();
   c.time_constant_s = in.value<double>();
   c.sample_rate_hz = in.value<double>();
@@ -31,7 +63,7 @@ Config restore_config(StateReader& in) {
 }
 
 void save_snapshot(StateWriter& out, const Centering::Snapshot& s) {
-  out.value(s.ready);
+  save_flag(out, s.ready);
   out.value(s.observed);
   out.value(s.applied);
   out.values(s.sum);
@@ -43,7 +75,7 @@ void save_snapshot(StateWriter& out, const Centering::Snapshot& s) {
 
 Centering::Snapshot restore_snapshot(StateReader& in) {
   Centering::Snapshot s;
-  s.ready = in.value<bool>();
+  s.ready = restore_flag(in, "the centering's ready flag");
   s.observed = in.value<std::uint64_t>();
   s.applied = in.value<std::uint64_t>();
   s.sum = in.values<double>();
@@ -60,7 +92,7 @@ void save(const NodeState& state, StateWriter& out) {
   out.value(state.channels_);
   out.value(state.rate_);
   out.text(state.unit_);
-  out.value(state.center_.has_value());
+  save_flag(out, state.center_.has_value());
   if (state.center_) {
     save_config(out, state.center_->config());
     save_snapshot(out, state.center_->snapshot());
@@ -73,15 +105,25 @@ void restore(NodeState& state, StateReader& in) {
   state.channels_ = in.value<unsigned>();
   state.rate_ = in.value<double>();
   state.unit_ = in.text();
-  if (in.value<bool>()) {
+  if (restore_flag(in, "the centering's presence flag")) {
     try {
-      state.center_.emplace(restore_config(in));
+      Config config = restore_config(in);
+      if (config.channels != state.channels_) {
+        throw std::runtime_error("saved state: centering of " + std::to_string(config.channels) +
+                                 " channels in a stream of " + std::to_string(state.channels_));
+      }
+      state.center_.emplace(std::move(config));
       state.center_->restore(restore_snapshot(in));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string("saved centering state: ") + e.what());
     }
   }
   const auto held = in.value<std::uint64_t>();
+  // Each held batch takes at least its 8-byte value count.
+  if (held > in.remaining() / sizeof(std::uint64_t)) {
+    throw std::runtime_error("saved state is shorter than the " + std::to_string(held) +
+                             " held batches it announces");
+  }
   if (held > 0) state.restored_pool_ = std::make_unique<driftflow::BatchPool>();
   state.pending_.clear();
   for (std::uint64_t i = 0; i < held; ++i) {

@@ -92,6 +92,12 @@ class CsvSink : public Node {
       open(1, "", ctx);
     }
     flush();
+    // The contents are durable before the name says the file is complete:
+    // a crash after the rename must not leave a final name on missing rows.
+    // On failure fd_ stays open, and the destructor marks the file .partial.
+    if (::fsync(fd_) != 0) {
+      throw std::runtime_error("cannot sync " + temp_.string() + ": " + std::strerror(errno));
+    }
     const int closed = ::close(fd_);
     fd_ = -1;
     if (closed != 0) throw write_error();

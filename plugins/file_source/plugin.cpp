@@ -1,10 +1,16 @@
 // file_source: replays a recording (delimiter-separated text or raw
 // little-endian binary) as a Batch stream, as fast as possible or at the
 // declared rate.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <driftflow/plugin.hpp>
 #include <filesystem>
 #include <fstream>
@@ -65,25 +71,44 @@ std::string check_params(const Params& p) {
 }
 
 // What a checkpoint notes of the file, so that a resume refuses a file that
-// changed: its size, its modification time and a hash of its first bytes
-// (cheap, and catches a file replaced by another of the same size).
+// changed: which file it is (device and inode), its size, its modification
+// time and a hash of its first bytes (cheap, and catches a file replaced by
+// another of the same size). Taken once, from the file as opened at the
+// start, not from the path at each save: a file renamed, replaced or
+// deleted mid-run is still the one the reader holds, and the checkpoint
+// describes that one.
 struct FileIdentity {
+  std::uint64_t device = 0;
+  std::uint64_t inode = 0;
   std::uint64_t size = 0;
-  std::int64_t modified = 0;  // file_clock ticks
+  std::int64_t modified_ns = 0;  // since the epoch
   std::uint64_t head_hash = 0;
 };
 
-FileIdentity identify(const std::string& path) {
+constexpr std::size_t kHeadBytes = 64 * 1024;
+
+// The identity of the open file `fd` (named `path` in messages).
+FileIdentity identify(int fd, const std::string& path) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    throw std::runtime_error(path + ": cannot stat: " + std::strerror(errno));
+  }
   FileIdentity id;
-  std::error_code ec;
-  id.size = std::filesystem::file_size(path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot read size: " + ec.message());
-  id.modified = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
-  if (ec) throw std::runtime_error(path + ": cannot read modification time: " + ec.message());
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> head(static_cast<std::size_t>(std::min<std::uint64_t>(id.size, 64 * 1024)));
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  if (!in) throw std::runtime_error(path + ": cannot read");
+  id.device = static_cast<std::uint64_t>(st.st_dev);
+  id.inode = static_cast<std::uint64_t>(st.st_ino);
+  id.size = static_cast<std::uint64_t>(st.st_size);
+  id.modified_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 +
+                   static_cast<std::int64_t>(st.st_mtim.tv_nsec);
+  std::vector<char> head(static_cast<std::size_t>(std::min<std::uint64_t>(id.size, kHeadBytes)));
+  std::size_t done = 0;
+  while (done < head.size()) {
+    const ssize_t got =
+        ::pread(fd, head.data() + done, head.size() - done, static_cast<off_t>(done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) throw std::runtime_error(path + ": cannot read: " + std::strerror(errno));
+    if (got == 0) throw std::runtime_error(path + ": cannot read: shorter than its size");
+    done += static_cast<std::size_t>(got);
+  }
   id.head_hash = 0xcbf29ce484222325ull;  // FNV-1a
   for (const char c : head) {
     id.head_hash = (id.head_hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
@@ -91,9 +116,43 @@ FileIdentity identify(const std::string& path) {
   return id;
 }
 
-// `position`: the byte the checkpoint goes on from.
-void expect_same_file(const std::string& path, const FileIdentity& saved, std::uint64_t position) {
-  const FileIdentity now = identify(path);
+// Opens `path` and takes its identity; a regular file only (a pipe would
+// lose the bytes hashed). The file readers open the path again themselves:
+// `confirm_same_file` checks afterwards that the path still names this file.
+FileIdentity identify_path(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  try {
+    const FileIdentity id = identify(fd, path);
+    ::close(fd);
+    return id;
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+}
+
+void confirm_same_file(const std::string& path, const FileIdentity& id) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || static_cast<std::uint64_t>(st.st_dev) != id.device ||
+      static_cast<std::uint64_t>(st.st_ino) != id.inode) {
+    throw std::runtime_error(path + ": the file was replaced while it was being opened");
+  }
+}
+
+// `saved`: the identity the checkpoint holds; `now`: that of the file this
+// run opened at the path; `position`: the byte the checkpoint goes on from.
+//
+// The inode is compared, the device is not. Another inode with the same
+// size, time and first bytes is another file (a copy made with `cp -p` or
+// `rsync -a`, a replacement that kept the time): its bytes after the first
+// 64 KiB are not checked, so it is refused; a file moved away and back in
+// place keeps its inode and is accepted. The device number is left out
+// because it is not stable: device-mapper, btrfs, NFS and container
+// overlays can number the same disk differently after a reboot, and a
+// resume after a power loss is the case checkpoints exist for.
+void expect_same_file(const std::string& path, const FileIdentity& saved, const FileIdentity& now,
+                      std::uint64_t position) {
   const std::string at_checkpoint = " at the checkpoint";
   if (now.size < position) {
     throw std::runtime_error(path + ": the file is shorter than" + at_checkpoint + ": " +
@@ -107,8 +166,12 @@ void expect_same_file(const std::string& path, const FileIdentity& saved, std::u
            at_checkpoint;
   } else if (now.head_hash != saved.head_hash) {
     what = "its first bytes differ from those" + at_checkpoint;
-  } else if (now.modified != saved.modified) {
-    what = "it was modified after the checkpoint";
+  } else if (now.modified_ns != saved.modified_ns) {
+    what = "its modification time differs from that" + at_checkpoint;
+  } else if (now.inode != saved.inode) {
+    what = "it is another file: inode " + std::to_string(now.inode) + ", " +
+           std::to_string(saved.inode) + at_checkpoint +
+           "; a copy is refused even with its times kept";
   }
   if (!what.empty()) {
     throw std::runtime_error(path + ": the file changed since the checkpoint (" + what +
@@ -131,29 +194,12 @@ class FileSource : public Node {
     // A pipe or a device cannot be read again from a position.
     std::error_code ec;
     seekable_ = std::filesystem::is_regular_file(path_, ec);
-    const std::string& format = p.get<std::string>("format");
-    if (format == "csv") {
-      text_.open(path_, std::ios::binary);
-      if (!text_) throw std::runtime_error(path_ + ": cannot open file");
-      CsvOptions options;
-      options.delimiter = delimiter_of(p.get<std::string>("delimiter"));
-      options.skip_lines = static_cast<std::size_t>(p.get<std::int64_t>("skip_lines"));
-      options.header_line = static_cast<std::size_t>(p.get<std::int64_t>("header_line"));
-      options.columns = split_list(p.get<std::string>("columns"));
-      options.skip_malformed = p.get<std::string>("on_error") == "skip";
-      options.time_column = p.get<std::int64_t>("time_column") - 1;
-      time_column_given_ = options.time_column >= 0;
-      csv_ = std::make_unique<CsvReader>(text_, path_, options);
-    } else {
-      channels_ = static_cast<std::uint32_t>(p.get<std::int64_t>("channels"));
-      binary_ =
-          std::make_unique<BinaryReader>(path_,
-                                         format == "f32" ? file_source::SampleFormat::kFloat32
-                                                         : file_source::SampleFormat::kFloat64,
-                                         channels_);
-      return;
-    }
-    values_.reserve(batch_size_ * 8);
+    // The identity a checkpoint saves (and a resume compares) is taken
+    // here, once; the readers then open the path themselves, and the path
+    // must still name the same file (device and inode) after they did.
+    if (seekable_) identity_ = identify_path(path_);
+    open_readers(p);
+    if (seekable_) confirm_same_file(path_, identity_);
   }
 
   bool produce(Context& ctx) override {
@@ -217,10 +263,11 @@ class FileSource : public Node {
     out.value<std::uint8_t>(have_previous_time_ ? 1 : 0);
     out.value<double>(previous_time_);
     out.value<std::uint64_t>(nonuniform_steps_);
-    const FileIdentity id = identify(path_);
-    out.value<std::uint64_t>(id.size);
-    out.value<std::int64_t>(id.modified);
-    out.value<std::uint64_t>(id.head_hash);
+    out.value<std::uint64_t>(identity_.device);
+    out.value<std::uint64_t>(identity_.inode);
+    out.value<std::uint64_t>(identity_.size);
+    out.value<std::int64_t>(identity_.modified_ns);
+    out.value<std::uint64_t>(identity_.head_hash);
     if (csv_) {
       const CsvPosition at = csv_->position();
       out.value<std::uint64_t>(at.offset);
@@ -240,8 +287,10 @@ class FileSource : public Node {
     previous_time_ = in.value<double>();
     nonuniform_steps_ = in.value<std::uint64_t>();
     FileIdentity id;
+    id.device = in.value<std::uint64_t>();
+    id.inode = in.value<std::uint64_t>();
     id.size = in.value<std::uint64_t>();
-    id.modified = in.value<std::int64_t>();
+    id.modified_ns = in.value<std::int64_t>();
     id.head_hash = in.value<std::uint64_t>();
     if (csv_) {
       CsvPosition at;
@@ -252,10 +301,10 @@ class FileSource : public Node {
       at.started = in.value<std::uint8_t>() != 0;
       at.column_index = in.values<std::size_t>();
       at.header_text = in.text();
-      expect_same_file(path_, id, at.offset);
+      expect_same_file(path_, id, identity_, at.offset);
       csv_->seek(at);
     } else {
-      expect_same_file(path_, id, next_index_ * binary_->sample_bytes());
+      expect_same_file(path_, id, identity_, next_index_ * binary_->sample_bytes());
       binary_->seek(next_index_);
     }
   }
@@ -290,6 +339,32 @@ class FileSource : public Node {
   }
 
  private:
+  void open_readers(const Params& p) {
+    const std::string& format = p.get<std::string>("format");
+    if (format == "csv") {
+      text_.open(path_, std::ios::binary);
+      if (!text_) throw std::runtime_error(path_ + ": cannot open file");
+      CsvOptions options;
+      options.delimiter = delimiter_of(p.get<std::string>("delimiter"));
+      options.skip_lines = static_cast<std::size_t>(p.get<std::int64_t>("skip_lines"));
+      options.header_line = static_cast<std::size_t>(p.get<std::int64_t>("header_line"));
+      options.columns = split_list(p.get<std::string>("columns"));
+      options.skip_malformed = p.get<std::string>("on_error") == "skip";
+      options.time_column = p.get<std::int64_t>("time_column") - 1;
+      time_column_given_ = options.time_column >= 0;
+      csv_ = std::make_unique<CsvReader>(text_, path_, options);
+    } else {
+      channels_ = static_cast<std::uint32_t>(p.get<std::int64_t>("channels"));
+      binary_ =
+          std::make_unique<BinaryReader>(path_,
+                                         format == "f32" ? file_source::SampleFormat::kFloat32
+                                                         : file_source::SampleFormat::kFloat64,
+                                         channels_);
+      return;
+    }
+    values_.reserve(batch_size_ * 8);
+  }
+
   void check_uniform(Context& ctx) {
     const double nominal = 1.0 / rate_;
     for (const CsvRow& row : rows_) {
@@ -370,6 +445,7 @@ class FileSource : public Node {
   }
 
   bool seekable_ = false;  // a regular file: a checkpoint can go on from a position
+  FileIdentity identity_;  // seekable: the file as opened at the start
   bool have_previous_time_ = false;
   double previous_time_ = 0;
   std::uint64_t nonuniform_steps_ = 0;
@@ -379,7 +455,7 @@ class FileSource : public Node {
 PluginInfo describe() {
   PluginInfo info;
   info.name = "file_source";
-  info.version = "2.0.0";
+  info.version = "2.0.1";  // 2.0.1: the checkpoint notes the inode
   info.check_params = check_params;
   info.summary = "Replays a recorded file (CSV/text or raw f32/f64) as a sample stream";
   info.ports = {port(kOut, "the selected columns, one channel each").unit_from_param("unit")};

@@ -148,8 +148,21 @@ void IdentifierState::restore(driftflow::StateReader& in) {
   if (!(forwarded_ <= released_ && released_ <= samples_seen_)) {
     throw std::runtime_error("saved state forwards past what it released or has seen");
   }
+  // A count of items that each take at least `min_bytes` of the state:
+  // more than the remaining bytes can hold is refused before the loop
+  // that reads (and allocates) them.
+  auto items = [&in, &count](std::size_t min_bytes, const char* what) {
+    const std::size_t n = count();
+    if (n > in.remaining() / min_bytes) {
+      throw std::runtime_error("saved state is shorter than the " + std::to_string(n) + " " + what +
+                               " it announces");
+    }
+    return n;
+  };
   std::size_t held_samples = 0;
-  for (std::size_t n = count(); n > 0; --n) {
+  // A held batch: its channels (4 bytes), then rate, two text lengths,
+  // index, time and value count (8 bytes each).
+  for (std::size_t n = items(4 + 6 * 8, "held batches"); n > 0; --n) {
     BatchCopy c = read_batch(in);
     if (c.channels <= channel_) {
       throw std::runtime_error("saved state has a held batch of " + std::to_string(c.channels) +
@@ -179,7 +192,7 @@ void IdentifierState::restore(driftflow::StateReader& in) {
   if (series_.size() != count()) {
     throw std::runtime_error("saved state's channel values do not add up to what it held");
   }
-  for (std::size_t n = count(); n > 0; --n) {
+  for (std::size_t n = items(sizeof(std::uint64_t), "window results"); n > 0; --n) {
     const auto cbor = in.values<std::uint8_t>();
     try {
       results_.push_back(nlohmann::json::from_cbor(cbor));
@@ -187,7 +200,9 @@ void IdentifierState::restore(driftflow::StateReader& in) {
       throw std::runtime_error("saved state has a damaged window result: " + std::string(e.what()));
     }
   }
-  for (std::size_t n = count(); n > 0; --n) abandoned_.push_back(in.text());
+  for (std::size_t n = items(sizeof(std::uint64_t), "notes"); n > 0; --n) {
+    abandoned_.push_back(in.text());
+  }
   if (in.remaining() != 0) {
     throw std::runtime_error("saved state has " + std::to_string(in.remaining()) +
                              " bytes more than model_identifier wrote");

@@ -100,6 +100,23 @@ TEST_F(Refusal, ADamagedCheckpoint) {
                  "its SHA-256 does not match its contents");
 }
 
+TEST_F(Refusal, ARecordThatChangedSinceTheCheckpoint) {
+  killed_run();
+  const fs::path record = dir() / "record.csv";
+  const std::string original = testing::read_text(record);
+  const auto modified = fs::last_write_time(record);
+  testing::write_text(record, original + "-9.8\n");
+  const auto r = run({"--checkpoint", state().string(), "--resume"});
+  expect_refused(r, 1, "node 'source': cannot restore its state from the checkpoint");
+  EXPECT_NE(r.out.find(record.string()), std::string::npos) << r.out;
+  // The killed run's output is kept: with the record as it was (same file,
+  // contents and time), the run resumes and ends.
+  testing::write_text(record, original);
+  fs::last_write_time(record, modified);
+  const auto again = run({"--checkpoint", state().string(), "--resume"});
+  EXPECT_EQ(again.exit_code, 0) << again.out;
+}
+
 TEST_F(Refusal, TheKilledRunsOutputSetAsideByAnotherRun) {
   killed_run();
   // A run without checkpoints into the same folder sets the killed run's
