@@ -9,99 +9,14 @@
 #include <random>
 #include <thread>
 
-#include "checkpoint/snapshot_file.hpp"
 #include "checkpoint_cli.hpp"
+#include "kill_resume.hpp"
 
 namespace driftflow::checkpoint_test {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-
-std::uint64_t committed_id(const fs::path& dir) {
-  try {
-    const auto snapshot = checkpoint::read_snapshot(dir);
-    return snapshot && !snapshot->finished ? snapshot->id : 0;
-  } catch (const std::exception&) {
-    return 0;  // never: the file is replaced whole
-  }
-}
-
-struct KillPlan {
-  int kills = 3;
-  std::string every = "100ms";
-  // Each kill comes at a random moment up to this long after that
-  // process's first checkpoint of its own: the kills of one test together
-  // take less than the paced run, so each lands before its end.
-  std::chrono::milliseconds latest = 400ms;
-};
-
-// Runs `graph_args` (the graph and its --set options) once uninterrupted
-// into OUT/plain, then into OUT/killed with checkpoints, killed `kills`
-// times at random moments and resumed, and compares what the two published.
-void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::string>& graph_args,
-                             const KillPlan& plan) {
-  const fs::path plain = scratch / "plain", killed = scratch / "killed";
-  const fs::path state = scratch / "state";
-  auto args = [&](const fs::path& out, std::vector<std::string> extra) {
-    std::vector<std::string> all{"run"};
-    all.insert(all.end(), graph_args.begin(), graph_args.end());
-    all.insert(all.end(), {"--out", out.string()});
-    all.insert(all.end(), extra.begin(), extra.end());
-    return all;
-  };
-  const auto reference = testing::run_cli(args(plain, {}));
-  ASSERT_EQ(reference.exit_code, 0) << reference.out;
-
-  const unsigned seed = std::random_device{}();
-  std::mt19937 rng(seed);
-  SCOPED_TRACE("kill moments from seed " + std::to_string(seed));
-  const auto checkpointed = {"--checkpoint", state.c_str(), "--checkpoint-every",
-                             plan.every.c_str()};
-  std::uint64_t last = 0;
-  for (int k = 0; k < plan.kills; ++k) {
-    std::vector<std::string> extra(checkpointed.begin(), checkpointed.end());
-    if (k > 0) extra.push_back("--resume");
-    const fs::path log = scratch / ("run" + std::to_string(k) + ".log");
-    testing::Child child = testing::spawn_cli(args(killed, extra), log);
-    // Each process is killed after a checkpoint of its own (so every
-    // resumed run commits too), at a random moment after it.
-    ASSERT_TRUE(testing::wait_until(
-        [&] { return committed_id(state) > last || !testing::running(child); }, 120s))
-        << testing::read_text(log);
-    ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before it could be killed:\n"
-                                         << testing::read_text(log);
-    std::uniform_int_distribution<long> moment(0, plan.latest.count());
-    std::this_thread::sleep_for(std::chrono::milliseconds(moment(rng)));
-    ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before its kill:\n"
-                                         << testing::read_text(log);
-    testing::kill_hard(child);
-    const std::uint64_t now = committed_id(state);
-    ASSERT_GT(now, last) << testing::read_text(log);
-    last = now;
-  }
-  std::vector<std::string> extra(checkpointed.begin(), checkpointed.end());
-  extra.push_back("--resume");
-  const auto last_run = testing::run_cli(args(killed, extra));
-  ASSERT_EQ(last_run.exit_code, 0) << last_run.out;
-  EXPECT_NE(last_run.out.find("from checkpoint " + std::to_string(last)), std::string::npos)
-      << last_run.out;
-
-  const auto expected = published_results(plain);
-  const auto got = published_results(killed);
-  ASSERT_FALSE(expected.empty());
-  for (const auto& [name, text] : expected) {
-    ASSERT_TRUE(got.count(name)) << name << " is missing from the resumed run";
-    EXPECT_TRUE(got.at(name) == text) << name << " differs from the uninterrupted run's";
-  }
-  EXPECT_EQ(got.size(), expected.size());
-  // The run says it was resumed, and a --resume now has nothing to do.
-  const auto manifest = testing::read_json(killed / "run.json");
-  EXPECT_EQ(manifest["checkpoint"]["resumed_from"].get<std::uint64_t>(), last);
-  const auto again = testing::run_cli(args(killed, extra));
-  EXPECT_EQ(again.exit_code, 2);
-  EXPECT_NE(again.out.find("finished and published its results"), std::string::npos) << again.out;
-}
 
 TEST(KillResume, StreamingChainKilledThreeTimesEqualsAnUninterruptedRun) {
   if (!plugins_built(kStreamingPlugins))

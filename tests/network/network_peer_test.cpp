@@ -67,7 +67,7 @@ TEST(NetworkPeer, SenderRefusesAReceiverWithAnotherMajorVersion) {
   const auto reply = receive(dealer, 10000);
   ASSERT_TRUE(reply.has_value());
   EXPECT_EQ(reply->kind(), WireHeader::REFUSE);
-  EXPECT_NE(reply->reason().find("protocol 99.7, this build speaks 1.2"), std::string::npos)
+  EXPECT_NE(reply->reason().find("protocol 99.7, this build speaks 1.3"), std::string::npos)
       << reply->reason();
   EXPECT_FALSE(wait_for(sender.log, "refused 'test-peer'", &sender).empty());
   kill_hard(sender);
@@ -105,7 +105,7 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
   EXPECT_EQ(wait_exit(receiver), 1);
   EXPECT_NE(read_text(receiver.log)
                 .find("speaks driftflow network protocol 2.7, this build speaks "
-                      "1.2 (major versions differ"),
+                      "1.3 (major versions differ"),
             std::string::npos)
       << read_text(receiver.log);
 }

@@ -29,20 +29,34 @@ std::uint64_t CheckpointCoordinator::due(std::uint64_t last) {
   return last < triggered_ ? triggered_ : 0;
 }
 
+std::uint64_t CheckpointCoordinator::due_before_end(std::uint64_t last) {
+  std::lock_guard lock(mutex_);
+  if (any_done_) return 0;
+  if (triggered_ == committed_) {
+    ++triggered_;
+    triggered_at_ = std::chrono::steady_clock::now();
+  }
+  return last < triggered_ ? triggered_ : 0;
+}
+
 void CheckpointCoordinator::deliver(std::size_t node, std::uint64_t id,
                                     std::vector<std::byte> state) {
   std::vector<std::optional<std::vector<std::byte>>> complete;
   {
     std::lock_guard lock(mutex_);
-    if (id <= committed_ || any_done_) return;
+    if (id <= committed_) return;
     auto& states = pending_[id];
     if (states.empty()) states.resize(nodes_.size());
     states[node] = std::move(state);
-    for (const auto& s : states) {
-      if (!s) return;
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      if (states[k]) continue;
+      // A node that finished before this marker reached it never will.
+      if (done_[k]) pending_.erase(id);
+      return;
     }
     complete = std::move(states);
     pending_.erase(pending_.begin(), pending_.upper_bound(id));
+    committing_ = true;
   }
   // Written outside the lock: the sources asking whether a marker is due
   // do not wait for the fsyncs (none is triggered before this one is in).
@@ -63,6 +77,7 @@ void CheckpointCoordinator::commit(std::uint64_t id,
     checkpoint::write_snapshot(dir_, snapshot);
     std::lock_guard lock(mutex_);
     committed_ = id;
+    committing_ = false;
   } catch (const std::exception& e) {
     // A checkpoint the user asked for and cannot have: stop, rather than
     // run on with nothing to resume from.
@@ -74,7 +89,15 @@ void CheckpointCoordinator::node_done(std::size_t node) {
   std::lock_guard lock(mutex_);
   done_[node] = true;
   any_done_ = true;
-  pending_.clear();
+  // The markers of a stream come before its end, so a checkpoint this node
+  // took before finishing may still be completed by the others (the one a
+  // network stream asks for just before its end: due_before_end()).
+  std::erase_if(pending_, [&](const auto& entry) { return !entry.second[node]; });
+}
+
+bool CheckpointCoordinator::closed() const {
+  std::lock_guard lock(mutex_);
+  return any_done_ && pending_.empty() && !committing_;
 }
 
 std::uint64_t CheckpointCoordinator::committed() const {

@@ -16,6 +16,7 @@
 
 #include "checkpoint/snapshot_file.hpp"
 #include "runtime/run_state.hpp"
+#include "runtime/stream_checkpoints.hpp"
 
 namespace driftflow {
 
@@ -28,7 +29,10 @@ struct CheckpointPlan {
   std::optional<checkpoint::Snapshot> resume_from;
 };
 
-class CheckpointCoordinator {
+// Its participants are the graph's nodes and, after them, the streams
+// that come from the network (their receivers inject markers and their
+// positions are saved: engine/network_input.hpp).
+class CheckpointCoordinator final : public StreamCheckpoints {
  public:
   struct NodeIdentity {
     std::string name;
@@ -44,16 +48,19 @@ class CheckpointCoordinator {
   // committed, and every source injects the triggered one. So the markers
   // of one id meet at every join, and a fast source waits at a join for a
   // slow one at most once per interval, never once per batch.
-  std::uint64_t due(std::uint64_t last);
+  std::uint64_t due(std::uint64_t last) override;
+  std::uint64_t due_before_end(std::uint64_t last) override;
   // The id the run's markers start after (the resumed checkpoint's).
   std::uint64_t first_id() const { return base_; }
   // Node `node`'s state at marker `id`; commits the checkpoint when it is
   // the last one missing. A commit that fails fails the run.
   void deliver(std::size_t node, std::uint64_t id, std::vector<std::byte> state);
   // The node has finished: no later checkpoint can hold its state, so
-  // none is triggered or committed after it.
+  // none is triggered after it, and those it has not saved are dropped
+  // (one it saved can still be committed).
   void node_done(std::size_t node);
-  std::uint64_t committed() const;
+  std::uint64_t committed() const override;
+  bool closed() const override;
 
  private:
   void commit(std::uint64_t id, std::vector<std::optional<std::vector<std::byte>>> states);
@@ -69,10 +76,11 @@ class CheckpointCoordinator {
   mutable std::mutex mutex_;
   std::uint64_t triggered_ = 0;
   std::chrono::steady_clock::time_point triggered_at_ = std::chrono::steady_clock::now();
-  bool any_done_ = false;  // then nothing can be committed any more
+  bool any_done_ = false;  // then nothing more is triggered
   std::map<std::uint64_t, std::vector<std::optional<std::vector<std::byte>>>> pending_;
   std::vector<bool> done_;
   std::uint64_t committed_ = 0;
+  bool committing_ = false;  // a complete checkpoint is being written
 };
 
 }  // namespace driftflow

@@ -11,6 +11,7 @@
 #include "engine/network_link.hpp"
 #include "engine/network_links.hpp"
 #include "engine/node_runner.hpp"
+#include "net/protocol.hpp"
 #include "runtime/malloc_policy.hpp"
 
 namespace driftflow {
@@ -47,9 +48,34 @@ std::vector<PortRef> delivery_order(const ResolvedGraph& graph, const ResolvedSt
 
 // Every node takes part (a node that cannot save its state is refused,
 // named), restored first when resuming. False when the run cannot start.
+// Streams from the network take part after the nodes, under a name no
+// node can have.
+std::string network_participant(const std::string& stream) { return "(network) " + stream; }
+
+// The state a checkpoint holds for participant `name`, or a failure named
+// after `node` when it holds none or a plugin of another version saved it.
+const checkpoint::NodeState* saved_state(const checkpoint::Snapshot& snapshot,
+                                         const CheckpointCoordinator::NodeIdentity& wanted,
+                                         const std::string& node, RunShared& shared) {
+  const auto saved = std::find_if(snapshot.nodes.begin(), snapshot.nodes.end(),
+                                  [&](const auto& n) { return n.name == wanted.name; });
+  if (saved == snapshot.nodes.end()) {
+    shared.fail(node, "the checkpoint holds no state for this node");
+    return nullptr;
+  }
+  if (saved->plugin != wanted.plugin || saved->version != wanted.version) {
+    shared.fail(node, "the checkpoint was saved by plugin '" + saved->plugin + "' " +
+                          saved->version + ", this run has '" + wanted.plugin + "' " +
+                          wanted.version + ": its state cannot be restored");
+    return nullptr;
+  }
+  return &*saved;
+}
+
 bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
                               const std::vector<std::unique_ptr<NodeRunner>>& runners,
-                              RunShared& shared,
+                              const std::vector<std::unique_ptr<NetworkInput>>& network_inputs,
+                              NetworkLinks& network, RunShared& shared,
                               std::optional<CheckpointCoordinator>& coordinator) {
   std::vector<CheckpointCoordinator::NodeIdentity> identities;
   for (std::size_t k = 0; k < runners.size(); ++k) {
@@ -64,23 +90,18 @@ bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
     }
     identities.push_back({node.name, info.name, info.version});
   }
+  const std::string protocol = "protocol " + std::to_string(net::kProtocolMajor);
+  for (const auto& input : network_inputs) {
+    identities.push_back({network_participant(input->stream()), "network", protocol});
+  }
+  coordinator.emplace(plan, identities, shared);
+  // Before a restore: a receiver forgets its state file's position here.
+  network.take_part_in_checkpoints(*coordinator);
   if (plan.resume_from) {
     for (std::size_t k = 0; k < runners.size(); ++k) {
       const auto& node = graph.nodes[k];
-      const auto& nodes = plan.resume_from->nodes;
-      const auto saved = std::find_if(nodes.begin(), nodes.end(),
-                                      [&](const auto& n) { return n.name == node.name; });
-      const auto& wanted = identities[k];
-      if (saved == nodes.end()) {
-        shared.fail(node.name, "the checkpoint holds no state for this node");
-        return false;
-      }
-      if (saved->plugin != wanted.plugin || saved->version != wanted.version) {
-        shared.fail(node.name, "the checkpoint was saved by plugin '" + saved->plugin + "' " +
-                                   saved->version + ", this run has '" + wanted.plugin + "' " +
-                                   wanted.version + ": its state cannot be restored");
-        return false;
-      }
+      const auto* saved = saved_state(*plan.resume_from, identities[k], node.name, shared);
+      if (saved == nullptr) return false;
       try {
         runners[k]->restore_state(saved->state);
       } catch (const std::exception& e) {
@@ -89,11 +110,27 @@ bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
         return false;
       }
     }
+    for (std::size_t k = 0; k < network_inputs.size(); ++k) {
+      const auto& wanted = identities[runners.size() + k];
+      const auto* saved = saved_state(*plan.resume_from, wanted, wanted.name, shared);
+      if (saved == nullptr) return false;
+      try {
+        const auto position = network_inputs[k]->restore_state(saved->state);
+        network.restore_position(network_inputs[k]->stream(), position);
+      } catch (const std::exception& e) {
+        shared.fail(
+            wanted.name,
+            std::string("cannot restore the stream's position from the checkpoint: ") + e.what());
+        return false;
+      }
+    }
   }
-  coordinator.emplace(plan, std::move(identities), shared);
   plan.resume_from.reset();
   for (std::size_t k = 0; k < runners.size(); ++k) {
     runners[k]->take_part_in_checkpoints(*coordinator, k);
+  }
+  for (std::size_t k = 0; k < network_inputs.size(); ++k) {
+    network_inputs[k]->take_part_in_checkpoints(*coordinator, runners.size() + k);
   }
   return true;
 }
@@ -197,7 +234,8 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
 
   std::optional<CheckpointCoordinator> checkpoints;
   if (options.checkpoint != nullptr &&
-      !take_part_in_checkpoints(graph, *options.checkpoint, runners, shared, checkpoints)) {
+      !take_part_in_checkpoints(graph, *options.checkpoint, runners, network_inputs, *network,
+                                shared, checkpoints)) {
     return shared.result();
   }
 

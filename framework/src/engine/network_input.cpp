@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstring>
 
+#include "driftflow/state_buffer.hpp"
 #include "engine/input_queues.hpp"
 #include "engine/node_runner.hpp"
 #include "runtime/envelope_codec.hpp"
@@ -43,7 +44,11 @@ void NetworkInput::run() {
       if (shared_.abort) throw Aborted{};
       if (!socket_.recv(message, zmq::recv_flags::none)) continue;  // timed out
       handoff_acquire(message);
-      handle(message, ended);
+      if (message.more()) {
+        take_checkpoint(message);  // a marker: [id, the receiver's position]
+      } else {
+        handle(message, ended);
+      }
     }
   } catch (const Aborted&) {
   } catch (const NodeFailure& failure) {
@@ -51,6 +56,35 @@ void NetworkInput::run() {
   } catch (const std::exception& e) {
     shared_.fail(blame_node_, where_ + ": " + e.what());
   }
+}
+
+void NetworkInput::take_part_in_checkpoints(CheckpointCoordinator& coordinator, std::size_t index) {
+  checkpoints_ = &coordinator;
+  checkpoint_index_ = index;
+}
+
+void NetworkInput::take_checkpoint(const zmq::message_t& id_frame) {
+  zmq::message_t position;
+  if (!socket_.recv(position, zmq::recv_flags::none) || id_frame.size() != sizeof(std::uint64_t)) {
+    refuse("malformed checkpoint marker");
+  }
+  std::uint64_t id = 0;
+  std::memcpy(&id, id_frame.data(), sizeof id);
+  if (checkpoints_ == nullptr) return;
+  StateBuffer state;
+  state.value(next_sequence_);
+  state.values(
+      std::span<const std::byte>(static_cast<const std::byte*>(position.data()), position.size()));
+  checkpoints_->deliver(checkpoint_index_, id, state.take());
+  for (auto& link : links_) link->push_checkpoint(id);
+}
+
+std::vector<std::byte> NetworkInput::restore_state(std::span<const std::byte> bytes) {
+  StateBytesReader state(bytes);
+  next_sequence_ = state.value<std::uint64_t>();
+  auto position = state.values<std::byte>();
+  if (state.remaining() != 0) throw std::runtime_error("the saved state has trailing bytes");
+  return position;
 }
 
 void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
@@ -89,6 +123,7 @@ void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
       for (auto link = links_.rbegin(); link != links_.rend(); ++link) {
         (*link)->push_end(scratch_.end().samples(), sequence);
       }
+      if (checkpoints_ != nullptr) checkpoints_->node_done(checkpoint_index_);
       ended = true;
       break;
     case msg::Envelope::BODY_NOT_SET:

@@ -59,6 +59,18 @@ void NetworkLinks::add_consumer(const std::string& stream, const std::string& en
   throw std::logic_error("no network receiver for stream '" + stream + "'");
 }
 
+void NetworkLinks::take_part_in_checkpoints(StreamCheckpoints& checkpoints) {
+  for (auto& r : receivers_) r->take_part_in_checkpoints(checkpoints, checkpoints.committed());
+}
+
+void NetworkLinks::restore_position(const std::string& stream,
+                                    std::span<const std::byte> position) {
+  for (auto& r : receivers_) {
+    if (r->config().stream == stream) return r->restore_position(position);
+  }
+  throw std::logic_error("no network receiver for stream '" + stream + "'");
+}
+
 void NetworkLinks::start() {
   if (zap_) zap_->start();
   for (auto& s : senders_) s->start();

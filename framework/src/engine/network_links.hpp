@@ -5,12 +5,14 @@
 // thread before any node runs, so a bad endpoint or key fails the run
 // early; started before the node threads, joined after them.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 #include <zmq.hpp>
 
 #include "graph/graph_model.hpp"
 #include "runtime/run_state.hpp"
+#include "runtime/stream_checkpoints.hpp"
 
 namespace driftflow::net {
 class NetworkSender;
@@ -33,6 +35,11 @@ class NetworkLinks {
   bool sends_float32(const std::string& stream) const;
   // Stream without a producer: one more local consumer (inproc endpoint bound).
   void add_consumer(const std::string& stream, const std::string& endpoint);
+
+  // Checkpoints: the receivers inject the run's markers (before start());
+  // a resumed receiver starts from the position a checkpoint saved.
+  void take_part_in_checkpoints(StreamCheckpoints& checkpoints);
+  void restore_position(const std::string& stream, std::span<const std::byte> position);
 
   void start();
   // Joins the network threads, logs and writes <output>/network.json.

@@ -16,11 +16,14 @@ namespace driftflow::net {
 // A peer with another major version is refused at connect time; minor
 // versions only add fields, which protobuf lets older readers skip.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 2;  // 1.1: BYE; 1.2: float32 samples
+// 1.1: BYE; 1.2: float32 samples; 1.3: ACK.retain_from for checkpoints
+inline constexpr std::uint32_t kProtocolMinor = 3;
 // The first minor version that reads Batch.values_f32, and DATA messages
 // of several envelopes (WireHeader.messages).
 inline constexpr std::uint32_t kFloat32Minor = 2;
 inline constexpr std::uint32_t kCoalesceMinor = 2;
+// The first minor version that keeps what ACK.retain_from asks for.
+inline constexpr std::uint32_t kRetainMinor = 3;
 
 // Bytes a sender has sent to one receiver and not had acknowledged: at
 // 1, 4 and 16 MiB the two-process chain moved 87-115, 84-90 and 65-82

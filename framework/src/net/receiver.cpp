@@ -199,6 +199,15 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
         peer_->send(in.route, welcome, nullptr);
       }
       p.instance = h.instance();
+      p.sender_minor = h.protocol_minor();
+      p.sender_replay_bytes = h.replay_bytes();
+      p.sender_drops_oldest = h.drops_oldest();
+      if (checkpoints_ != nullptr && p.sender_minor < kRetainMinor) {
+        log("warning: producer '" + p.id + "' speaks protocol 1." + std::to_string(p.sender_minor) +
+            ": it forgets what this receiver holds, not what " +
+            "its checkpoint needs, so a resume may see a gap (upgrade it to 1." +
+            std::to_string(kRetainMinor) + ")");
+      }
       attach(p, in.route, h.session());
       break;
     }
@@ -384,6 +393,7 @@ bool NetworkReceiver::acknowledgement_due(const Producer& p,
                                           std::chrono::steady_clock::time_point now,
                                           bool force) const {
   if (!p.attached) return false;
+  if (checkpoints_ != nullptr && (!p.retain_said || p.retain_sent != retain_for(p))) return true;
   if (p.unacked > 0) {
     return force || p.unacked >= kAckEvery || p.unacked_bytes >= kAckBytes ||
            now - p.last_ack >= kAckInterval;
@@ -405,6 +415,12 @@ void NetworkReceiver::acknowledge(bool force) {
     auto ack = control(wire::WireHeader::ACK, config_, wire::WireHeader::RECEIVER);
     ack.set_session(p.session);
     ack.set_next_sequence(p.next_sequence);
+    if (checkpoints_ != nullptr) {
+      p.retain_sent = retain_for(p);
+      p.retain_said = true;
+      ack.set_has_retain(true);
+      ack.set_retain_from(p.retain_sent);
+    }
     if (peer_->send(p.route, ack, nullptr) == PeerSocket::SendResult::kGone) p.attached = false;
     p.unacked = 0;
     p.unacked_bytes = 0;
@@ -437,6 +453,12 @@ bool NetworkReceiver::closed(std::chrono::steady_clock::time_point now) {
   }
   if (unconfirmed == 0) return true;
   if (now < *closing_deadline_) return false;
+  if (end_restored_) {
+    log("the sender did not come back within " + std::to_string(config_.drain_timeout_ms) +
+        " ms to hear that the checkpoint covers its whole stream (it was let go when that " +
+        "checkpoint was committed, unless the kill came first)");
+    return true;
+  }
   log("warning: " + std::to_string(unconfirmed) +
       " sender(s) did not confirm the acknowledgement of their end of stream within " +
       std::to_string(config_.drain_timeout_ms) +
@@ -455,10 +477,11 @@ void NetworkReceiver::loop() {
   PeerSocket::Incoming in;
   while (!shared_.abort) {
     if (shared_.stopping()) {
-      if (closing_deadline_) return;  // everything was received and forwarded
+      if (end_forwarded_) return;  // everything was received and forwarded
       log("stopped by signal: ending the local stream; the position is kept");
       acknowledge(true);
       forward_end();
+      end_forwarded_ = true;
       return;
     }
     items.clear();
@@ -478,12 +501,21 @@ void NetworkReceiver::loop() {
       hello_pending_ = false;
     }
     for (int i = 0; i < 256 && peer_->receive(in); ++i) handle(in);
+    if (checkpoints_ != nullptr) step_checkpoints();
     acknowledge(false);
     const auto now = std::chrono::steady_clock::now();
     if (!closing_deadline_ && ended_ >= config_.producers) {
-      acknowledge(true);
-      forward_end();
-      closing_deadline_ = now + std::chrono::milliseconds(config_.drain_timeout_ms);
+      // Under checkpoints the end waits for a last marker, and the sender
+      // for that checkpoint's commit (receiver_checkpoint.cpp).
+      if (!end_forwarded_ && ready_to_end()) {
+        acknowledge(true);
+        forward_end();
+        end_forwarded_ = true;
+      }
+      if (end_forwarded_ && end_released()) {
+        acknowledge(true);
+        closing_deadline_ = now + std::chrono::milliseconds(config_.drain_timeout_ms);
+      }
     }
     if (closing_deadline_ && closed(now)) return;
   }

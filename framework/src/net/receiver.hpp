@@ -7,9 +7,11 @@
 // message's envelopes one by one, without a copy), acknowledges, and
 // keeps its position in an optional state file so a restart resumes.
 #include <chrono>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "net/protocol.hpp"
 #include "net/socket.hpp"
 #include "runtime/run_state.hpp"
+#include "runtime/stream_checkpoints.hpp"
 
 namespace driftflow::net {
 
@@ -28,6 +31,14 @@ class NetworkReceiver {
 
   // A local consumer's inproc endpoint (already bound by the engine).
   void add_consumer(const std::string& endpoint, int high_water_mark);
+  // Checkpoints (receiver_checkpoint.cpp, docs/checkpoint.md): this
+  // receiver puts the run's markers into its stream, each followed by its
+  // position at that point (a second frame: [id, position]), and asks the
+  // sender to keep what the last committed checkpoint needs. The position
+  // then comes from the checkpoint, not from the state file. Before start().
+  void take_part_in_checkpoints(StreamCheckpoints& checkpoints, std::uint64_t first_id);
+  // The position a marker carried, from a committed checkpoint.
+  void restore_position(std::span<const std::byte> position);
   void start();
   void join();
   const LinkStats& stats() const { return stats_; }
@@ -51,6 +62,12 @@ class NetworkReceiver {
     // next_sample (a later start is a gap, an earlier one a foreign file).
     bool check_position = false;
     bool session_broken = false;  // came back with a new session: its part has ended
+    // What the last acknowledgement said the sender must keep (checkpoints).
+    std::uint64_t retain_sent = 0;
+    bool retain_said = false;
+    std::uint32_t sender_minor = 0;
+    std::uint64_t sender_replay_bytes = 0;  // 0: not said (before 1.3)
+    bool sender_drops_oldest = false;
     std::uint32_t unacked = 0;
     std::uint64_t unacked_bytes = 0;
     std::chrono::steady_clock::time_point last_ack{};
@@ -81,6 +98,18 @@ class NetworkReceiver {
   bool closed(std::chrono::steady_clock::time_point now);
   void forward(zmq::message_t& envelope);
   void forward_end();
+  void forward_frames(zmq::message_t& first, zmq::message_t& second);
+  // Checkpoints: a marker when one is due; what the committed ones let
+  // the sender forget; the last marker before the end, and whether the
+  // end is covered so the sender may let go of everything.
+  void step_checkpoints();
+  void inject_marker(std::uint64_t id);
+  void note_commits();
+  bool ready_to_end();
+  bool end_released();
+  std::uint64_t retain_for(const Producer& p) const;
+  void check_replay_room(std::uint64_t interval_bytes);
+  std::vector<std::byte> position() const;
   void load_state();
   void save_state();
   void log(const std::string& line) const;
@@ -103,6 +132,24 @@ class NetworkReceiver {
   std::optional<std::chrono::steady_clock::time_point> closing_deadline_;
   bool state_dirty_ = false;
   LinkStats stats_;
+
+  struct Marker {
+    std::uint64_t id = 0;
+    std::map<std::string, std::uint64_t> next_sequence;  // by producer
+    std::uint64_t wire_bytes = 0;                        // received by then
+  };
+  StreamCheckpoints* checkpoints_ = nullptr;
+  std::uint64_t marker_last_ = 0;                // the last marker injected
+  std::deque<Marker> markers_;                   // injected, not yet committed
+  std::map<std::string, std::uint64_t> retain_;  // the committed checkpoint's positions
+  std::uint64_t committed_wire_bytes_ = 0;
+  bool replay_room_warned_ = false;
+  int crowded_commits_ = 0;  // commits in a row whose interval nearly filled a sender's buffer
+  static constexpr std::uint64_t kNoFinalMarker = UINT64_MAX;
+  std::uint64_t final_marker_ = 0;  // the marker just before the end
+  bool end_forwarded_ = false;
+  bool end_released_ = false;  // the sender may let go of everything
+  bool end_restored_ = false;  // resumed after the whole stream had arrived
 };
 
 }  // namespace driftflow::net

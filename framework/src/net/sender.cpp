@@ -91,6 +91,11 @@ void NetworkSender::run() {
   log("sent: " + summary(stats_));
 }
 
+void NetworkSender::describe_replay_buffer(wire::WireHeader& header) const {
+  header.set_replay_bytes(config_.replay_bytes);
+  header.set_drops_oldest(config_.backpressure == Backpressure::kDropOldest);
+}
+
 bool NetworkSender::over_limit() const {
   if (buffer_bytes_ > config_.replay_bytes) return true;
   if (max_samples_ == 0 || buffer_samples_ <= max_samples_) return false;
@@ -267,6 +272,7 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
         auto reply = control(wire::WireHeader::WELCOME, config_, wire::WireHeader::SENDER);
         reply.set_session(session_);
         reply.set_instance(instance_);
+        describe_replay_buffer(reply);
         peer_->send(in.route, reply, nullptr);
       }
       break;
@@ -301,7 +307,10 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       auto r = routes_.find(in.route);
       if (r == routes_.end()) return;
       Session& s = sessions_[r->second];
-      s.acked = std::max(s.acked, h.next_sequence());
+      // A checkpointing receiver (1.3) holds up to next_sequence but may
+      // need to be sent everything from retain_from again after a crash:
+      // the window moves, the buffer keeps what the checkpoint needs.
+      s.acked = std::max(s.acked, h.has_retain() ? h.retain_from() : h.next_sequence());
       s.window_start = std::max(s.window_start, h.next_sequence());
       confirm_if_complete(s);
       break;
@@ -361,6 +370,7 @@ void NetworkSender::on_events() {
     auto hello = control(wire::WireHeader::HELLO, config_, wire::WireHeader::SENDER);
     hello.set_session(session_);
     hello.set_instance(instance_);
+    describe_replay_buffer(hello);
     if (peer_->send("", hello, nullptr) == PeerSocket::SendResult::kSent) hello_pending_ = false;
   }
 }

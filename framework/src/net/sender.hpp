@@ -55,7 +55,9 @@ class NetworkSender {
     std::chrono::steady_clock::time_point last_bye{};
     std::uint64_t cursor = 0;    // next sequence to send
     std::uint64_t expected = 0;  // what the receiver expects next from us
-    std::uint64_t acked = 0;     // every sequence below is held by the receiver
+    // Every sequence below may leave the buffer: the receiver holds it, and
+    // its committed checkpoint (if it takes them) needs nothing before it.
+    std::uint64_t acked = 0;
     std::uint64_t high_sent = 0;
     // Where the send window starts: the cursor at RESUME, then each
     // acknowledgement (`acked` may be a restarted receiver's old one).
@@ -69,6 +71,7 @@ class NetworkSender {
   void take_from_producer();
   void append(zmq::message_t envelope);
   bool over_limit() const;
+  void describe_replay_buffer(wire::WireHeader& header) const;
   void make_room();
   std::uint64_t lowest(std::uint64_t Session::*field) const;
   void handle(PeerSocket::Incoming& in);

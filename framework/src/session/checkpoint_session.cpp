@@ -36,9 +36,10 @@ std::string published_run(const fs::path& out_dir) {
 CheckpointSession::CheckpointSession(const CheckpointRequest& request, const ResolvedGraph& graph,
                                      const fs::path& out_dir) {
   for (const auto& [name, stream] : graph.streams) {
-    if (stream.network_binding) {
-      throw CheckpointRefused("stream '" + name + "' is a network stream: checkpoints cover " +
-                              "graphs without network streams for now (docs/checkpoint.md)");
+    if (stream.network_binding && stream.producer) {
+      throw CheckpointRefused(
+          "stream '" + name + "' is sent to the network: a graph that sends streams does not " +
+          "take checkpoints (the graph that receives them does; docs/checkpoint.md)");
     }
   }
   const std::string dir = request.dir.string();

@@ -1,0 +1,208 @@
+// The receiver's part in aligned checkpoints (docs/checkpoint.md). A
+// stream that comes from the network has no source node: its receiver is
+// the source, so it injects the run's markers into what it forwards, each
+// with the position every producer's stream had reached at that point.
+// The graph saves that position with the checkpoint; once the checkpoint
+// is committed, the acknowledgements ask the sender to keep everything
+// from there on (ACK.retain_from), so a receiver killed after it finds
+// the rest in the sender's replay buffer. Just before the end it asks for
+// one more checkpoint, and lets the sender go only once that one is
+// committed: a kill while the graph computes its final results resumes
+// without the sender.
+#include <algorithm>
+
+#include "driftflow/state_buffer.hpp"
+#include "net/receiver.hpp"
+
+namespace driftflow::net {
+
+void NetworkReceiver::take_part_in_checkpoints(StreamCheckpoints& checkpoints,
+                                               std::uint64_t first_id) {
+  checkpoints_ = &checkpoints;
+  marker_last_ = first_id;
+  if (!config_.state_file.empty()) {
+    // The checkpoint holds the position, consistent with the nodes' states;
+    // a state file's would run ahead of them.
+    log("state_file " + config_.state_file + " is not used: with --checkpoint the position " +
+        "is saved in the checkpoint");
+    producers_.clear();
+    config_.state_file.clear();
+  }
+}
+
+// Per producer: id, session, next sequence, next sample, and flags; then
+// the stream's totals, so the end of stream counts every sample.
+std::vector<std::byte> NetworkReceiver::position() const {
+  StateBuffer out;
+  std::uint64_t count = 0;
+  for (const auto& [id, p] : producers_) count += p.has_position ? 1 : 0;
+  out.value(count);
+  for (const auto& [id, p] : producers_) {
+    if (!p.has_position) continue;
+    out.text(id);
+    out.value(p.session);
+    out.value(p.next_sequence);
+    out.value(p.next_sample);
+    out.value<std::uint8_t>(p.ended ? 1 : 0);
+    out.value<std::uint8_t>(p.took_data ? 1 : 0);
+    out.value<std::uint8_t>(p.session_broken ? 1 : 0);
+  }
+  out.value(stats_.messages);
+  out.value(stats_.samples);
+  return out.take();
+}
+
+void NetworkReceiver::restore_position(std::span<const std::byte> position) {
+  StateBytesReader in(position);
+  auto flag = [&](const char* what) {
+    const auto v = in.value<std::uint8_t>();
+    if (v > 1) throw std::runtime_error(std::string("saved stream position: bad '") + what + "'");
+    return v == 1;
+  };
+  const auto count = in.value<std::uint64_t>();
+  if (count > in.remaining()) throw std::runtime_error("saved stream position is truncated");
+  producers_.clear();
+  ended_ = 0;
+  for (std::uint64_t k = 0; k < count; ++k) {
+    Producer p;
+    p.id = in.text();
+    p.session = in.value<std::uint64_t>();
+    p.next_sequence = in.value<std::uint64_t>();
+    p.next_sample = in.value<std::uint64_t>();
+    p.ended = flag("ended");
+    p.took_data = flag("took_data");
+    p.session_broken = flag("session_broken");
+    p.has_position = true;
+    p.check_position = p.took_data && !p.ended;
+    p.confirmed = p.session_broken;
+    if (p.ended) ++ended_;
+    retain_[p.id] = p.next_sequence;
+    producers_[p.id] = p;
+  }
+  stats_.messages = in.value<std::uint64_t>();
+  stats_.samples = in.value<std::uint64_t>();
+  if (in.remaining() != 0) throw std::runtime_error("saved stream position has trailing bytes");
+  end_restored_ = ended_ >= config_.producers;
+  if (end_restored_) {
+    log("resumed after the whole stream had arrived: ending it now (" +
+        std::to_string(stats_.samples) + " samples)");
+  }
+}
+
+void NetworkReceiver::step_checkpoints() {
+  if (end_forwarded_) return;
+  if (const std::uint64_t id = checkpoints_->due(marker_last_); id != 0) inject_marker(id);
+  note_commits();
+}
+
+void NetworkReceiver::inject_marker(std::uint64_t id) {
+  marker_last_ = id;
+  Marker marker{id, {}, stats_.wire_bytes};
+  for (const auto& [name, p] : producers_) {
+    if (p.has_position) marker.next_sequence[name] = p.next_sequence;
+  }
+  markers_.push_back(std::move(marker));
+  const auto bytes = position();
+  zmq::message_t id_frame(&id, sizeof id);
+  zmq::message_t position_frame(bytes.data(), bytes.size());
+  forward_frames(id_frame, position_frame);
+}
+
+void NetworkReceiver::forward_frames(zmq::message_t& first, zmq::message_t& second) {
+  for (auto& consumer : consumers_) {
+    zmq::message_t a, b;
+    a.copy(first);
+    b.copy(second);
+    while (!consumer.send(a, zmq::send_flags::sndmore)) {
+      if (shared_.abort) return;
+    }
+    while (!consumer.send(b, zmq::send_flags::none)) {
+      if (shared_.abort) return;
+    }
+  }
+}
+
+// The committed checkpoint's positions become what the sender must keep.
+void NetworkReceiver::note_commits() {
+  const std::uint64_t committed = checkpoints_->committed();
+  while (!markers_.empty() && markers_.front().id <= committed) {
+    Marker& marker = markers_.front();
+    if (markers_.size() == 1 || markers_[1].id > committed) {
+      retain_ = std::move(marker.next_sequence);
+      check_replay_room(marker.wire_bytes - committed_wire_bytes_);
+      committed_wire_bytes_ = marker.wire_bytes;
+    }
+    markers_.pop_front();
+  }
+}
+
+// A producer the committed checkpoint did not know yet is kept whole.
+std::uint64_t NetworkReceiver::retain_for(const Producer& p) const {
+  if (end_released_) return p.next_sequence;
+  const auto it = retain_.find(p.id);
+  return it == retain_.end() ? 0 : it->second;
+}
+
+// What a checkpoint interval brought against what the senders keep. Under
+// drop_oldest a crash would lose the difference (a gap at resume): said
+// the first time. Under block the sender waits for each commit: said when
+// it lasts (a resumed receiver catching up fills the buffer once anyway).
+void NetworkReceiver::check_replay_room(std::uint64_t interval_bytes) {
+  constexpr int kCrowdedCommits = 5;
+  if (replay_room_warned_) return;
+  bool crowded = false;
+  for (const auto& [id, p] : producers_) {
+    if (p.sender_replay_bytes == 0 || interval_bytes * 4 < p.sender_replay_bytes * 3) continue;
+    crowded = true;
+    if (!p.sender_drops_oldest && crowded_commits_ + 1 < kCrowdedCommits) continue;
+    if (p.sender_drops_oldest && interval_bytes <= p.sender_replay_bytes) continue;
+    const std::string between = std::to_string(interval_bytes >> 10) + " KiB arrived between " +
+                                "two checkpoints, producer '" + id + "' keeps " +
+                                std::to_string(p.sender_replay_bytes >> 10) + " KiB (replay_bytes)";
+    log("warning: " + between +
+        (p.sender_drops_oldest
+             ? ", dropping the oldest: a resume after a crash may see a gap"
+             : ": the sender waits for each checkpoint to be committed, so the stream is slowed") +
+        "; checkpoint more often (--checkpoint-every) or give the sender more replay_bytes");
+    replay_room_warned_ = true;
+    return;
+  }
+  crowded_commits_ = crowded ? crowded_commits_ + 1 : 0;
+}
+
+// Before the end goes to the graph: the marker of one last checkpoint,
+// taken as soon as none is in flight, unless a node has finished (then
+// none can be committed) or the run resumed after the end had arrived.
+bool NetworkReceiver::ready_to_end() {
+  if (checkpoints_ == nullptr || end_restored_ || final_marker_ != 0) return true;
+  note_commits();
+  if (const std::uint64_t id = checkpoints_->due_before_end(marker_last_); id != 0) {
+    inject_marker(id);
+    final_marker_ = id;
+    return true;
+  }
+  if (checkpoints_->closed()) {
+    log("the end of the stream is covered by no checkpoint (a node had already finished): a " +
+        std::string("crash before the results are published cannot be resumed"));
+    final_marker_ = kNoFinalMarker;
+    return true;
+  }
+  return false;  // the checkpoint in flight is committed first
+}
+
+// After the end went to the graph: the sender is let go once the last
+// checkpoint is committed (or none can be).
+bool NetworkReceiver::end_released() {
+  if (end_released_) return true;
+  if (checkpoints_ != nullptr && !end_restored_ && final_marker_ != kNoFinalMarker) {
+    note_commits();
+    if (checkpoints_->committed() < final_marker_) {
+      if (!checkpoints_->closed()) return false;
+      log("the checkpoint before the end of the stream was not committed; letting the sender go");
+    }
+  }
+  end_released_ = true;
+  return true;
+}
+
+}  // namespace driftflow::net

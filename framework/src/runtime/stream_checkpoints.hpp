@@ -1,0 +1,26 @@
+#pragma once
+// What a network receiver sees of the run's aligned checkpoints
+// (docs/checkpoint.md): it is the source of the stream it receives, so it
+// asks when to put the next marker into that stream, and learns which
+// checkpoint has been committed, to tell the sender what it may forget.
+// The engine's checkpoint coordinator implements it; the receiver's thread
+// calls it.
+#include <cstdint>
+
+namespace driftflow {
+
+class StreamCheckpoints {
+ public:
+  virtual ~StreamCheckpoints() = default;
+  // The marker to inject after `last`, or 0 when none is due.
+  virtual std::uint64_t due(std::uint64_t last) = 0;
+  // The stream is about to end: a marker to inject now (triggered at once
+  // when none is in flight), or 0 when one is in flight that `last` already
+  // is, or when no more checkpoint can be committed (closed()).
+  virtual std::uint64_t due_before_end(std::uint64_t last) = 0;
+  virtual std::uint64_t committed() const = 0;
+  // A node has finished: no later checkpoint can be committed.
+  virtual bool closed() const = 0;
+};
+
+}  // namespace driftflow
