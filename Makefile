@@ -10,7 +10,7 @@ ASAN_BUILD ?= build-asan
 TSAN_BUILD ?= build-tsan
 # What test-tsan builds: the framework and network tests and the plugins
 # their graphs use (folder names under plugins/ and tests/).
-TSAN_ONLY ?= ^(framework|network|reliability|null_sink|file_source|csv_sink|mems_sim_source)$$
+TSAN_ONLY ?= ^(framework|network|reliability|checkpoint|null_sink|file_source|csv_sink|mems_sim_source)$$
 JOBS ?= 2
 CMAKE_FLAGS ?=
 

@@ -24,6 +24,30 @@ std::uint64_t committed_id(const fs::path& dir) {
   }
 }
 
+::testing::AssertionResult kill_after_own_checkpoint(testing::Child& child, const fs::path& dir,
+                                                     std::chrono::milliseconds latest,
+                                                     std::mt19937& rng, std::uint64_t& last) {
+  // After a checkpoint of its own (so every resumed run commits too), at
+  // a random moment after it.
+  if (!testing::wait_until([&] { return committed_id(dir) > last || !testing::running(child); },
+                           120s) ||
+      !testing::running(child)) {
+    return ::testing::AssertionFailure() << "ended before it could be killed:\n"
+                                         << testing::read_text(child.log);
+  }
+  std::uniform_int_distribution<long> moment(0, latest.count());
+  std::this_thread::sleep_for(std::chrono::milliseconds(moment(rng)));
+  if (!testing::running(child)) {
+    return ::testing::AssertionFailure() << "ended before its kill:\n"
+                                         << testing::read_text(child.log);
+  }
+  testing::kill_hard(child);
+  const std::uint64_t now = committed_id(dir);
+  if (now <= last) return ::testing::AssertionFailure() << "no checkpoint of its own";
+  last = now;
+  return ::testing::AssertionSuccess();
+}
+
 void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::string>& graph_args,
                              const KillPlan& plan) {
   const fs::path plain = scratch / "plain", killed = scratch / "killed";
@@ -52,21 +76,7 @@ void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::str
     if (k > 0) extra.push_back("--resume");
     const fs::path log = scratch / ("run" + std::to_string(k) + ".log");
     testing::Child child = testing::spawn_cli(args(killed, extra), log);
-    // Each process is killed after a checkpoint of its own (so every
-    // resumed run commits too), at a random moment after it.
-    ASSERT_TRUE(testing::wait_until(
-        [&] { return committed_id(state) > last || !testing::running(child); }, 120s))
-        << testing::read_text(log);
-    ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before it could be killed:\n"
-                                         << testing::read_text(log);
-    std::uniform_int_distribution<long> moment(0, plan.latest.count());
-    std::this_thread::sleep_for(std::chrono::milliseconds(moment(rng)));
-    ASSERT_TRUE(testing::running(child)) << "run " << k << " ended before its kill:\n"
-                                         << testing::read_text(log);
-    testing::kill_hard(child);
-    const std::uint64_t now = committed_id(state);
-    ASSERT_GT(now, last) << testing::read_text(log);
-    last = now;
+    ASSERT_TRUE(kill_after_own_checkpoint(child, state, plan.latest, rng, last)) << "run " << k;
   }
   std::vector<std::string> extra(checkpointed.begin(), checkpointed.end());
   extra.push_back("--resume");

@@ -2,13 +2,18 @@
 // uninterrupted, the same run killed with SIGKILL at random moments and
 // resumed, and the comparison of what the two published.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "test_support.hpp"
 
 namespace driftflow::checkpoint_test {
 
@@ -32,6 +37,14 @@ struct KillPlan {
   // (network.json: the link as the last process saw it): not compared.
   std::set<std::string> not_compared;
 };
+
+// Waits for a checkpoint in DIR newer than `last` (one of `child`'s own,
+// or the child's end: a failure), kills the child at a random moment up to
+// `latest` after it, and sets `last` to the checkpoint committed by then.
+::testing::AssertionResult kill_after_own_checkpoint(testing::Child& child,
+                                                     const std::filesystem::path& dir,
+                                                     std::chrono::milliseconds latest,
+                                                     std::mt19937& rng, std::uint64_t& last);
 
 // Runs `graph_args` (the graph and its --set options) once uninterrupted
 // into SCRATCH/plain, then into SCRATCH/killed with checkpoints, killed

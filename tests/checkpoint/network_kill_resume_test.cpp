@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <optional>
+#include <random>
 #include <thread>
 
 #include "checkpoint_cli.hpp"
@@ -25,16 +26,19 @@ constexpr std::uint64_t kReplayBytes = 1 << 20;  // the stream is ~8 MB on the w
 // Long enough for the identifier's final fit to outlast the capture's exit.
 constexpr std::size_t kEndSamples = 100'000;
 
-// The capture host: the record sent at 250 kHz in batches of 500, bound
-// on a port of the system's choosing.
-std::string capture_graph(const fs::path& record) {
+// The capture host: the record sent at `rate_hz` in batches of 500, bound
+// at $DRIFTFLOW_TEST_BIND (a port of the system's choosing, then that port
+// again for a resumed capture: the graph's hash stays the same).
+std::string capture_graph(const fs::path& record, int rate_hz) {
   return R"(name: "capture"
 node { name: "source" plugin: "file_source" output_stream: "raw"
   param { key: "path" value: ")" +
          record.string() + R"(" }
-  param { key: "sample_rate_hz" value: "250000" } param { key: "unit" value: "m/s^2" }
+  param { key: "sample_rate_hz" value: ")" +
+         std::to_string(rate_hz) + R"(" }
+  param { key: "unit" value: "m/s^2" }
   param { key: "batch_size" value: "500" } param { key: "realtime" value: "true" } }
-network { stream: "raw" endpoint: "tcp://127.0.0.1:*" insecure: true unit: "m/s^2"
+network { stream: "raw" endpoint: "${DRIFTFLOW_TEST_BIND}" insecure: true unit: "m/s^2"
   replay_bytes: )" +
          std::to_string(kReplayBytes) + " }\n";
 }
@@ -59,23 +63,30 @@ node { name: "allan" plugin: "allan_sink" input_stream: "raw:centered" input_str
 node { name: "csv" plugin: "csv_sink" input_stream: "filtered" param { key: "report_file" value: "filtered.csv" } }
 )";
 
-// One capture process per scenario: started before the processing graph's
-// first run, its end checked after the last.
+// One capture per scenario: started before the processing graph's first
+// run, its end checked after the last; it may be killed and resumed on
+// the same port in between.
 class Captures {
  public:
-  Captures(const fs::path& dir, std::size_t samples) : dir_(dir), samples_(samples) {
+  Captures(const fs::path& dir, std::size_t samples, int rate_hz = 250'000)
+      : dir_(dir), samples_(samples) {
     write_record(dir / "record.csv", samples);
-    testing::write_text(dir / "capture.pbtxt", capture_graph(dir / "record.csv"));
+    testing::write_text(dir / "capture.pbtxt", capture_graph(dir / "record.csv", rate_hz));
   }
-  void start(const std::string& scenario) {
-    const fs::path log = dir_ / ("capture_" + scenario + ".log");
-    child_ = testing::spawn_cli(
-        {"run", (dir_ / "capture.pbtxt").string(), "--out", (dir_ / ("cap_" + scenario)).string()},
-        log);
-    const std::string line = testing::wait_for(log, "bound at ", &*child_);
-    ASSERT_FALSE(line.empty()) << testing::read_text(log);
-    ::setenv("DRIFTFLOW_TEST_CAPTURE", line.substr(std::string("bound at ").size()).c_str(), 1);
+  void start(const std::string& scenario, const std::vector<std::string>& extra = {}) {
+    scenario_ = scenario;
+    ::setenv("DRIFTFLOW_TEST_BIND", "tcp://127.0.0.1:*", 1);
+    spawn(extra);
+    const std::string line = testing::wait_for(child_->log, "bound at ", &*child_);
+    ASSERT_FALSE(line.empty()) << testing::read_text(child_->log);
+    const std::string endpoint = line.substr(std::string("bound at ").size());
+    ::setenv("DRIFTFLOW_TEST_CAPTURE", endpoint.c_str(), 1);
+    ::setenv("DRIFTFLOW_TEST_BIND", endpoint.c_str(), 1);
   }
+  // The same capture again, on the same port (after a kill: `extra`
+  // resumes it from its checkpoint).
+  void restart(const std::vector<std::string>& extra) { spawn(extra); }
+  testing::Child& child() { return *child_; }
   // The capture ended on its own, with every sample acknowledged and kept
   // for as long as a checkpoint needed it: nothing dropped, no gap.
   void finish(const std::string& scenario) {
@@ -92,8 +103,18 @@ class Captures {
   }
 
  private:
+  void spawn(const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"run", (dir_ / "capture.pbtxt").string(), "--out",
+                                  (dir_ / ("cap_" + scenario_)).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    child_.reset();
+    child_.emplace(testing::spawn_cli(
+        args, dir_ / ("capture_" + scenario_ + std::to_string(runs_++) + ".log")));
+  }
   fs::path dir_;
   std::size_t samples_;
+  std::string scenario_;
+  int runs_ = 0;
   std::optional<testing::Child> child_;
 };
 
@@ -120,6 +141,34 @@ TEST(NetworkKillResume, ProcessingGraphKilledThreeTimesEqualsAnUninterruptedCapt
   expect_whole_stream(dir / "killed");
   const auto rows = testing::read_sink_samples(dir / "killed" / "filtered.csv");
   ASSERT_EQ(rows.size(), kSamples);
+  for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
+}
+
+// The receiving graph at its smallest (the stream written as it arrives),
+// so that ThreadSanitizer, which builds only the file plugins, sees the
+// receiver, the checkpoint coordinator and the graph's threads meet.
+TEST(NetworkKillResume, AStreamWrittenAsItArrivesKilledTwiceEqualsAnUninterruptedCapture) {
+#if defined(__SANITIZE_THREAD__)
+  // Its graphs run some 50 times slower: a short stream, slowly paced.
+  constexpr std::size_t kCsvSamples = 60'000;
+  constexpr int kRate = 20'000;
+#else
+  constexpr std::size_t kCsvSamples = 400'000;
+  constexpr int kRate = 250'000;
+#endif
+  testing::ScratchDir scratch("net_csv");
+  const fs::path dir = scratch.path();
+  Captures captures(dir, kCsvSamples, kRate);
+  testing::write_text(dir / "processing.pbtxt", processing_graph(R"(
+node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
+)"));
+  KillPlan plan{2, "100ms", 200ms};
+  plan.before = [&](const std::string& scenario) { captures.start(scenario); };
+  plan.after = [&](const std::string& scenario) { captures.finish(scenario); };
+  plan.not_compared = {"network.json"};
+  kill_resume_and_compare(dir, {(dir / "processing.pbtxt").string()}, plan);
+  const auto rows = testing::read_sink_samples(dir / "killed" / "raw.csv");
+  ASSERT_EQ(rows.size(), kCsvSamples);
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
 }
 
@@ -182,6 +231,68 @@ node { name: "csv" plugin: "csv_sink" input_stream: "filtered" param { key: "rep
   got.erase("network.json");
   ASSERT_FALSE(expected.empty());
   EXPECT_EQ(got, expected);
+}
+
+// Both ends take checkpoints: the capture is killed twice and the
+// processing graph once, each resumed, and each sample still reaches the
+// results exactly once. A resumed capture goes on with its session from
+// its checkpoint's sequence (the receiver skips what it already had); its
+// checkpoint waits until the receiver's own covers what it sent, so even
+// a receiver resumed from an older state finds the rest.
+TEST(NetworkKillResume, BothEndsKilledAndResumedEqualAnUninterruptedCapture) {
+  if (!plugins_built(kStreamingPlugins))
+    GTEST_SKIP() << "the streaming chain's plugins are not built";
+  testing::ScratchDir scratch("net_both");
+  const fs::path dir = scratch.path();
+  Captures captures(dir, kSamples);
+  testing::write_text(dir / "processing.pbtxt", processing_graph(kStreamingChain));
+  auto processing = [&](const char* out, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", (dir / "processing.pbtxt").string(), "--out",
+                                  (dir / out).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  captures.start("plain");
+  const auto plain = testing::run_cli(processing("plain", {}));
+  ASSERT_EQ(plain.exit_code, 0) << plain.out;
+  captures.finish("plain");
+
+  const unsigned seed = std::random_device{}();
+  std::mt19937 rng(seed);
+  SCOPED_TRACE("kill moments from seed " + std::to_string(seed));
+  auto checkpointed = [](const fs::path& state, bool resume) {
+    std::vector<std::string> extra{"--checkpoint", state.string(), "--checkpoint-every", "100ms"};
+    if (resume) extra.push_back("--resume");
+    return extra;
+  };
+  const fs::path capture_state = dir / "capture_state", state = dir / "state";
+  captures.start("killed", checkpointed(capture_state, false));
+  testing::Child receiver =
+      testing::spawn_cli(processing("killed", checkpointed(state, false)), dir / "process0.log");
+  std::uint64_t capture_last = 0, last = 0;
+  ASSERT_TRUE(kill_after_own_checkpoint(captures.child(), capture_state, 300ms, rng, capture_last));
+  captures.restart(checkpointed(capture_state, true));
+  ASSERT_TRUE(kill_after_own_checkpoint(receiver, state, 300ms, rng, last));
+  receiver =
+      testing::spawn_cli(processing("killed", checkpointed(state, true)), dir / "process1.log");
+  ASSERT_TRUE(kill_after_own_checkpoint(captures.child(), capture_state, 300ms, rng, capture_last));
+  captures.restart(checkpointed(capture_state, true));
+  ASSERT_EQ(testing::wait_exit(receiver), 0) << testing::read_text(dir / "process1.log");
+  captures.finish("killed");
+
+  auto expected = published_results(dir / "plain");
+  auto got = published_results(dir / "killed");
+  expected.erase("network.json");
+  got.erase("network.json");
+  ASSERT_FALSE(expected.empty());
+  for (const auto& [name, text] : expected) {
+    ASSERT_TRUE(got.count(name)) << name << " is missing from the resumed run";
+    EXPECT_TRUE(got.at(name) == text) << name << " differs from the uninterrupted run's";
+  }
+  expect_whole_stream(dir / "killed");
+  const std::string resumed =
+      testing::read_text(dir / ("capture_killed" + std::to_string(2) + ".log"));
+  EXPECT_NE(resumed.find("resuming session"), std::string::npos) << resumed;
 }
 
 }  // namespace

@@ -153,16 +153,5 @@ node { name: "csv" plugin: "csv_sink" input_stream: "a" }
   expect_refused(r, 1, "node 'src': cannot take part in checkpoints: plugin 'test_counter'");
 }
 
-// The receiving graph takes checkpoints (network_kill_resume_test.cpp);
-// the sending one does not yet, and says so before it opens a socket.
-TEST_F(Refusal, AGraphThatSendsAStream) {
-  const auto r =
-      testing::run_cli({"run", std::string(DRIFTFLOW_SOURCE_DIR) + "/graphs/net_capture.pbtxt",
-                        "--out", out().string(), "--checkpoint", state().string()});
-  expect_refused(r, 2,
-                 "stream 'raw' is sent to the network: a graph that sends streams does not take "
-                 "checkpoints");
-}
-
 }  // namespace
 }  // namespace driftflow::checkpoint_test

@@ -54,7 +54,7 @@ class CheckpointCoordinator final : public StreamCheckpoints {
   std::uint64_t first_id() const { return base_; }
   // Node `node`'s state at marker `id`; commits the checkpoint when it is
   // the last one missing. A commit that fails fails the run.
-  void deliver(std::size_t node, std::uint64_t id, std::vector<std::byte> state);
+  void deliver(std::size_t node, std::uint64_t id, std::vector<std::byte> state) override;
   // The node has finished: no later checkpoint can hold its state, so
   // none is triggered after it, and those it has not saved are dropped
   // (one it saved can still be committed).

@@ -1,6 +1,7 @@
 #include "engine/engine.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -90,37 +91,53 @@ bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
     }
     identities.push_back({node.name, info.name, info.version});
   }
+  // Then the streams: each received one (its NetworkInput's numbering and
+  // its receiver's position), each sent one (its sender's position).
   const std::string protocol = "protocol " + std::to_string(net::kProtocolMajor);
   for (const auto& input : network_inputs) {
-    identities.push_back({network_participant(input->stream()), "network", protocol});
+    identities.push_back({network_participant(input->stream()), "network receiver", protocol});
+  }
+  const std::size_t first_sender = identities.size();
+  const auto sent = network.sent_streams();
+  for (const auto& stream : sent) {
+    identities.push_back({network_participant(stream), "network sender", protocol});
   }
   coordinator.emplace(plan, identities, shared);
   // Before a restore: a receiver forgets its state file's position here.
-  network.take_part_in_checkpoints(*coordinator);
+  network.take_part_in_checkpoints(*coordinator, first_sender);
   if (plan.resume_from) {
-    for (std::size_t k = 0; k < runners.size(); ++k) {
-      const auto& node = graph.nodes[k];
-      const auto* saved = saved_state(*plan.resume_from, identities[k], node.name, shared);
+    // Restores participant k with `restore`, or fails the run naming it.
+    auto restored = [&](std::size_t k, const std::string& blame, const char* what,
+                        const std::function<void(std::span<const std::byte>)>& restore) {
+      const auto* saved = saved_state(*plan.resume_from, identities[k], blame, shared);
       if (saved == nullptr) return false;
       try {
-        runners[k]->restore_state(saved->state);
+        restore(saved->state);
+        return true;
       } catch (const std::exception& e) {
-        shared.fail(node.name,
-                    std::string("cannot restore its state from the checkpoint: ") + e.what());
+        shared.fail(blame,
+                    std::string("cannot restore ") + what + " from the checkpoint: " + e.what());
+        return false;
+      }
+    };
+    for (std::size_t k = 0; k < runners.size(); ++k) {
+      if (!restored(k, graph.nodes[k].name, "its state",
+                    [&](auto bytes) { runners[k]->restore_state(bytes); })) {
         return false;
       }
     }
     for (std::size_t k = 0; k < network_inputs.size(); ++k) {
-      const auto& wanted = identities[runners.size() + k];
-      const auto* saved = saved_state(*plan.resume_from, wanted, wanted.name, shared);
-      if (saved == nullptr) return false;
-      try {
-        const auto position = network_inputs[k]->restore_state(saved->state);
-        network.restore_position(network_inputs[k]->stream(), position);
-      } catch (const std::exception& e) {
-        shared.fail(
-            wanted.name,
-            std::string("cannot restore the stream's position from the checkpoint: ") + e.what());
+      auto& input = *network_inputs[k];
+      if (!restored(runners.size() + k, identities[runners.size() + k].name,
+                    "the stream's position", [&](auto bytes) {
+                      network.restore_position(input.stream(), input.restore_state(bytes));
+                    })) {
+        return false;
+      }
+    }
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      if (!restored(first_sender + k, identities[first_sender + k].name, "the stream's position",
+                    [&](auto bytes) { network.restore_position(sent[k], bytes); })) {
         return false;
       }
     }

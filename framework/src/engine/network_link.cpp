@@ -48,4 +48,14 @@ void NetworkLink::push_end(std::uint64_t samples, std::uint64_t sequence) {
   send(envelope);
 }
 
+void NetworkLink::push_checkpoint(std::uint64_t id) {
+  zmq::message_t id_frame(&id, sizeof id), empty;
+  while (!socket_.send(id_frame, zmq::send_flags::sndmore)) {
+    if (shared_.abort) throw Aborted{};
+  }
+  while (!socket_.send(empty, zmq::send_flags::none)) {
+    if (shared_.abort) throw Aborted{};
+  }
+}
+
 }  // namespace driftflow

@@ -24,9 +24,9 @@ class NetworkLink final : public Link {
   void push_batch(BatchPtr&& batch, std::uint64_t sequence) override;
   void push_model(const ModelPtr& model, std::uint64_t sequence) override;
   void push_end(std::uint64_t samples, std::uint64_t sequence) override;
-  // Validation refuses a checkpointed graph with network streams (the
-  // receiver would have to acknowledge only committed checkpoints).
-  void push_checkpoint(std::uint64_t /*id*/) override {}
+  // To the sender as two frames, [id, empty], after the messages the
+  // checkpoint covers (net/sender_checkpoint.cpp).
+  void push_checkpoint(std::uint64_t id) override;
 
  private:
   void send(zmq::message_t& envelope);

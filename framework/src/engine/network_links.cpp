@@ -59,14 +59,27 @@ void NetworkLinks::add_consumer(const std::string& stream, const std::string& en
   throw std::logic_error("no network receiver for stream '" + stream + "'");
 }
 
-void NetworkLinks::take_part_in_checkpoints(StreamCheckpoints& checkpoints) {
+std::vector<std::string> NetworkLinks::sent_streams() const {
+  std::vector<std::string> streams;
+  for (const auto& s : senders_) streams.push_back(s->config().stream);
+  return streams;
+}
+
+void NetworkLinks::take_part_in_checkpoints(StreamCheckpoints& checkpoints,
+                                            std::size_t first_sender) {
   for (auto& r : receivers_) r->take_part_in_checkpoints(checkpoints, checkpoints.committed());
+  for (std::size_t k = 0; k < senders_.size(); ++k) {
+    senders_[k]->take_part_in_checkpoints(checkpoints, first_sender + k);
+  }
 }
 
 void NetworkLinks::restore_position(const std::string& stream,
                                     std::span<const std::byte> position) {
   for (auto& r : receivers_) {
     if (r->config().stream == stream) return r->restore_position(position);
+  }
+  for (auto& s : senders_) {
+    if (s->config().stream == stream) return s->restore_position(position);
   }
   throw std::logic_error("no network receiver for stream '" + stream + "'");
 }

@@ -38,7 +38,10 @@ class NetworkLinks {
 
   // Checkpoints: the receivers inject the run's markers (before start());
   // a resumed receiver starts from the position a checkpoint saved.
-  void take_part_in_checkpoints(StreamCheckpoints& checkpoints);
+  // The senders take part as participants `first_sender`, `first_sender`
+  // + 1, ... in the order of sent_streams().
+  std::vector<std::string> sent_streams() const;
+  void take_part_in_checkpoints(StreamCheckpoints& checkpoints, std::size_t first_sender);
   void restore_position(const std::string& stream, std::span<const std::byte> position);
 
   void start();

@@ -89,9 +89,14 @@ void NetworkReceiver::restore_position(std::span<const std::byte> position) {
   }
 }
 
+// Once the whole stream is in, only the last marker (ready_to_end) goes:
+// were markers still injected on the interval, a commit that takes longer
+// than the interval would be followed by another marker every time, and
+// the end would wait for ever.
 void NetworkReceiver::step_checkpoints() {
-  if (end_forwarded_) return;
-  if (const std::uint64_t id = checkpoints_->due(marker_last_); id != 0) inject_marker(id);
+  if (!end_forwarded_ && ended_ < config_.producers) {
+    if (const std::uint64_t id = checkpoints_->due(marker_last_); id != 0) inject_marker(id);
+  }
   note_commits();
 }
 

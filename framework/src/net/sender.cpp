@@ -197,6 +197,10 @@ void NetworkSender::take_from_producer() {
     zmq::message_t envelope;
     if (!pull_.recv(envelope, zmq::recv_flags::dontwait)) return;
     handoff_acquire(envelope);
+    if (envelope.more()) {
+      take_marker(envelope);  // [id, empty]: a checkpoint marker
+      continue;
+    }
     append(std::move(envelope));
   }
 }
@@ -423,6 +427,7 @@ void NetworkSender::loop() {
     on_events();
     while (peer_->receive(in)) handle(in);
     take_from_producer();
+    if (checkpoints_ != nullptr) deliver_covered_markers();
     pump();
     send_byes();
     const auto now = std::chrono::steady_clock::now();

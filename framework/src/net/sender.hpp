@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <thread>
 #include <zmq.hpp>
@@ -16,6 +17,7 @@
 #include "net/protocol.hpp"
 #include "net/socket.hpp"
 #include "runtime/run_state.hpp"
+#include "runtime/stream_checkpoints.hpp"
 #include "runtime/wire_buffers.hpp"
 
 namespace driftflow::net {
@@ -29,6 +31,15 @@ class NetworkSender {
   // The socket the producer node sends into (connected here, on the
   // engine thread).
   zmq::socket_t producer_link(int high_water_mark);
+  // Checkpoints (sender_checkpoint.cpp, docs/checkpoint.md): the
+  // producer's markers come through the inproc link; this end's state at a
+  // marker (its session and position) is handed over as participant
+  // `participant` once no receiver needs anything before the marker again
+  // (it holds it, or its own committed checkpoint covers it), so a sending
+  // graph resumed from it goes on with the same session and the receivers
+  // see each message once. Before start().
+  void take_part_in_checkpoints(StreamCheckpoints& checkpoints, std::size_t participant);
+  void restore_position(std::span<const std::byte> position);
   void start();
   void join();
   const LinkStats& stats() const { return stats_; }
@@ -87,6 +98,9 @@ class NetworkSender {
   std::uint64_t in_flight(const Session& s) const;
   zmq::message_t join_envelopes(std::size_t first, std::size_t count);
   bool done();
+  void take_marker(const zmq::message_t& id_frame);
+  void deliver_covered_markers();
+  std::vector<std::byte> position() const;
   void log(const std::string& line) const;
 
   zmq::context_t& context_;
@@ -119,6 +133,14 @@ class NetworkSender {
   std::optional<std::chrono::steady_clock::time_point> bye_deadline_;
   wire::WireHeader header_;
   LinkStats stats_;
+  struct Marker {
+    std::uint64_t id = 0;
+    std::uint64_t sequence = 0;  // every message before it belongs to the checkpoint
+    std::vector<std::byte> position;
+  };
+  StreamCheckpoints* checkpoints_ = nullptr;
+  std::size_t participant_ = 0;
+  std::deque<Marker> markers_;  // taken from the producer, not yet held by every receiver
   // Buffers of coalesced messages (several envelopes in one payload).
   std::unique_ptr<WireBuffers, WireBuffersDeleter> buffers_{new WireBuffers};
 };

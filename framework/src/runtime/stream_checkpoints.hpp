@@ -1,11 +1,14 @@
 #pragma once
-// What a network receiver sees of the run's aligned checkpoints
-// (docs/checkpoint.md): it is the source of the stream it receives, so it
-// asks when to put the next marker into that stream, and learns which
-// checkpoint has been committed, to tell the sender what it may forget.
-// The engine's checkpoint coordinator implements it; the receiver's thread
-// calls it.
+// What the network ends see of the run's aligned checkpoints
+// (docs/checkpoint.md). A receiver is the source of the stream it
+// receives, so it asks when to put the next marker into that stream, and
+// learns which checkpoint has been committed, to tell the sender what it
+// may forget. A sender hands over its state at a marker once the
+// receivers hold everything before it. The engine's checkpoint
+// coordinator implements it; the network threads call it.
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace driftflow {
 
@@ -21,6 +24,8 @@ class StreamCheckpoints {
   virtual std::uint64_t committed() const = 0;
   // A node has finished: no later checkpoint can be committed.
   virtual bool closed() const = 0;
+  // Participant `participant`'s state at marker `id`.
+  virtual void deliver(std::size_t participant, std::uint64_t id, std::vector<std::byte> state) = 0;
 };
 
 }  // namespace driftflow

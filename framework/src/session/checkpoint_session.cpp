@@ -35,13 +35,6 @@ std::string published_run(const fs::path& out_dir) {
 
 CheckpointSession::CheckpointSession(const CheckpointRequest& request, const ResolvedGraph& graph,
                                      const fs::path& out_dir) {
-  for (const auto& [name, stream] : graph.streams) {
-    if (stream.network_binding && stream.producer) {
-      throw CheckpointRefused(
-          "stream '" + name + "' is sent to the network: a graph that sends streams does not " +
-          "take checkpoints (the graph that receives them does; docs/checkpoint.md)");
-    }
-  }
   const std::string dir = request.dir.string();
   std::error_code ec;
   fs::create_directories(request.dir, ec);
