@@ -57,6 +57,7 @@ class BinaryFramer final : public FrameParser {
     return static_cast<unsigned>(8 * config_.counter_bytes);
   }
   const ParseStats& stats() const override { return stats_; }
+  void restore_stats(const ParseStats& stats) override { stats_ = stats; }
   std::size_t frame_size() const { return frame_size_; }
 
  private:

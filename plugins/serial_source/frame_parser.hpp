@@ -44,6 +44,8 @@ class FrameParser {
   // Width in bits of the frame counter, 0 when the framing has none.
   virtual unsigned counter_bits() const = 0;
   virtual const ParseStats& stats() const = 0;
+  // A capture resumed from a checkpoint goes on counting from its saved figures.
+  virtual void restore_stats(const ParseStats& stats) = 0;
 };
 
 }  // namespace serial

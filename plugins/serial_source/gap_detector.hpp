@@ -23,6 +23,9 @@ class GapDetector {
   // Forget the last counter (the next value starts a new run).
   void reset() { last_.reset(); }
   unsigned bits() const { return bits_; }
+  // The last counter seen, for checkpoints.
+  std::optional<std::uint64_t> last() const { return last_; }
+  void restore_last(std::optional<std::uint64_t> last) { last_ = last; }
 
  private:
   unsigned bits_;

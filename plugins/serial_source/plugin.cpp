@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <driftflow/plugin.hpp>
 #include <driftflow/result_file.hpp>
+#include <driftflow/state_buffer.hpp>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -68,6 +70,15 @@ class SerialSource final : public driftflow::Node {
       if (!capture_) {
         capture_ = std::make_unique<serial::SerialCapture>(
             config_.capture, serial::make_parser(config_), config_.assembler, emitter_);
+        if (restored_) {
+          driftflow::StateBytesReader saved(restored_->bytes());
+          capture_->restore(saved);
+          restored_.reset();
+          ctx.log("resumed the capture at stream index " +
+                  std::to_string(capture_->stats().gaps.samples_out +
+                                 capture_->stats().gaps.missing_samples) +
+                  "; what the device sent meanwhile is reported as a gap");
+        }
       }
       if (ctx.stop_requested()) {
         capture_->stop("stop requested");
@@ -78,6 +89,28 @@ class SerialSource final : public driftflow::Node {
       write_stats(ctx);  // the counts up to the failure are evidence too
       throw std::runtime_error(e.what());
     }
+  }
+
+  // A live device resumes as after a reconnect: the stream index goes on,
+  // and what the sensor sent while no one read it is a reported gap. A
+  // regular file would be read again from its start: refused.
+  bool can_checkpoint() const override {
+    std::error_code ec;
+    return !std::filesystem::is_regular_file(config_.capture.device.path, ec);
+  }
+  void save(driftflow::StateWriter& out, driftflow::Context& /*ctx*/) override {
+    out.value<std::uint8_t>(capture_ ? 1 : 0);
+    if (capture_) capture_->save(out);
+  }
+  // Kept until the device is opened (at the first produce()).
+  void restore(driftflow::StateReader& in, driftflow::Context& /*ctx*/) override {
+    const auto opened = in.value<std::uint8_t>();
+    if (opened > 1) throw std::runtime_error("saved serial state: bad flag");
+    if (opened == 0) return;
+    restored_ = std::make_unique<driftflow::StateBuffer>();
+    std::vector<std::byte> rest(in.remaining());
+    in.read(rest);
+    restored_->write(rest);
   }
 
   void finish(driftflow::Context& ctx) override {
@@ -101,6 +134,7 @@ class SerialSource final : public driftflow::Node {
   serial::SourceConfig config_;
   BatchEmitter emitter_;
   std::unique_ptr<serial::SerialCapture> capture_;
+  std::unique_ptr<driftflow::StateBuffer> restored_;
   bool stats_written_ = false;
 };
 

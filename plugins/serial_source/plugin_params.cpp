@@ -21,7 +21,7 @@ driftflow::PluginInfo describe_serial_source() {
   using namespace driftflow;
   PluginInfo info;
   info.name = "serial_source";
-  info.version = "2.0.0";
+  info.version = "2.1.0";
   info.summary =
       "Reads a sensor stream from a serial port, pty, FIFO or file (text or binary frames)";
   info.ports = {port(kOut, "samples of the selected channels").unit_from_param("unit")};

@@ -29,6 +29,11 @@ void SampleAssembler::report_gap(std::uint64_t missing, bool estimated, const ch
   next_index_ += missing;
 }
 
+const char* SampleAssembler::outage_cause() const {
+  if (!reconnected_) return "counter";
+  return resumed_ ? "resume" : "reconnect";
+}
+
 void SampleAssembler::on_frame(std::span<const double> values,
                                std::optional<std::uint64_t> counter) {
   if (values.size() != config_.channels) return;  // cannot happen with a consistent parser
@@ -41,7 +46,7 @@ void SampleAssembler::on_frame(std::span<const double> values,
       reanchor = true;
     } else if (any_frame_) {
       counted = true;
-      report_gap(step.missing, false, reconnected_ ? "reconnect" : "counter");
+      report_gap(step.missing, false, outage_cause());
     }
   }
   if (reconnected_ && any_frame_ && !counted) {
@@ -49,10 +54,11 @@ void SampleAssembler::on_frame(std::span<const double> values,
     const double frames =
         static_cast<double>(rx_ns_ - last_frame_rx_) * 1e-9 * config_.sample_rate_hz;
     const auto missing = frames > 1.5 ? static_cast<std::uint64_t>(std::llround(frames) - 1) : 0;
-    report_gap(missing, true, "reconnect");
+    report_gap(missing, true, outage_cause());
     reanchor = true;
   }
   reconnected_ = false;
+  resumed_ = false;
   if (reanchor) {
     anchor_index_ = next_index_;
     anchor_ns_ = rx_ns_;

@@ -20,6 +20,11 @@
 #include "frame_parser.hpp"
 #include "gap_detector.hpp"
 
+namespace driftflow {
+class StateWriter;
+class StateReader;
+}  // namespace driftflow
+
 namespace serial {
 
 enum class TimestampMode { kHost, kCounter };
@@ -83,9 +88,18 @@ class SampleAssembler final : public FrameSink {
 
   const GapStats& stats() const { return stats_; }
 
+  // Checkpoints (serial_source_checkpoint, capture_state.cpp): the stream index, the batch
+  // in progress, the last counter, the timestamp anchor and the gap record.
+  // A restored assembler reports the samples the device sent while the
+  // capture was down as a gap before its next frame (cause "resume"):
+  // from the frame counter, else estimated from the host clock.
+  void save(driftflow::StateWriter& out) const;
+  void restore(driftflow::StateReader& in);
+
  private:
   void report_gap(std::uint64_t missing, bool estimated, const char* cause);
   std::int64_t timestamp_of(std::uint64_t index) const;
+  const char* outage_cause() const;
 
   AssemblerConfig config_;
   BatchHandler& handler_;
@@ -99,6 +113,7 @@ class SampleAssembler final : public FrameSink {
   std::int64_t last_frame_rx_ = 0;
   bool any_frame_ = false;
   bool reconnected_ = false;
+  bool resumed_ = false;            // restored from a checkpoint, no frame since
   std::uint64_t anchor_index_ = 0;  // counter timestamps: index and time of the anchor frame
   std::int64_t anchor_ns_ = 0;
   GapStats stats_;

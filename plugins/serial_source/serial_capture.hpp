@@ -55,6 +55,11 @@ class SerialCapture {
   void stop(const std::string& reason);
 
   CaptureStats stats() const;
+  // Checkpoints (capture_state.cpp): the assembler's state and the
+  // counts the capture report gives, so a resumed capture goes on with the
+  // same stream index and reports the outage as a gap.
+  void save(driftflow::StateWriter& out) const;
+  void restore(driftflow::StateReader& in);
   const FrameParser& parser() const { return *parser_; }
 
  private:

@@ -45,6 +45,7 @@ class TextFramer final : public FrameParser {
     return config_.counter_column ? config_.counter_bits : 0;
   }
   const ParseStats& stats() const override { return stats_; }
+  void restore_stats(const ParseStats& stats) override { stats_ = stats; }
   // The header line, once seen (empty otherwise).
   const std::string& header_line() const { return header_line_; }
 
