@@ -4,7 +4,9 @@
 // result (allan.json's curves, kalman.json, centering.json,
 // identify.json) equal value for value (docs/checkpoint.md).
 #include <signal.h>
+#include <stdlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <thread>
@@ -162,6 +164,58 @@ TEST(KillResume, ARunKilledAfterPublishingIsNotRunAgain) {
   const auto again = testing::run_cli(resume);
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.out.find("finished and published its results"), std::string::npos) << again.out;
+}
+
+// A graph file's checkpoint block asks for checkpoints on every run; a
+// resume then needs only --resume, and may take another interval (where
+// and how often checkpoints go is not part of the graph's identity).
+TEST(KillResume, AGraphsCheckpointBlockTakesCheckpointsAndResumeAloneGoesOn) {
+  if (!plugins_built(kStreamingPlugins))
+    GTEST_SKIP() << "the streaming chain's plugins are not built";
+  testing::ScratchDir scratch("block");
+  const fs::path dir = scratch.path();
+  write_record(dir / "record.csv", 400'000);
+  const std::string chain = streaming_graph(dir / "record.csv");
+  testing::write_text(dir / "plain.pbtxt", chain);
+  ::setenv("DRIFTFLOW_TEST_STATE", (dir / "state").c_str(), 1);
+  testing::write_text(dir / "g.pbtxt",
+                      chain + R"(checkpoint { dir: "${DRIFTFLOW_TEST_STATE}" every: "100ms" }
+)");
+  const std::vector<std::string> paced{"--set", "source.realtime=true", "--set",
+                                       "source.sample_rate_hz=100000"};
+  auto run = [&](const char* graph, const char* out, std::vector<std::string> extra) {
+    std::vector<std::string> args{"run", (dir / graph).string(), "--out", (dir / out).string()};
+    args.insert(args.end(), paced.begin(), paced.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  ASSERT_EQ(testing::run_cli(run("plain.pbtxt", "plain", {})).exit_code, 0);
+  testing::Child child = testing::spawn_cli(run("g.pbtxt", "out", {}), dir / "first.log");
+  std::mt19937 rng(std::random_device{}());
+  std::uint64_t last = 0;
+  ASSERT_TRUE(kill_after_own_checkpoint(child, dir / "state", 200ms, rng, last));
+  const auto resumed =
+      testing::run_cli(run("g.pbtxt", "out", {"--resume", "--checkpoint-every", "50ms"}));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("from checkpoint " + std::to_string(last)), std::string::npos)
+      << resumed.out;
+  EXPECT_EQ(published_results(dir / "out"), published_results(dir / "plain"));
+
+  // A block that cannot be used is named with its line.
+  testing::write_text(dir / "bad.pbtxt",
+                      chain + "checkpoint { dir: \"x\" every: \"10parsecs\" }\n");
+  const auto bad = testing::run_cli(run("bad.pbtxt", "bad", {}));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(
+      bad.out.find("bad.pbtxt:" + std::to_string(std::count(chain.begin(), chain.end(), '\n') + 1) +
+                   ":1: checkpoint every '10parsecs': give a time > 0"),
+      std::string::npos)
+      << bad.out;
+  const auto none = testing::run_cli(run("plain.pbtxt", "none", {"--resume"}));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.out.find("--resume needs --checkpoint DIR (or a checkpoint block in the graph)"),
+            std::string::npos)
+      << none.out;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "engine/engine.hpp"
 #include "graph/attach_monitor.hpp"
 #include "graph/file_uses.hpp"
+#include "net/stream_binding.hpp"
 #include "results/run_folder.hpp"
 #include "session/graph_run.hpp"
 
@@ -63,19 +64,24 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
   positional.add("graph", 1);
   po::variables_map vm;
   if (auto code = parse_verb_args(args, usage, description, positional, vm)) return *code;
-  if (options.checkpoint_dir.empty() && (options.resume || vm.count("checkpoint-every") != 0)) {
-    std::cerr << "driftflow: " << (options.resume ? "--resume" : "--checkpoint-every")
-              << " needs --checkpoint DIR\nusage: " << usage << "\n(see --help)\n";
-    return kExitUsage;
-  }
-  if (!options.checkpoint_dir.empty() && !parse_duration(options.checkpoint_every)) {
-    std::cerr << "driftflow: --checkpoint-every '" << options.checkpoint_every
-              << "': give a time > 0 such as 10s, 500ms or 2min\n";
-    return kExitUsage;
-  }
   const Registry registry = make_registry(options);
   try {
-    if (auto graph = prepare_graph(parse_graph_file(graph_file), registry, options)) {
+    ParsedGraph parsed = parse_graph_file(graph_file);
+    if ((flags & kWithCheckpoint) != 0) {
+      apply_checkpoint_block(parsed, vm.count("checkpoint-every") != 0, options);
+      if (options.checkpoint_dir.empty() && (options.resume || vm.count("checkpoint-every") != 0)) {
+        std::cerr << "driftflow: " << (options.resume ? "--resume" : "--checkpoint-every")
+                  << " needs --checkpoint DIR (or a checkpoint block in the graph)\nusage: "
+                  << usage << "\n(see --help)\n";
+        return kExitUsage;
+      }
+      if (!options.checkpoint_dir.empty() && !parse_duration(options.checkpoint_every)) {
+        std::cerr << "driftflow: --checkpoint-every '" << options.checkpoint_every
+                  << "': give a time > 0 such as 10s, 500ms or 2min\n";
+        return kExitUsage;
+      }
+    }
+    if (auto graph = prepare_graph(std::move(parsed), registry, options)) {
       return std::move(*graph);
     }
   } catch (const GraphError& e) {
@@ -153,6 +159,27 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
   } catch (const GraphError& e) {
     std::cerr << e.what() << '\n';
     return std::nullopt;
+  }
+}
+
+void apply_checkpoint_block(const ParsedGraph& parsed, bool every_given, GraphOptions& options) {
+  if (!parsed.config.has_checkpoint()) return;
+  const auto& block = parsed.config.checkpoint();
+  const std::string where = parsed.checkpoint_where.prefix() + "checkpoint ";
+  if (options.checkpoint_dir.empty()) {
+    if (block.dir().empty()) throw GraphError(where + "has no dir: give the folder to keep it in");
+    try {
+      options.checkpoint_dir = net::expand_environment(block.dir(), "checkpoint.dir");
+    } catch (const std::exception& e) {
+      throw GraphError(where + e.what());
+    }
+  }
+  if (!block.every().empty()) {
+    if (!parse_duration(block.every())) {
+      throw GraphError(where + "every '" + block.every() +
+                       "': give a time > 0 such as 10s, 500ms or 2min");
+    }
+    if (!every_given) options.checkpoint_every = block.every();
   }
 }
 

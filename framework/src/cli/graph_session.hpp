@@ -59,6 +59,10 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
 // "10s", "500ms", "2min", "1h" or plain seconds, between 1 ms and a year;
 // nullopt otherwise.
 std::optional<std::chrono::nanoseconds> parse_duration(const std::string& text);
+// A graph's `checkpoint { dir every }` block, where the command line left
+// them unset (--checkpoint, --checkpoint-every when `every_given` is
+// false). Throws GraphError naming file:line for a bad one.
+void apply_checkpoint_block(const ParsedGraph& parsed, bool every_given, GraphOptions& options);
 
 // Runs and reports; returns the exit code.
 int run_prepared_graph(const ResolvedGraph& graph, const GraphOptions& options);

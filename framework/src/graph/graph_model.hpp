@@ -40,6 +40,7 @@ struct ParsedGraph {
   std::string file;
   std::vector<ParsedNode> nodes;              // parallel to config.node()
   std::vector<SourceLocation> network_where;  // parallel to config.network()
+  SourceLocation checkpoint_where;            // of the checkpoint block, when there is one
   bool from_file = false;                     // read from `file`; else text or nodes a program gave
 };
 

@@ -81,6 +81,10 @@ ParsedGraph parse_graph_text(const std::string& text, const std::string& display
     }
     parsed.nodes.push_back(std::move(node));
   }
+  if (parsed.config.has_checkpoint()) {
+    parsed.checkpoint_where =
+        location(display_name, &tree, graph_desc->FindFieldByName("checkpoint"), -1);
+  }
   const auto* network_field = graph_desc->FindFieldByName("network");
   for (int i = 0; i < parsed.config.network_size(); ++i) {
     parsed.network_where.push_back(location(display_name, &tree, network_field, i));

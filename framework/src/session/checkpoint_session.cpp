@@ -19,7 +19,11 @@ namespace {
 // --set overrides applied), so a checkpoint of other parameters is refused.
 std::string graph_sha256(const ResolvedGraph& graph) {
   std::string text;
-  google::protobuf::TextFormat::PrintToString(graph.config, &text);
+  // Where and how often checkpoints are taken is not the graph: a resume
+  // may give another folder or interval on the command line.
+  graph::Graph config = graph.config;
+  config.clear_checkpoint();
+  google::protobuf::TextFormat::PrintToString(config, &text);
   return results::sha256_of_text(text);
 }
 
