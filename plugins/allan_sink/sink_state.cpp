@@ -23,7 +23,7 @@ void Stream::append(std::span<const double> values) {
 // samples (raw doubles: bit for bit).
 void save_streams(const Streams& streams, driftflow::StateWriter& out) {
   for (const auto& stream : streams) {
-    out.value<std::uint8_t>(stream ? 1 : 0);
+    out.flag(stream.has_value());
     if (!stream) continue;
     out.text(stream->label);
     out.text(stream->unit);
@@ -36,9 +36,7 @@ void save_streams(const Streams& streams, driftflow::StateWriter& out) {
 Streams restore_streams(driftflow::StateReader& in) {
   Streams streams;
   for (std::size_t port = 0; port < streams.size(); ++port) {
-    const auto started = in.value<std::uint8_t>();
-    if (started > 1) throw std::runtime_error("saved state is not allan_sink's");
-    if (started == 0) continue;
+    if (!in.flag("an input's started flag")) continue;
     Stream& s = streams[port].emplace();
     s.label = in.text();
     s.unit = in.text();

@@ -12,30 +12,6 @@ namespace {
 using driftflow::StateReader;
 using driftflow::StateWriter;
 
-// A flag is saved as one byte, 0 or 1: anything else is not a state this
-// plugin wrote, and is refused rather than read into a bool.
-void save_flag(StateWriter& out, bool flag) { out.value<std::uint8_t>(flag ? 1 : 0); }
-
-bool restore_flag(StateReader& in, const char* what) {
-  const auto byte = in.value<std::uint8_t>();
-  if (byte > 1) {
-    throw std::runtime_error(std::string("saved state: ") + what + " is " + std::to_string(byte) +
-                             ", not 0 or 1");
-  }
-  return byte == 1;
-}
-
-// A count of items that each take at least `min_bytes` of the state: more
-// than the remaining bytes can hold is refused before anything is allocated.
-std::uint64_t restore_count(StateReader& in, std::size_t min_bytes, const char* what) {
-  const auto n = in.value<std::uint64_t>();
-  if (n > in.remaining() / min_bytes) {
-    throw std::runtime_error("saved state is shorter than the " + std::to_string(n) + " " + what +
-                             " it announces");
-  }
-  return n;
-}
-
 void save_texts(StateWriter& out, const std::vector<std::string>& texts) {
   out.value<std::uint64_t>(texts.size());
   for (const auto& t : texts) out.text(t);
@@ -43,7 +19,7 @@ void save_texts(StateWriter& out, const std::vector<std::string>& texts) {
 
 std::vector<std::string> restore_texts(StateReader& in) {
   // Each text takes at least its 8-byte length: a damaged count fails here.
-  const auto n = restore_count(in, sizeof(std::uint64_t), "texts");
+  const auto n = in.count(sizeof(std::uint64_t), "texts");
   std::vector<std::string> texts;
   for (std::uint64_t i = 0; i < n; ++i) texts.push_back(in.text());
   return texts;
@@ -60,7 +36,7 @@ void save_filter(StateWriter& out, const KalmanFilter& f) {
   out.values(s.p_prior);
   out.values(s.k);
   out.value(s.steady_prior);
-  save_flag(out, s.converged);
+  out.flag(s.converged);
 }
 
 // make_filter() with the model in use (its matrices and, for a steady gain,
@@ -76,7 +52,7 @@ std::unique_ptr<KalmanFilter> restore_filter(StateReader& in, const FilterOption
   s.p_prior = in.values<double>();
   s.k = in.values<double>();
   s.steady_prior = in.value<double>();
-  s.converged = restore_flag(in, "a filter's converged flag");
+  s.converged = in.flag("a filter's converged flag");
   try {
     std::unique_ptr<KalmanFilter> f = make_filter(m, options);
     f->restore(s);
@@ -92,12 +68,12 @@ void save(const NodeState& state, StateWriter& out) {
   out.value(state.channels_);
   out.value(state.rate_);
   out.text(state.unit_);
-  save_flag(out, state.waiting_for_model_);
-  save_flag(out, state.emit_innovation_);
-  save_flag(out, state.input_ended_);
-  save_flag(out, state.model_ended_);
-  save_flag(out, state.said_buffering_);
-  save_flag(out, state.model_.has_value());
+  out.flag(state.waiting_for_model_);
+  out.flag(state.emit_innovation_);
+  out.flag(state.input_ended_);
+  out.flag(state.model_ended_);
+  out.flag(state.said_buffering_);
+  out.flag(state.model_.has_value());
   // Protobuf keeps every double exactly.
   if (state.model_) out.text(state.model_->SerializeAsString());
   out.values(state.reading_.phi);
@@ -123,13 +99,13 @@ void restore(NodeState& state, StateReader& in, const FilterOptions& options) {
   state.channels_ = in.value<unsigned>();
   state.rate_ = in.value<double>();
   state.unit_ = in.text();
-  state.waiting_for_model_ = restore_flag(in, "waiting_for_model");
-  state.emit_innovation_ = restore_flag(in, "emit_innovation");
-  state.input_ended_ = restore_flag(in, "input_ended");
-  state.model_ended_ = restore_flag(in, "model_ended");
-  state.said_buffering_ = restore_flag(in, "said_buffering");
+  state.waiting_for_model_ = in.flag("waiting_for_model");
+  state.emit_innovation_ = in.flag("emit_innovation");
+  state.input_ended_ = in.flag("input_ended");
+  state.model_ended_ = in.flag("model_ended");
+  state.said_buffering_ = in.flag("said_buffering");
   state.model_.reset();
-  if (restore_flag(in, "the model's presence flag")) {
+  if (in.flag("the model's presence flag")) {
     driftflow::msg::ModelUpdate model;
     if (!model.ParseFromString(in.text())) {
       throw std::runtime_error("saved state: the model received does not parse");
@@ -143,7 +119,7 @@ void restore(NodeState& state, StateReader& in, const FilterOptions& options) {
   state.reading_.note = in.text();
   state.models_received_ = in.value<unsigned>();
   // Each held batch takes at least its 8-byte value count.
-  const auto held = restore_count(in, sizeof(std::uint64_t), "held batches");
+  const auto held = in.count(sizeof(std::uint64_t), "held batches");
   if (held > 0) state.restored_pool_ = std::make_unique<driftflow::BatchPool>();
   state.pending_.clear();
   for (std::uint64_t i = 0; i < held; ++i) {
@@ -152,7 +128,7 @@ void restore(NodeState& state, StateReader& in, const FilterOptions& options) {
   state.pending_samples_ = static_cast<std::size_t>(in.value<std::uint64_t>());
   state.samples_in_ = in.value<std::uint64_t>();
   // One autocovariance run (at least its 8-byte length) per channel.
-  const auto channels = restore_count(in, sizeof(std::uint64_t), "autocovariance channels");
+  const auto channels = in.count(sizeof(std::uint64_t), "autocovariance channels");
   if (channels != 0 && channels != state.channels_) {
     throw std::runtime_error("saved state: " + std::to_string(channels) + " autocovariances for " +
                              std::to_string(state.channels_) + " channels");
@@ -161,7 +137,7 @@ void restore(NodeState& state, StateReader& in, const FilterOptions& options) {
   for (std::uint64_t c = 0; c < channels; ++c) state.autocov_.push_back(in.values<double>());
   state.estimate_used_ = static_cast<std::size_t>(in.value<std::uint64_t>());
   // A filter takes at least its five runs' lengths and three doubles.
-  const auto filters = restore_count(in, 8 * sizeof(std::uint64_t), "filters");
+  const auto filters = in.count(8 * sizeof(std::uint64_t), "filters");
   if (filters != 0 && filters != state.channels_) {
     throw std::runtime_error("saved state: " + std::to_string(filters) + " filters for " +
                              std::to_string(state.channels_) + " channels");

@@ -15,19 +15,6 @@ using driftflow::StateReader;
 using driftflow::StateWriter;
 using ModeValue = std::underlying_type_t<Mode>;
 
-// A flag is saved as one byte, 0 or 1: anything else is not a state this
-// plugin wrote, and is refused rather than read into a bool.
-void save_flag(StateWriter& out, bool flag) { out.value<std::uint8_t>(flag ? 1 : 0); }
-
-bool restore_flag(StateReader& in, const char* what) {
-  const auto byte = in.value<std::uint8_t>();
-  if (byte > 1) {
-    throw std::runtime_error(std::string("saved state: ") + what + " is " + std::to_string(byte) +
-                             ", not 0 or 1");
-  }
-  return byte == 1;
-}
-
 void save_config(StateWriter& out, const Config& c) {
   out.value<ModeValue>(static_cast<ModeValue>(c.mode));
   out.value(c.channels);
@@ -63,7 +50,7 @@ Config restore_config(StateReader& in) {
 }
 
 void save_snapshot(StateWriter& out, const Centering::Snapshot& s) {
-  save_flag(out, s.ready);
+  out.flag(s.ready);
   out.value(s.observed);
   out.value(s.applied);
   out.values(s.sum);
@@ -75,7 +62,7 @@ void save_snapshot(StateWriter& out, const Centering::Snapshot& s) {
 
 Centering::Snapshot restore_snapshot(StateReader& in) {
   Centering::Snapshot s;
-  s.ready = restore_flag(in, "the centering's ready flag");
+  s.ready = in.flag("the centering's ready flag");
   s.observed = in.value<std::uint64_t>();
   s.applied = in.value<std::uint64_t>();
   s.sum = in.values<double>();
@@ -92,7 +79,7 @@ void save(const NodeState& state, StateWriter& out) {
   out.value(state.channels_);
   out.value(state.rate_);
   out.text(state.unit_);
-  save_flag(out, state.center_.has_value());
+  out.flag(state.center_.has_value());
   if (state.center_) {
     save_config(out, state.center_->config());
     save_snapshot(out, state.center_->snapshot());
@@ -105,7 +92,7 @@ void restore(NodeState& state, StateReader& in) {
   state.channels_ = in.value<unsigned>();
   state.rate_ = in.value<double>();
   state.unit_ = in.text();
-  if (restore_flag(in, "the centering's presence flag")) {
+  if (in.flag("the centering's presence flag")) {
     try {
       Config config = restore_config(in);
       if (config.channels != state.channels_) {

@@ -115,7 +115,7 @@ class CsvSink : public Node {
   bool can_checkpoint() const override { return true; }
 
   void save(StateWriter& out, Context&) override {
-    out.value<std::uint8_t>(fd_ >= 0 ? 1 : 0);
+    out.flag(fd_ >= 0);
     if (fd_ < 0) return;  // nothing written yet: the resumed run starts the file
     flush();
     if (::fsync(fd_) != 0) {
@@ -133,7 +133,7 @@ class CsvSink : public Node {
   }
 
   void restore(StateReader& in, Context& ctx) override {
-    if (in.value<std::uint8_t>() == 0) {
+    if (!in.flag("the file's opened flag")) {
       // This run starts the file, as the uninterrupted one did; what a run
       // that failed after the checkpoint kept of it must not stay beside it.
       locate(ctx);

@@ -259,8 +259,8 @@ class FileSource : public Node {
 
   void save(StateWriter& out, Context&) override {
     out.value<std::uint64_t>(next_index_);
-    out.value<std::uint8_t>(at_end_ ? 1 : 0);
-    out.value<std::uint8_t>(have_previous_time_ ? 1 : 0);
+    out.flag(at_end_);
+    out.flag(have_previous_time_);
     out.value<double>(previous_time_);
     out.value<std::uint64_t>(nonuniform_steps_);
     out.value<std::uint64_t>(identity_.device);
@@ -274,7 +274,7 @@ class FileSource : public Node {
       out.value<std::uint64_t>(at.line);
       out.value<std::uint64_t>(at.malformed);
       out.value<char>(at.delimiter);
-      out.value<std::uint8_t>(at.started ? 1 : 0);
+      out.flag(at.started);
       out.values(at.column_index);
       out.text(at.header_text);
     }
@@ -282,8 +282,8 @@ class FileSource : public Node {
 
   void restore(StateReader& in, Context&) override {
     next_index_ = in.value<std::uint64_t>();
-    at_end_ = in.value<std::uint8_t>() != 0;
-    have_previous_time_ = in.value<std::uint8_t>() != 0;
+    at_end_ = in.flag("the end-of-file flag");
+    have_previous_time_ = in.flag("the previous-time flag");
     previous_time_ = in.value<double>();
     nonuniform_steps_ = in.value<std::uint64_t>();
     FileIdentity id;
@@ -298,7 +298,7 @@ class FileSource : public Node {
       at.line = static_cast<std::size_t>(in.value<std::uint64_t>());
       at.malformed = static_cast<std::size_t>(in.value<std::uint64_t>());
       at.delimiter = in.value<char>();
-      at.started = in.value<std::uint8_t>() != 0;
+      at.started = in.flag("the header-read flag");
       at.column_index = in.values<std::size_t>();
       at.header_text = in.text();
       expect_same_file(path_, id, identity_, at.offset);

@@ -148,16 +148,8 @@ void IdentifierState::restore(driftflow::StateReader& in) {
   if (!(forwarded_ <= released_ && released_ <= samples_seen_)) {
     throw std::runtime_error("saved state forwards past what it released or has seen");
   }
-  // A count of items that each take at least `min_bytes` of the state:
-  // more than the remaining bytes can hold is refused before the loop
-  // that reads (and allocates) them.
-  auto items = [&in, &count](std::size_t min_bytes, const char* what) {
-    const std::size_t n = count();
-    if (n > in.remaining() / min_bytes) {
-      throw std::runtime_error("saved state is shorter than the " + std::to_string(n) + " " + what +
-                               " it announces");
-    }
-    return n;
+  auto items = [&in](std::size_t min_bytes, const char* what) {
+    return static_cast<std::size_t>(in.count(min_bytes, what));
   };
   std::size_t held_samples = 0;
   // A held batch: its channels (4 bytes), then rate, two text lengths,

@@ -58,7 +58,7 @@ class NullSink : public driftflow::Node {
   bool can_checkpoint() const override { return true; }
   void save(driftflow::StateWriter& out, driftflow::Context&) override {
     out.value<std::uint64_t>(samples_);
-    out.value<std::uint8_t>(started_ ? 1 : 0);
+    out.flag(started_.has_value());
     out.value<std::int64_t>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(running()).count());
     out.values(recorder_.latencies_us());
@@ -67,7 +67,7 @@ class NullSink : public driftflow::Node {
   }
   void restore(driftflow::StateReader& in, driftflow::Context&) override {
     samples_ = in.value<std::uint64_t>();
-    const bool started = in.value<std::uint8_t>() != 0;
+    const bool started = in.flag("the started flag");
     const std::chrono::nanoseconds elapsed(in.value<std::int64_t>());
     if (started) {
       resumed_elapsed_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(elapsed);

@@ -9,16 +9,6 @@
 #include "serial_capture.hpp"
 
 namespace serial {
-namespace {
-
-bool read_flag(driftflow::StateReader& in, const char* what) {
-  const auto v = in.value<std::uint8_t>();
-  if (v > 1) throw std::runtime_error(std::string("saved serial state: bad flag '") + what + "'");
-  return v == 1;
-}
-
-}  // namespace
-
 void SampleAssembler::save(driftflow::StateWriter& out) const {
   out.value<std::uint64_t>(config_.channels);
   out.values(values_);
@@ -27,11 +17,11 @@ void SampleAssembler::save(driftflow::StateWriter& out) const {
   out.value(batch_first_ts_);
   out.value(batch_first_rx_);
   out.value(last_frame_rx_);
-  out.value<std::uint8_t>(any_frame_ ? 1 : 0);
+  out.flag(any_frame_);
   out.value(anchor_index_);
   out.value(anchor_ns_);
   const auto last = detector_.last();
-  out.value<std::uint8_t>(last ? 1 : 0);
+  out.flag(last.has_value());
   out.value<std::uint64_t>(last.value_or(0));
   out.value(stats_.gaps);
   out.value(stats_.missing_samples);
@@ -41,7 +31,7 @@ void SampleAssembler::save(driftflow::StateWriter& out) const {
   for (const auto& gap : stats_.recorded) {
     out.value(gap.index);
     out.value(gap.missing);
-    out.value<std::uint8_t>(gap.estimated ? 1 : 0);
+    out.flag(gap.estimated);
     out.text(gap.cause);
   }
 }
@@ -60,10 +50,10 @@ void SampleAssembler::restore(driftflow::StateReader& in) {
   batch_first_ts_ = in.value<std::int64_t>();
   batch_first_rx_ = in.value<std::int64_t>();
   last_frame_rx_ = in.value<std::int64_t>();
-  any_frame_ = read_flag(in, "any_frame");
+  any_frame_ = in.flag("any_frame");
   anchor_index_ = in.value<std::uint64_t>();
   anchor_ns_ = in.value<std::int64_t>();
-  const bool has_last = read_flag(in, "has_counter");
+  const bool has_last = in.flag("has_counter");
   const auto last = in.value<std::uint64_t>();
   detector_.restore_last(has_last ? std::optional<std::uint64_t>(last) : std::nullopt);
   stats_.gaps = in.value<std::uint64_t>();
@@ -79,7 +69,7 @@ void SampleAssembler::restore(driftflow::StateReader& in) {
     Gap gap;
     gap.index = in.value<std::uint64_t>();
     gap.missing = in.value<std::uint64_t>();
-    gap.estimated = read_flag(in, "estimated");
+    gap.estimated = in.flag("estimated");
     gap.cause = in.text();
     stats_.recorded.push_back(std::move(gap));
   }

@@ -99,14 +99,12 @@ class SerialSource final : public driftflow::Node {
     return !std::filesystem::is_regular_file(config_.capture.device.path, ec);
   }
   void save(driftflow::StateWriter& out, driftflow::Context& /*ctx*/) override {
-    out.value<std::uint8_t>(capture_ ? 1 : 0);
+    out.flag(capture_ != nullptr);
     if (capture_) capture_->save(out);
   }
   // Kept until the device is opened (at the first produce()).
   void restore(driftflow::StateReader& in, driftflow::Context& /*ctx*/) override {
-    const auto opened = in.value<std::uint8_t>();
-    if (opened > 1) throw std::runtime_error("saved serial state: bad flag");
-    if (opened == 0) return;
+    if (!in.flag("the capture's opened flag")) return;
     restored_ = std::make_unique<driftflow::StateBuffer>();
     std::vector<std::byte> rest(in.remaining());
     in.read(rest);

@@ -1,6 +1,6 @@
 driftflow_add_test(test_framework
   SOURCES registry_test.cpp params_test.cpp graph_validation_test.cpp engine_test.cpp
-          units_test.cpp
+          units_test.cpp state_test.cpp
   LIBS driftflow::host)
 add_dependencies(test_framework driftflow_test_plugins file_source csv_sink null_sink)
 

@@ -32,6 +32,8 @@ class StateWriter {
   requires std::is_trivially_copyable_v<T>
   void values(const std::vector<T>& run) { values(std::span<const T>(run)); }
   void text(const std::string& s) { values(std::span<const char>(s.data(), s.size())); }
+  // One byte, 0 or 1 (StateReader::flag refuses anything else).
+  void flag(bool f) { value<std::uint8_t>(f ? 1 : 0); }
 };
 
 class StateReader {
@@ -63,6 +65,26 @@ class StateReader {
   std::string text() {
     const auto chars = values<char>();
     return std::string(chars.begin(), chars.end());
+  }
+  // A flag StateWriter::flag wrote: any byte but 0 or 1 is not a state
+  // this plugin wrote, and is refused, named `what`, rather than read as true.
+  bool flag(const char* what) {
+    const auto byte = value<std::uint8_t>();
+    if (byte > 1) {
+      throw std::runtime_error(std::string("saved state: ") + what + " is " + std::to_string(byte) +
+                               ", not 0 or 1");
+    }
+    return byte == 1;
+  }
+  // A count of items that each take at least `min_bytes` of the state: more
+  // than the remaining bytes can hold is refused before anything is allocated.
+  std::uint64_t count(std::size_t min_bytes, const char* what) {
+    const auto n = value<std::uint64_t>();
+    if (min_bytes > 0 && n > remaining() / min_bytes) {
+      throw std::runtime_error("saved state is shorter than the " + std::to_string(n) + " " + what +
+                               " it announces");
+    }
+    return n;
   }
 };
 

@@ -43,9 +43,9 @@ std::vector<std::byte> NetworkReceiver::position() const {
     out.value(p.session);
     out.value(p.next_sequence);
     out.value(p.next_sample);
-    out.value<std::uint8_t>(p.ended ? 1 : 0);
-    out.value<std::uint8_t>(p.took_data ? 1 : 0);
-    out.value<std::uint8_t>(p.session_broken ? 1 : 0);
+    out.flag(p.ended);
+    out.flag(p.took_data);
+    out.flag(p.session_broken);
   }
   out.value(stats_.messages);
   out.value(stats_.samples);
@@ -54,13 +54,8 @@ std::vector<std::byte> NetworkReceiver::position() const {
 
 void NetworkReceiver::restore_position(std::span<const std::byte> position) {
   StateBytesReader in(position);
-  auto flag = [&](const char* what) {
-    const auto v = in.value<std::uint8_t>();
-    if (v > 1) throw std::runtime_error(std::string("saved stream position: bad '") + what + "'");
-    return v == 1;
-  };
-  const auto count = in.value<std::uint64_t>();
-  if (count > in.remaining()) throw std::runtime_error("saved stream position is truncated");
+  // Each producer takes at least its id's length and three numbers.
+  const auto count = in.count(4 * sizeof(std::uint64_t), "producers");
   producers_.clear();
   ended_ = 0;
   for (std::uint64_t k = 0; k < count; ++k) {
@@ -69,9 +64,9 @@ void NetworkReceiver::restore_position(std::span<const std::byte> position) {
     p.session = in.value<std::uint64_t>();
     p.next_sequence = in.value<std::uint64_t>();
     p.next_sample = in.value<std::uint64_t>();
-    p.ended = flag("ended");
-    p.took_data = flag("took_data");
-    p.session_broken = flag("session_broken");
+    p.ended = in.flag("a producer's ended flag");
+    p.took_data = in.flag("a producer's took_data flag");
+    p.session_broken = in.flag("a producer's session_broken flag");
     p.has_position = true;
     p.check_position = p.took_data && !p.ended;
     p.confirmed = p.session_broken;

@@ -30,7 +30,7 @@ std::vector<std::byte> NetworkSender::position() const {
   out.value(next_sequence_);
   out.value(next_sample_);
   out.value(stream_first_sample_);
-  out.value<std::uint8_t>(have_first_sample_ ? 1 : 0);
+  out.flag(have_first_sample_);
   out.value(stream_bytes_);
   out.value(stats_.messages);
   out.value(stats_.samples);
@@ -43,9 +43,7 @@ void NetworkSender::restore_position(std::span<const std::byte> position) {
   next_sequence_ = in.value<std::uint64_t>();
   next_sample_ = in.value<std::uint64_t>();
   stream_first_sample_ = in.value<std::uint64_t>();
-  const auto have_first = in.value<std::uint8_t>();
-  if (have_first > 1) throw std::runtime_error("saved stream position: bad flag");
-  have_first_sample_ = have_first == 1;
+  have_first_sample_ = in.flag("the first-sample flag");
   stream_bytes_ = in.value<std::uint64_t>();
   stats_.messages = in.value<std::uint64_t>();
   stats_.samples = in.value<std::uint64_t>();
