@@ -5,5 +5,5 @@ driftflow_add_core(ar_kalman_core SOURCES ar_model.cpp riccati.cpp kalman_filter
 # that tests/ar_kalman round-trips it through the framework's StateBuffer.
 driftflow_add_core(ar_kalman_checkpoint SOURCES filter_state.cpp
   LIBS ar_kalman_core driftflow::driftflow)
-driftflow_add_plugin(ar_kalman SOURCES plugin.cpp
+driftflow_add_plugin(ar_kalman SOURCES plugin.cpp kalman_report.cpp
   LIBS ar_kalman_checkpoint nlohmann_json::nlohmann_json)

@@ -31,6 +31,7 @@
 #include "ar_model.hpp"
 #include "filter_state.hpp"
 #include "kalman_filter.hpp"
+#include "kalman_report.hpp"
 #include "model_reading.hpp"
 
 namespace {
@@ -40,6 +41,8 @@ using driftflow::BatchPtr;
 using driftflow::Context;
 using driftflow::msg::ModelUpdate;
 namespace ak = ar_kalman;
+using ak::fmt;
+using ak::fmt_list;
 
 constexpr driftflow::Input<driftflow::Samples> kIn{"in"};
 constexpr driftflow::Input<driftflow::Model> kModel{"model", 1, driftflow::kOptional};
@@ -50,18 +53,6 @@ constexpr const char* kWhiteStateNote =
     "AR(0) (white state): q and r are not identifiable from white data (only q + r is); "
     "using q = the model's innovation variance and r = 0, so the filter passes z through; "
     "give q and r to choose the constant gain q / (q + r)";
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string fmt_list(const std::vector<double>& v) {
-  std::string s;
-  for (double x : v) s += (s.empty() ? "" : ", ") + fmt(x);
-  return "[" + s + "]";
-}
 
 // The members a checkpoint saves are those of ar_kalman::NodeState.
 class ArKalmanNode : public driftflow::Node, private ak::NodeState {
@@ -389,61 +380,9 @@ class ArKalmanNode : public driftflow::Node, private ak::NodeState {
     }
   }
 
-  // What the filter does, in words, for the report.
-  std::string describe_filter(const ak::KalmanFilter& f) const {
-    const auto& m = f.model();
-    if (!m.phi.empty()) return "AR(" + std::to_string(m.phi.size()) + ") state space";
-    if (options_.covariance == ak::Covariance::kPaper) {
-      return "AR(0), white state, paper covariance P- = P + q: gain from that recursion";
-    }
-    if (m.r == 0.0) return "AR(0), white state, r = 0: K = 1, z passed through";
-    return "AR(0), white state: constant gain K = q / (q + r) = " + fmt(m.q / (m.q + m.r));
-  }
-
   void write_report(Context& ctx) {
-    using nlohmann::json;
-    json j;
-    j["covariance"] = options_.covariance == ak::Covariance::kPaper ? "paper" : "textbook";
-    j["gain"] = options_.gain == ak::Gain::kSteady ? "steady" : "adaptive";
-    j["channels"] = channels_;
-    j["unit"] = unit_;
-    j["sample_rate_hz"] = rate_;
-    j["samples"] = samples_in_;
-    j["models_received"] = models_received_;
-    j["source"] = {{"phi", source_[0]}, {"q", source_[1]}, {"r", source_[2]}};
-    if (model_) {
-      j["model_received"] = {{"form", reading_.form},
-                             {"ar", std::vector<double>(model_->ar().begin(), model_->ar().end())},
-                             {"ma", std::vector<double>(model_->ma().begin(), model_->ma().end())},
-                             {"innovation_variance", model_->innovation_variance()}};
-    }
-    json per = json::array();
-    for (unsigned c = 0; c < channels_; ++c) {
-      const auto& m = filters_[c]->model();
-      json ch = {
-          {"phi", m.phi},
-          {"q", m.q},
-          {"r", m.r},
-          {options_.gain == ak::Gain::kSteady ? "steady_gain" : "final_gain", filters_[c]->gain()},
-          {"prior_variance", filters_[c]->prior_variance()},
-          {"filter", describe_filter(*filters_[c])}};
-      if (!autocov_.empty()) {
-        ch["estimation"] = {
-            {"method", "autocovariance (ar_model.hpp)"},
-            {"samples", estimate_used_},
-            {"autocovariance", std::vector<double>(autocov_[c].begin(), autocov_[c].begin() + 4)}};
-      }
-      per.push_back(ch);
-      if (c == 0) {  // the first channel at top level, for one-channel readers
-        j["phi"] = m.phi;
-        j["q"] = m.q;
-        j["r"] = m.r;
-        j["gain_k"] = filters_[c]->gain();
-      }
-    }
-    j["per_channel"] = per;
-    if (!notes_.empty()) j["notes"] = notes_;
-    driftflow::write_file_atomically(ctx.output_dir() / report_file_, j.dump(2) + "\n");
+    driftflow::write_file_atomically(ctx.output_dir() / report_file_,
+                                     ak::kalman_report(*this, options_).dump(2) + "\n");
   }
 
   std::vector<double> param_phi_;
