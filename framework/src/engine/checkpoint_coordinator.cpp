@@ -29,7 +29,7 @@ std::uint64_t CheckpointCoordinator::due(std::uint64_t last) {
   return last < triggered_ ? triggered_ : 0;
 }
 
-std::uint64_t CheckpointCoordinator::due_before_end(std::uint64_t last) {
+std::uint64_t CheckpointCoordinator::due_now(std::uint64_t last) {
   std::lock_guard lock(mutex_);
   if (any_done_) return 0;
   if (triggered_ == committed_) {
@@ -91,7 +91,7 @@ void CheckpointCoordinator::node_done(std::size_t node) {
   any_done_ = true;
   // The markers of a stream come before its end, so a checkpoint this node
   // took before finishing may still be completed by the others (the one a
-  // network stream asks for just before its end: due_before_end()).
+  // network stream asks for just before its end: due_now()).
   std::erase_if(pending_, [&](const auto& entry) { return !entry.second[node]; });
 }
 

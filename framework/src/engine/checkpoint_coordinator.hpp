@@ -49,7 +49,7 @@ class CheckpointCoordinator final : public StreamCheckpoints {
   // of one id meet at every join, and a fast source waits at a join for a
   // slow one at most once per interval, never once per batch.
   std::uint64_t due(std::uint64_t last) override;
-  std::uint64_t due_before_end(std::uint64_t last) override;
+  std::uint64_t due_now(std::uint64_t last) override;
   // The id the run's markers start after (the resumed checkpoint's).
   std::uint64_t first_id() const { return base_; }
   // Node `node`'s state at marker `id`; commits the checkpoint when it is

@@ -34,6 +34,18 @@ inline constexpr std::uint32_t kRetainMinor = 3;
 inline constexpr std::uint64_t kSendWindowBytes = std::uint64_t{2} << 20;
 inline constexpr std::uint64_t kAckBytes = kSendWindowBytes / 4;
 
+// replay_seconds is what a receiver may miss and still get back; the
+// buffer also holds what is in flight, and a stream replayed faster than
+// real time has more in flight than a few seconds of it (a 100 Hz file
+// read at 10^8 samples/s: 60 s of stream is 6000 samples, one batch, and
+// the sender waited for an acknowledgement after every message). So under
+// `block` the seconds bound applies only above this many bytes (chosen by
+// measurement, docs/network.md); replay_bytes still bounds everything. A
+// checkpointing receiver asks for a checkpoint once half of it (or of a
+// smaller replay_bytes) has arrived since the last one, so that a fast
+// stream does not wait for the interval.
+inline constexpr std::uint64_t kInFlightBytes = 8ull << 20;
+
 // Frames. A header is one frame; DATA is followed by the Envelope frame.
 zmq::message_t header_frame(const wire::WireHeader& header);
 bool parse_header(const zmq::message_t& frame, wire::WireHeader& header);

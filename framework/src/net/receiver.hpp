@@ -108,6 +108,7 @@ class NetworkReceiver {
   bool ready_to_end();
   bool end_released();
   std::uint64_t retain_for(const Producer& p) const;
+  std::uint64_t early_checkpoint_bytes() const;
   void check_replay_room(std::uint64_t interval_bytes);
   std::vector<std::byte> position() const;
   void load_state();
@@ -140,6 +141,7 @@ class NetworkReceiver {
   };
   StreamCheckpoints* checkpoints_ = nullptr;
   std::uint64_t marker_last_ = 0;                // the last marker injected
+  std::uint64_t marker_wire_bytes_ = 0;          // received when it was
   std::deque<Marker> markers_;                   // injected, not yet committed
   std::map<std::string, std::uint64_t> retain_;  // the committed checkpoint's positions
   std::uint64_t committed_wire_bytes_ = 0;

@@ -90,13 +90,28 @@ void NetworkReceiver::restore_position(std::span<const std::byte> position) {
 // the end would wait for ever.
 void NetworkReceiver::step_checkpoints() {
   if (!end_forwarded_ && ended_ < config_.producers) {
-    if (const std::uint64_t id = checkpoints_->due(marker_last_); id != 0) inject_marker(id);
+    const std::uint64_t id = stats_.wire_bytes - marker_wire_bytes_ >= early_checkpoint_bytes()
+                                 ? checkpoints_->due_now(marker_last_)
+                                 : checkpoints_->due(marker_last_);
+    if (id != 0) inject_marker(id);
   }
   note_commits();
 }
 
+// Half of what the most frugal sender keeps of a stream whatever its rate:
+// a stream replayed faster than real time fills that long before the
+// interval, and its sender would otherwise wait for every commit.
+std::uint64_t NetworkReceiver::early_checkpoint_bytes() const {
+  std::uint64_t kept = kInFlightBytes;
+  for (const auto& [id, p] : producers_) {
+    if (p.sender_replay_bytes != 0) kept = std::min(kept, p.sender_replay_bytes);
+  }
+  return kept / 2;
+}
+
 void NetworkReceiver::inject_marker(std::uint64_t id) {
   marker_last_ = id;
+  marker_wire_bytes_ = stats_.wire_bytes;
   Marker marker{id, {}, stats_.wire_bytes};
   for (const auto& [name, p] : producers_) {
     if (p.has_position) marker.next_sequence[name] = p.next_sequence;
@@ -176,7 +191,7 @@ void NetworkReceiver::check_replay_room(std::uint64_t interval_bytes) {
 bool NetworkReceiver::ready_to_end() {
   if (checkpoints_ == nullptr || end_restored_ || final_marker_ != 0) return true;
   note_commits();
-  if (const std::uint64_t id = checkpoints_->due_before_end(marker_last_); id != 0) {
+  if (const std::uint64_t id = checkpoints_->due_now(marker_last_); id != 0) {
     inject_marker(id);
     final_marker_ = id;
     return true;

@@ -14,14 +14,6 @@ constexpr int kTakePerRound = 64;  // messages taken from the producer per loop 
 constexpr auto kIdlePoll = std::chrono::milliseconds(20);
 constexpr auto kByeInterval = std::chrono::milliseconds(5);
 constexpr auto kByeWait = std::chrono::milliseconds(2000);
-// replay_seconds is what a receiver may miss and still get back; the
-// buffer also holds what is in flight, and a stream replayed faster than
-// real time has more in flight than a few seconds of it (a 100 Hz file
-// read at 10^8 samples/s: 60 s of stream is 6000 samples, one batch, and
-// the sender waited for an acknowledgement after every message). So under
-// `block` the seconds bound applies only above this many bytes (chosen by
-// measurement, docs/network.md); replay_bytes still bounds everything.
-constexpr std::uint64_t kInFlightBytes = 8ull << 20;
 
 std::uint64_t random_session() {
   std::random_device device;

@@ -17,10 +17,11 @@ class StreamCheckpoints {
   virtual ~StreamCheckpoints() = default;
   // The marker to inject after `last`, or 0 when none is due.
   virtual std::uint64_t due(std::uint64_t last) = 0;
-  // The stream is about to end: a marker to inject now (triggered at once
-  // when none is in flight), or 0 when one is in flight that `last` already
+  // A marker to inject now, before the interval (the stream is about to
+  // end, or has brought half of what its sender keeps): triggered at once
+  // when none is in flight; 0 when one is in flight that `last` already
   // is, or when no more checkpoint can be committed (closed()).
-  virtual std::uint64_t due_before_end(std::uint64_t last) = 0;
+  virtual std::uint64_t due_now(std::uint64_t last) = 0;
   virtual std::uint64_t committed() const = 0;
   // A node has finished: no later checkpoint can be committed.
   virtual bool closed() const = 0;
