@@ -172,6 +172,31 @@ node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_f
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
 }
 
+// A local source that ends long before the network stream: no checkpoint
+// can be committed after it, so the receiver tells the sender to keep
+// nothing more, and a stream eight times the sender's replay buffer still
+// flows to its end (the sender would otherwise wait for a commit that never
+// comes).
+TEST(NetworkKillResume, AStreamOutlivingALocalSourceIsNotHeldByTheSender) {
+  testing::ScratchDir scratch("net_local");
+  const fs::path dir = scratch.path();
+  Captures captures(dir, 400'000);
+  testing::write_text(dir / "processing.pbtxt", processing_graph(R"(
+node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
+node { name: "sim" plugin: "mems_sim_source" output_stream: "short"
+  param { key: "sample_rate_hz" value: "100" } param { key: "samples" value: "1000" } }
+node { name: "count" plugin: "null_sink" input_stream: "short" }
+)"));
+  captures.start("only");
+  const auto r =
+      testing::run_cli({"run", (dir / "processing.pbtxt").string(), "--out", (dir / "out").string(),
+                        "--checkpoint", (dir / "state").string(), "--checkpoint-every", "100ms"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("no more checkpoints are taken"), std::string::npos) << r.out;
+  captures.finish("only");
+  EXPECT_EQ(testing::read_sink_samples(dir / "out" / "raw.csv").size(), 400'000u);
+}
+
 // Killed after the whole stream has arrived, while the identifier fits
 // its models on it: the checkpoint taken just before the end covers the
 // whole stream, so the resumed graph finishes without the sender, which

@@ -18,9 +18,13 @@ CheckpointCoordinator::CheckpointCoordinator(const CheckpointPlan& plan,
   triggered_ = base_;
 }
 
+// After a node finished, nothing new is triggered, but the checkpoint in
+// flight still goes to every source that has not injected it: the node may
+// have saved its state for it (a network stream's last marker, just before
+// its end), and without the other sources' markers it would wait for ever.
 std::uint64_t CheckpointCoordinator::due(std::uint64_t last) {
   std::lock_guard lock(mutex_);
-  if (any_done_) return 0;
+  if (any_done_) return last < triggered_ && triggered_ > committed_ ? triggered_ : 0;
   const auto now = std::chrono::steady_clock::now();
   if (triggered_ == committed_ && now - triggered_at_ >= interval_) {
     ++triggered_;
@@ -31,7 +35,7 @@ std::uint64_t CheckpointCoordinator::due(std::uint64_t last) {
 
 std::uint64_t CheckpointCoordinator::due_now(std::uint64_t last) {
   std::lock_guard lock(mutex_);
-  if (any_done_) return 0;
+  if (any_done_) return last < triggered_ && triggered_ > committed_ ? triggered_ : 0;
   if (triggered_ == committed_) {
     ++triggered_;
     triggered_at_ = std::chrono::steady_clock::now();

@@ -29,9 +29,11 @@ struct CheckpointPlan {
   std::optional<checkpoint::Snapshot> resume_from;
 };
 
-// Its participants are the graph's nodes and, after them, the streams
-// that come from the network (their receivers inject markers and their
-// positions are saved: engine/network_input.hpp).
+// Its participants are the graph's nodes, then the streams that come from
+// the network (their receivers inject markers and their positions are
+// saved: engine/network_input.hpp), then the streams sent to it (each
+// sender's position, handed over once its receivers have what the marker
+// covers: net/sender_checkpoint.cpp).
 class CheckpointCoordinator final : public StreamCheckpoints {
  public:
   struct NodeIdentity {
@@ -60,6 +62,7 @@ class CheckpointCoordinator final : public StreamCheckpoints {
   // (one it saved can still be committed).
   void node_done(std::size_t node);
   std::uint64_t committed() const override;
+  std::chrono::nanoseconds interval() const override { return interval_; }
   bool closed() const override;
 
  private:

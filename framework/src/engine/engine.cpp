@@ -47,8 +47,6 @@ std::vector<PortRef> delivery_order(const ResolvedGraph& graph, const ResolvedSt
   return order;
 }
 
-// Every node takes part (a node that cannot save its state is refused,
-// named), restored first when resuming. False when the run cannot start.
 // Streams from the network take part after the nodes, under a name no
 // node can have.
 std::string network_participant(const std::string& stream) { return "(network) " + stream; }
@@ -73,6 +71,8 @@ const checkpoint::NodeState* saved_state(const checkpoint::Snapshot& snapshot,
   return &*saved;
 }
 
+// Every node takes part (a node that cannot save its state is refused,
+// named), restored first when resuming. False when the run cannot start.
 bool take_part_in_checkpoints(const ResolvedGraph& graph, CheckpointPlan& plan,
                               const std::vector<std::unique_ptr<NodeRunner>>& runners,
                               const std::vector<std::unique_ptr<NetworkInput>>& network_inputs,

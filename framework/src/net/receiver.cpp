@@ -66,6 +66,12 @@ void NetworkReceiver::send_resume(Producer& p) {
   resume.set_session(p.session);
   resume.set_has_position(p.has_position);
   resume.set_next_sequence(p.next_sequence);
+  if (checkpoints_ != nullptr) {
+    // What the committed checkpoint needs, or a reconnect would let the
+    // sender forget everything below next_sequence.
+    resume.set_has_retain(true);
+    resume.set_retain_from(retain_for(p));
+  }
   peer_->send(p.route, resume, nullptr);
   p.last_resume = std::chrono::steady_clock::now();
 }
@@ -132,6 +138,10 @@ void NetworkReceiver::attach(Producer& p, const std::string& route, std::uint64_
       --ended_;
     }
   }
+  // A sender that comes back (a reconnect, or a restart resumed from its
+  // own checkpoint) must go on where this receiver stands: the first
+  // samples it takes are checked, and a jump is a reported gap.
+  if (p.has_position && p.took_data) p.check_position = true;
   p.session = session;
   p.route = route;
   routes_[route] = p.id;
@@ -194,12 +204,7 @@ void NetworkReceiver::handle(PeerSocket::Incoming& in) {
       p.sender_minor = h.protocol_minor();
       p.sender_replay_bytes = h.replay_bytes();
       p.sender_drops_oldest = h.drops_oldest();
-      if (checkpoints_ != nullptr && p.sender_minor < kRetainMinor) {
-        log("warning: producer '" + p.id + "' speaks protocol 1." + std::to_string(p.sender_minor) +
-            ": it forgets what this receiver holds, not what " +
-            "its checkpoint needs, so a resume may see a gap (upgrade it to 1." +
-            std::to_string(kRetainMinor) + ")");
-      }
+      if (checkpoints_ != nullptr) check_sender_keeps(p, h.replay_seconds());
       attach(p, in.route, h.session());
       break;
     }

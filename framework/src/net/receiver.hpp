@@ -110,6 +110,7 @@ class NetworkReceiver {
   std::uint64_t retain_for(const Producer& p) const;
   std::uint64_t early_checkpoint_bytes() const;
   void check_replay_room(std::uint64_t interval_bytes);
+  void check_sender_keeps(const Producer& p, double replay_seconds) const;
   std::vector<std::byte> position() const;
   void load_state();
   void save_state();
@@ -150,8 +151,9 @@ class NetworkReceiver {
   static constexpr std::uint64_t kNoFinalMarker = UINT64_MAX;
   std::uint64_t final_marker_ = 0;  // the marker just before the end
   bool end_forwarded_ = false;
-  bool end_released_ = false;  // the sender may let go of everything
-  bool end_restored_ = false;  // resumed after the whole stream had arrived
+  bool end_released_ = false;        // the sender may let go of everything
+  bool retention_released_ = false;  // no more checkpoints: nothing is retained
+  bool end_restored_ = false;        // resumed after the whole stream had arrived
 };
 
 }  // namespace driftflow::net

@@ -33,8 +33,9 @@ bool NetworkReceiver::acknowledgement_due(const Producer& p,
   return closing_deadline_ && p.ended && !p.confirmed && now - p.last_ack >= kFinalAckRetry;
 }
 
-// The state file is written before the acknowledgement leaves, so the
-// sender never forgets what the saved position still needs.
+// With checkpoints, the acknowledgement also says what the committed
+// checkpoint needs kept (retain_from). The state file is written before the acknowledgement leaves,
+// so the sender never forgets what the saved position still needs.
 void NetworkReceiver::acknowledge(bool force) {
   const auto now = std::chrono::steady_clock::now();
   bool due = false;

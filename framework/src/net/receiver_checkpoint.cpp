@@ -49,6 +49,20 @@ std::vector<std::byte> NetworkReceiver::position() const {
   }
   out.value(stats_.messages);
   out.value(stats_.samples);
+  // What was lost before the checkpoint stays in the run's account.
+  out.value(stats_.gaps);
+  out.value(stats_.lost_samples);
+  out.value<std::uint64_t>(stats_.gap_ranges.size());
+  for (const auto& gap : stats_.gap_ranges) {
+    out.text(gap.producer);
+    out.value(gap.first);
+    out.value(gap.end);
+  }
+  out.value<std::uint64_t>(stats_.session_breaks.size());
+  for (const auto& at : stats_.session_breaks) {
+    out.text(at.producer);
+    out.value(at.end);
+  }
   return out.take();
 }
 
@@ -76,6 +90,28 @@ void NetworkReceiver::restore_position(std::span<const std::byte> position) {
   }
   stats_.messages = in.value<std::uint64_t>();
   stats_.samples = in.value<std::uint64_t>();
+  stats_.gaps = in.value<std::uint64_t>();
+  stats_.lost_samples = in.value<std::uint64_t>();
+  const auto ranges = in.count(3 * sizeof(std::uint64_t), "gap ranges");
+  if (ranges > LinkStats::kMaxGapRanges) throw std::runtime_error("saved gap ranges: too many");
+  for (std::uint64_t k = 0; k < ranges; ++k) {
+    LinkStats::GapRange gap;
+    gap.producer = in.text();
+    gap.first = in.value<std::uint64_t>();
+    gap.end = in.value<std::uint64_t>();
+    stats_.gap_ranges.push_back(std::move(gap));
+  }
+  const auto breaks = in.count(2 * sizeof(std::uint64_t), "session breaks");
+  for (std::uint64_t k = 0; k < breaks; ++k) {
+    LinkStats::SessionBreak at;
+    at.producer = in.text();
+    at.end = in.value<std::uint64_t>();
+    // The run is as partial as the one that saw the break.
+    shared_.mark_partial("stream '" + config_.stream + "': producer '" + at.producer +
+                         "' came back with a new session after sample " + std::to_string(at.end) +
+                         " (before the checkpoint this run resumed)");
+    stats_.session_breaks.push_back(std::move(at));
+  }
   if (in.remaining() != 0) throw std::runtime_error("saved stream position has trailing bytes");
   end_restored_ = ended_ >= config_.producers;
   if (end_restored_) {
@@ -89,6 +125,14 @@ void NetworkReceiver::restore_position(std::span<const std::byte> position) {
 // than the interval would be followed by another marker every time, and
 // the end would wait for ever.
 void NetworkReceiver::step_checkpoints() {
+  if (!retention_released_ && !end_forwarded_ && checkpoints_->closed()) {
+    // No checkpoint will be committed again: a sender under block would
+    // wait for ever for one. It may forget what this receiver holds.
+    retention_released_ = true;
+    log("a node has finished, so no more checkpoints are taken: the sender need not keep " +
+        std::string("anything more, and a crash from now on resumes from the last checkpoint ") +
+        "with a reported gap");
+  }
   if (!end_forwarded_ && ended_ < config_.producers) {
     const std::uint64_t id = stats_.wire_bytes - marker_wire_bytes_ >= early_checkpoint_bytes()
                                  ? checkpoints_->due_now(marker_last_)
@@ -153,7 +197,7 @@ void NetworkReceiver::note_commits() {
 
 // A producer the committed checkpoint did not know yet is kept whole.
 std::uint64_t NetworkReceiver::retain_for(const Producer& p) const {
-  if (end_released_) return p.next_sequence;
+  if (end_released_ || retention_released_) return p.next_sequence;
   const auto it = retain_.find(p.id);
   return it == retain_.end() ? 0 : it->second;
 }
@@ -183,6 +227,28 @@ void NetworkReceiver::check_replay_room(std::uint64_t interval_bytes) {
     return;
   }
   crowded_commits_ = crowded ? crowded_commits_ + 1 : 0;
+}
+
+// At the handshake: whether the sender keeps what a resume needs. An older
+// one forgets what this receiver holds; one that drops the oldest after
+// replay_seconds forgets, when the checkpoint interval is longer, what a
+// resume from the last checkpoint would need (the early checkpoints of
+// step_checkpoints() bound the bytes, not the time).
+void NetworkReceiver::check_sender_keeps(const Producer& p, double replay_seconds) const {
+  if (p.sender_minor < kRetainMinor) {
+    log("warning: producer '" + p.id + "' speaks protocol 1." + std::to_string(p.sender_minor) +
+        ": it forgets what this receiver holds, not what its checkpoint needs, so a resume " +
+        "may see a gap (upgrade it to 1." + std::to_string(kRetainMinor) + ")");
+    return;
+  }
+  const double interval_s = std::chrono::duration<double>(checkpoints_->interval()).count();
+  if (p.sender_drops_oldest && replay_seconds > 0 && interval_s > replay_seconds) {
+    log("warning: producer '" + p.id + "' drops the oldest of its stream after " +
+        std::to_string(replay_seconds) + " s (replay_seconds), less than the " +
+        std::to_string(interval_s) + " s between checkpoints: a resume after a crash may " +
+        "see a gap; checkpoint more often (--checkpoint-every) or give the sender a longer " +
+        "replay_seconds");
+  }
 }
 
 // Before the end goes to the graph: the marker of one last checkpoint,

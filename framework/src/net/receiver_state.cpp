@@ -69,12 +69,22 @@ void NetworkReceiver::save_state() {
   state_dirty_ = false;
 }
 
-// The first samples after resuming from the state file start where it says.
+// The first samples after resuming from the state file, or after the
+// sender came back, start where this receiver stands.
 void NetworkReceiver::check_saved_position(Producer& p, std::uint64_t seq,
                                            std::uint64_t first_sample) {
   p.check_position = false;
   if (first_sample == p.next_sample) return;
+  const bool from_file = !config_.state_file.empty();
   if (first_sample < p.next_sample) {
+    if (!from_file) {
+      throw std::runtime_error("producer '" + p.id + "' came back with sequence " +
+                               std::to_string(seq) + " starting at sample " +
+                               std::to_string(first_sample) + ", before sample " +
+                               std::to_string(p.next_sample) +
+                               ", which comes next: its stream is not the one this run was "
+                               "receiving, and is not spliced into it");
+    }
     throw std::runtime_error(
         "state file " + config_.state_file + ": the saved position of producer '" + p.id +
         "' says sample " + std::to_string(p.next_sample) + " comes next, but its sequence " +
@@ -82,10 +92,11 @@ void NetworkReceiver::check_saved_position(Producer& p, std::uint64_t seq,
         ": the file is not this stream's position (remove it to start from what the sender "
         "buffers)");
   }
-  record_gap(p, p.next_sample, first_sample,
-             ": the saved position says sample " + std::to_string(p.next_sample) +
-                 " comes next, the sender's sequence " + std::to_string(seq) + " starts at " +
-                 std::to_string(first_sample));
+  record_gap(
+      p, p.next_sample, first_sample,
+      std::string(from_file ? ": the saved position says" : ": after the sender came back,") +
+          " sample " + std::to_string(p.next_sample) + " comes next, the sender's sequence " +
+          std::to_string(seq) + " starts at " + std::to_string(first_sample));
 }
 
 }  // namespace driftflow::net

@@ -86,6 +86,7 @@ void NetworkSender::run() {
 void NetworkSender::describe_replay_buffer(wire::WireHeader& header) const {
   header.set_replay_bytes(config_.replay_bytes);
   header.set_drops_oldest(config_.backpressure == Backpressure::kDropOldest);
+  header.set_replay_seconds(config_.replay_seconds);
 }
 
 bool NetworkSender::over_limit() const {
@@ -282,7 +283,9 @@ void NetworkSender::handle(PeerSocket::Incoming& in) {
       if (h.has_position() && h.session() == session_) {
         s.cursor = std::max(h.next_sequence(), oldest);
         s.expected = h.next_sequence();
-        s.acked = std::max(s.acked, h.next_sequence());
+        // A checkpointing receiver's committed checkpoint may need less
+        // than it holds (retain_from): only that may be forgotten.
+        s.acked = std::max(s.acked, h.has_retain() ? h.retain_from() : h.next_sequence());
         from = "its saved position, sequence " + std::to_string(h.next_sequence());
       } else {
         s.cursor = oldest;

@@ -4,8 +4,9 @@
 // receives, so it asks when to put the next marker into that stream, and
 // learns which checkpoint has been committed, to tell the sender what it
 // may forget. A sender hands over its state at a marker once the
-// receivers hold everything before it. The engine's checkpoint
+// receivers have everything before it for good. The engine's checkpoint
 // coordinator implements it; the network threads call it.
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -23,6 +24,8 @@ class StreamCheckpoints {
   // is, or when no more checkpoint can be committed (closed()).
   virtual std::uint64_t due_now(std::uint64_t last) = 0;
   virtual std::uint64_t committed() const = 0;
+  // The longest time between two checkpoints (--checkpoint-every).
+  virtual std::chrono::nanoseconds interval() const = 0;
   // A node has finished: no later checkpoint can be committed.
   virtual bool closed() const = 0;
   // Participant `participant`'s state at marker `id`.
