@@ -48,6 +48,21 @@ std::uint64_t committed_id(const fs::path& dir) {
   return ::testing::AssertionSuccess();
 }
 
+void expect_same_results(const fs::path& plain, const fs::path& resumed,
+                         const std::set<std::string>& not_compared) {
+  auto expected = published_results(plain);
+  auto got = published_results(resumed);
+  for (const auto& name : not_compared) {
+    EXPECT_EQ(expected.erase(name), got.erase(name)) << name;
+  }
+  ASSERT_FALSE(expected.empty());
+  for (const auto& [name, text] : expected) {
+    ASSERT_TRUE(got.count(name)) << name << " is missing from the resumed run";
+    EXPECT_TRUE(got.at(name) == text) << name << " differs from the uninterrupted run's";
+  }
+  EXPECT_EQ(got.size(), expected.size());
+}
+
 void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::string>& graph_args,
                              const KillPlan& plan) {
   const fs::path plain = scratch / "plain", killed = scratch / "killed";
@@ -86,17 +101,7 @@ void kill_resume_and_compare(const fs::path& scratch, const std::vector<std::str
   EXPECT_NE(last_run.out.find("from checkpoint " + std::to_string(last)), std::string::npos)
       << last_run.out;
 
-  auto expected = published_results(plain);
-  auto got = published_results(killed);
-  for (const auto& name : plan.not_compared) {
-    EXPECT_EQ(expected.erase(name), got.erase(name)) << name;
-  }
-  ASSERT_FALSE(expected.empty());
-  for (const auto& [name, text] : expected) {
-    ASSERT_TRUE(got.count(name)) << name << " is missing from the resumed run";
-    EXPECT_TRUE(got.at(name) == text) << name << " differs from the uninterrupted run's";
-  }
-  EXPECT_EQ(got.size(), expected.size());
+  expect_same_results(plain, killed, plan.not_compared);
   // The run says it was resumed, and a --resume now has nothing to do.
   const auto manifest = testing::read_json(killed / "run.json");
   EXPECT_EQ(manifest["checkpoint"]["resumed_from"].get<std::uint64_t>(), last);

@@ -46,6 +46,11 @@ struct KillPlan {
                                                      std::chrono::milliseconds latest,
                                                      std::mt19937& rng, std::uint64_t& last);
 
+// What OUT folders `plain` and `resumed` published (published_results())
+// is the same, file for file, but for the files in `not_compared`.
+void expect_same_results(const std::filesystem::path& plain, const std::filesystem::path& resumed,
+                         const std::set<std::string>& not_compared = {});
+
 // Runs `graph_args` (the graph and its --set options) once uninterrupted
 // into SCRATCH/plain, then into SCRATCH/killed with checkpoints, killed
 // `plan.kills` times at random moments and resumed, and compares what the

@@ -250,12 +250,7 @@ node { name: "csv" plugin: "csv_sink" input_stream: "filtered" param { key: "rep
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
   EXPECT_NE(resumed.out.find("resumed after the whole stream had arrived"), std::string::npos)
       << resumed.out;
-  auto expected = published_results(dir / "plain");
-  auto got = published_results(dir / "killed");
-  expected.erase("network.json");
-  got.erase("network.json");
-  ASSERT_FALSE(expected.empty());
-  EXPECT_EQ(got, expected);
+  expect_same_results(dir / "plain", dir / "killed", {"network.json"});
 }
 
 // Both ends take checkpoints: the capture is killed twice and the
@@ -305,15 +300,7 @@ TEST(NetworkKillResume, BothEndsKilledAndResumedEqualAnUninterruptedCapture) {
   ASSERT_EQ(testing::wait_exit(receiver), 0) << testing::read_text(dir / "process1.log");
   captures.finish("killed");
 
-  auto expected = published_results(dir / "plain");
-  auto got = published_results(dir / "killed");
-  expected.erase("network.json");
-  got.erase("network.json");
-  ASSERT_FALSE(expected.empty());
-  for (const auto& [name, text] : expected) {
-    ASSERT_TRUE(got.count(name)) << name << " is missing from the resumed run";
-    EXPECT_TRUE(got.at(name) == text) << name << " differs from the uninterrupted run's";
-  }
+  expect_same_results(dir / "plain", dir / "killed", {"network.json"});
   expect_whole_stream(dir / "killed");
   const std::string resumed =
       testing::read_text(dir / ("capture_killed" + std::to_string(2) + ".log"));
