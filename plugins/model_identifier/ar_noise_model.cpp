@@ -3,11 +3,15 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "arma_transform.hpp"
+#include "parallel_for.hpp"
 #include "quasi_newton.hpp"
 
 namespace model_identifier {
@@ -115,19 +119,21 @@ Eigen::MatrixXd hessian(std::span<const double> z, const ArNoiseFit& fit, double
     return ar_noise_loglike(z, std::span<const double>(t.data(), static_cast<std::size_t>(fit.p)),
                             t(fit.p), t(fit.p + 1));
   };
+  std::vector<std::pair<int, int>> entries;
+  for (int i = 0; i < k; ++i)
+    for (int j = i; j < k; ++j) entries.emplace_back(i, j);
   Eigen::MatrixXd out(k, k);
-  for (int i = 0; i < k; ++i) {
-    for (int j = i; j < k; ++j) {
-      auto at = [&](double si, double sj) {
-        Eigen::VectorXd t = theta;
-        t(i) += si * h(i);
-        t(j) += sj * h(j);
-        return f(t);
-      };
-      const double v = (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) / (4.0 * h(i) * h(j));
-      out(i, j) = out(j, i) = v;
-    }
-  }
+  parallel_for(entries.size(), [&](std::size_t e) {
+    const auto [i, j] = entries[e];
+    auto at = [&](double si, double sj) {
+      Eigen::VectorXd t = theta;
+      t(i) += si * h(i);
+      t(j) += sj * h(j);
+      return f(t);
+    };
+    const double v = (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) / (4.0 * h(i) * h(j));
+    out(i, j) = out(j, i) = v;
+  });
   return out;
 }
 
@@ -238,9 +244,17 @@ ArNoiseFit fit_ar_noise(std::span<const double> z, int p) {
   best.llf = kMinusInfinity;
   QuasiNewtonOptions options;
   options.bound = 30.0;  // log(r / var) -> -30 is r = 1e-13 var: the boundary r = 0
-  for (double share : {0.1, 0.5, 0.9}) {
+  // The starts are independent: searched on every core, then compared in
+  // their order, so the result does not depend on the number of cores.
+  constexpr double kShares[] = {0.1, 0.5, 0.9};
+  QuasiNewtonResult results[std::size(kShares)];
+  parallel_for(std::size(kShares), [&](std::size_t i) {
+    results[i] = minimize_bfgs(objective, moment_start(z, p, kShares[i]), options);
+  });
+  for (std::size_t i = 0; i < std::size(kShares); ++i) {
+    const double share = kShares[i];
+    const QuasiNewtonResult& result = results[i];
     ++best.starts_tried;
-    const QuasiNewtonResult result = minimize_bfgs(objective, moment_start(z, p, share), options);
     const double llf = -result.value * n;
     if (!(llf > best.llf)) continue;
     const Natural m = natural(result.x, p, var);

@@ -269,24 +269,35 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // starts); the same (phi, theta) is a start for the other trend. In waves
   // of p + q, so each candidate starts from its neighbours' final optima.
   const std::size_t other = trends.size() > 1 ? 1 : 0;
+  // The starts each candidate was searched from: a search is deterministic,
+  // so one from a start already tried (the other trend's optimum when it
+  // did not move since the last wave, mostly) would end where that one did.
+  std::vector<std::vector<std::vector<double>>> searched(tasks.size());
+  auto search_from = [&](std::size_t i, std::vector<double> ar, std::span<const double> ma,
+                         const char* label) {
+    std::vector<double> start = ar;
+    start.insert(start.end(), ma.begin(), ma.end());
+    if (std::find(searched[i].begin(), searched[i].end(), start) != searched[i].end()) return;
+    searched[i].push_back(std::move(start));
+    refine_arma(y, fits[i], ar, ma, label, false, stop);
+  };
   auto warm = [&](const std::vector<ArmaFit>& before, std::size_t i, bool neighbours) {
     const Task& t = tasks[i];
-    ArmaFit& fit = fits[i];
     if (neighbours && t.p > 0) {
       const ArmaFit& from = before[slot(t.trend_index, t.p - 1, t.q)];
       std::vector<double> ar = from.ar;
       ar.push_back(0.0);
-      refine_arma(y, fit, ar, from.ma, "warm from ARMA(p-1,q)", false, stop);
+      search_from(i, std::move(ar), from.ma, "warm from ARMA(p-1,q)");
     }
     if (neighbours && t.q > 0) {
       const ArmaFit& from = before[slot(t.trend_index, t.p, t.q - 1)];
       std::vector<double> ma = from.ma;
       ma.push_back(0.0);
-      refine_arma(y, fit, from.ar, ma, "warm from ARMA(p,q-1)", false, stop);
+      search_from(i, from.ar, ma, "warm from ARMA(p,q-1)");
     }
     if (other) {
       const ArmaFit& from = before[slot(1 - t.trend_index, t.p, t.q)];
-      refine_arma(y, fit, from.ar, from.ma, "warm from the other trend", false, stop);
+      search_from(i, from.ar, from.ma, "warm from the other trend");
     }
   };
   for (int wave = 1; wave <= max_p + max_q; ++wave) {
