@@ -123,11 +123,28 @@ class CandidateSearch {
   // far from zero, phi -> 1), and the search stops instead of crawling on.
   static constexpr double kUnitCircle = 1e4;
 
+  // The objective at several points: their filters run interleaved.
+  void values(std::span<const double> points, std::span<double> out) {
+    if (stop_ && stop_()) throw FitStopped();
+    const std::size_t k = static_cast<std::size_t>(p_ + q_), count = out.size();
+    batch_phi_.resize(count * static_cast<std::size_t>(p_));
+    batch_theta_.resize(count * static_cast<std::size_t>(q_));
+    batch_profiles_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      unpack(points.subspan(i * k, k));
+      std::copy(phi_.begin(), phi_.end(), batch_phi_.begin() + i * p_);
+      std::copy(theta_.begin(), theta_.end(), batch_theta_.begin() + i * q_);
+    }
+    likelihood_.profiles(batch_phi_, batch_theta_, batch_profiles_);
+    for (std::size_t i = 0; i < count; ++i) out[i] = -batch_profiles_[i].llf / n_;
+  }
+
   QuasiNewtonResult search(std::vector<double> x0) {
     QuasiNewtonOptions options;
     options.bound = kUnitCircle;
-    return minimize_bfgs([this](std::span<const double> x) { return value(x); }, std::move(x0),
-                         options);
+    return minimize_bfgs(
+        [this](std::span<const double> x) { return value(x); }, std::move(x0), options,
+        [this](std::span<const double> points, std::span<double> out) { values(points, out); });
   }
 
   ArmaFit result(const QuasiNewtonResult& opt) {
@@ -167,6 +184,8 @@ class CandidateSearch {
   int p_, q_;
   bool constant_;
   std::vector<double> phi_, theta_;
+  std::vector<double> batch_phi_, batch_theta_;
+  std::vector<ArmaLikelihood::Profile> batch_profiles_;
 };
 
 }  // namespace

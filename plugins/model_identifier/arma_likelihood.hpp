@@ -32,6 +32,13 @@ class ArmaLikelihood {
   // coefficients theta (size q), both assumed stationary / invertible.
   Profile profile(std::span<const double> phi, std::span<const double> theta) const;
 
+  // The same at out.size() points at once, the AR coefficients of point i
+  // in phis[i p, (i + 1) p), its MA coefficients likewise in thetas: the
+  // filters of up to four points run interleaved (arma_filter.hpp), each
+  // point's profile equal to profile()'s to the bit.
+  void profiles(std::span<const double> phis, std::span<const double> thetas,
+                std::span<Profile> out) const;
+
   // Full log-likelihood at given mean and sigma^2 (for checks against a
   // reference fit).
   double loglike(std::span<const double> phi, std::span<const double> theta, double mean,

@@ -1,6 +1,7 @@
 #include "quasi_newton.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,18 +10,47 @@ namespace {
 
 struct Counted {
   const Objective& f;
+  const BatchObjective& batch;
   int evaluations = 0;
+  std::vector<double> points, values;
+  static double finite_or_inf(double v) {
+    return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+  }
   double operator()(const Eigen::VectorXd& x) {
     ++evaluations;
-    const double v = f(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())));
-    return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+    return finite_or_inf(f(std::span<const double>(x.data(), static_cast<std::size_t>(x.size()))));
   }
 };
 
+// Central differences, the probes x +- h e_i evaluated together when the
+// objective takes a batch.
 void gradient(Counted& f, const Eigen::VectorXd& x, double rel_step, Eigen::VectorXd& g) {
+  const Eigen::Index k = x.size();
+  auto step = [&](Eigen::Index i) { return rel_step * std::max(1.0, std::abs(x[i])); };
+  if (f.batch) {
+    f.points.resize(static_cast<std::size_t>(2 * k * k));
+    f.values.resize(static_cast<std::size_t>(2 * k));
+    for (Eigen::Index i = 0; i < k; ++i) {
+      double* up = f.points.data() + 2 * i * k;
+      double* down = up + k;
+      std::copy(x.data(), x.data() + k, up);
+      std::copy(x.data(), x.data() + k, down);
+      up[i] = x[i] + step(i);
+      down[i] = x[i] - step(i);
+    }
+    f.batch(f.points, f.values);
+    f.evaluations += static_cast<int>(2 * k);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const double up = Counted::finite_or_inf(f.values[static_cast<std::size_t>(2 * i)]);
+      const double down = Counted::finite_or_inf(f.values[static_cast<std::size_t>(2 * i + 1)]);
+      g[i] = (up - down) / (2.0 * step(i));
+      if (!std::isfinite(g[i])) g[i] = 0.0;  // at a boundary of the domain
+    }
+    return;
+  }
   Eigen::VectorXd probe = x;
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double h = rel_step * std::max(1.0, std::abs(x[i]));
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double h = step(i);
     probe[i] = x[i] + h;
     const double up = f(probe);
     probe[i] = x[i] - h;
@@ -34,8 +64,8 @@ void gradient(Counted& f, const Eigen::VectorXd& x, double rel_step, Eigen::Vect
 }  // namespace
 
 QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> x0,
-                                const QuasiNewtonOptions& options) {
-  Counted f{objective};
+                                const QuasiNewtonOptions& options, const BatchObjective& batch) {
+  Counted f{objective, batch, 0, {}, {}};
   const Eigen::Index k = static_cast<Eigen::Index>(x0.size());
   Eigen::VectorXd x = Eigen::Map<Eigen::VectorXd>(x0.data(), k);
   QuasiNewtonResult result;
@@ -115,7 +145,6 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
   if (g.lpNorm<Eigen::Infinity>() < options.gradient_tolerance) result.converged = true;
   result.x.assign(x.data(), x.data() + k);
   result.value = fx;
-  result.gradient_norm = g.lpNorm<Eigen::Infinity>();
   result.gradient_norm = g.lpNorm<Eigen::Infinity>();
   result.evaluations = f.evaluations;
   return result;

@@ -1,0 +1,482 @@
+#include "arma_filter.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+namespace model_identifier::arma_filter {
+namespace {
+
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, kMaxState>;
+
+// Unconditional state covariance: vec(P) = (I - T (x) T)^-1 vec(R R').
+Mat stationary_covariance(const System& s) {
+  const int r = s.r;
+  Mat t = Mat::Zero(r, r);
+  for (int i = 0; i < r; ++i) {
+    t(i, 0) = s.phi[i];
+    if (i + 1 < r) t(i, i + 1) = 1.0;
+  }
+  const int m = r * r;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m);
+  Eigen::VectorXd b(m);
+  for (int j = 0; j < r; ++j) {
+    for (int i = 0; i < r; ++i) {
+      b[j * r + i] = s.sel[i] * s.sel[j];
+      for (int l = 0; l < r; ++l) {
+        for (int k = 0; k < r; ++k) a(j * r + i, l * r + k) -= t(i, k) * t(j, l);
+      }
+    }
+  }
+  const Eigen::VectorXd v = a.partialPivLu().solve(b);
+  Mat p(r, r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < r; ++i) p(i, j) = 0.5 * (v[j * r + i] + v[i * r + j]);
+  return p;
+}
+
+// Riccati steps before the Chandrasekhar recursions take over (models that
+// converge sooner, pure AR among them, never leave them).
+constexpr std::size_t kRiccatiSteps = 64;
+
+// Sum of log F_t: one log per step for the first steps, then one log per
+// block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of a
+// block never underflows; it is flushed before it could overflow.
+struct LogSum {
+  static constexpr std::size_t kExactSteps = kRiccatiSteps;
+  double sum = 0, product = 1;
+  int pending = 0;
+  void add(std::size_t t, double f) {
+    if (t < kExactSteps) {
+      sum += std::log(f);
+      return;
+    }
+    product *= f;
+    if (++pending == 16 || product > 1e150) flush();
+  }
+  void flush() {
+    if (pending > 0) sum += std::log(product);
+    product = 1, pending = 0;
+  }
+};
+
+enum class Phase { kChandrasekhar, kSteady, kDone };
+
+// One point's filter. R, the state dimension, is fixed so that the
+// covariance step (the cost of the transient, which on near-non-invertible
+// models lasts the whole record) is unrolled.
+template <int R>
+struct Filter {
+  double phi[R], sel[R];
+  double ay[R] = {}, a1[R] = {}, k[R] = {};
+  // Chandrasekhar factors of the covariance increment, P_{t+1} - P_t =
+  // M_t W_t W_t' (rank one: P_1 - P_0 = -L_0 L_0' / F_0 for the stationary
+  // P_0), kept alongside the Riccati steps for the switch:
+  //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
+  double wv[R] = {}, mm = 0, f_prev = 0, inv_f_prev = 0;
+  Sums sums;
+  LogSum logf;
+  Phase phase = Phase::kDone;
+  std::size_t next = 0;  // the next step to run
+  // Steady state: F and K fixed, each step O(r); the sums of the steady
+  // steps are kept apart and divided by F once at the end.
+  double f_steady = 0, syy = 0, sy1 = 0, s11 = 0;
+
+  void init(const System& s) {
+    for (int i = 0; i < R; ++i) phi[i] = s.phi[i], sel[i] = s.sel[i];
+  }
+
+  // The measurement update at a step with innovation variance f, shared by
+  // the Riccati and the Chandrasekhar steps; `by_f` divides by f the way
+  // each step does (a division, or a product with 1/f).
+  template <class ByF>
+  void update(std::span<const double> y, std::size_t step, double shift, bool ones, double f,
+              ByF by_f, double* raw, double* fvals) {
+    const double vy = y[step] - shift - ay[0];
+    sums.syy += by_f(vy * vy);
+    logf.add(step, f);
+    if (raw) raw[step] = vy;
+    if (fvals) fvals[step] = f;
+    const double a0 = ay[0];
+    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : 0.0) + k[i] * vy;
+    if (ones) {
+      const double v1 = 1.0 - a1[0];
+      sums.sy1 += by_f(vy * v1);
+      sums.s11 += by_f(v1 * v1);
+      const double b0 = a1[0];
+      for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : 0.0) + k[i] * v1;
+    }
+  }
+
+  // The first steps by the Riccati recursion, P <- T (P - m m' / F) T' + R R',
+  // from the stationary P_0, until P has converged, or kRiccatiSteps.
+  void riccati(const System& s, std::span<const double> y, double shift, bool ones, double* raw,
+               double* fvals) {
+    double p[R][R], w[R][R], tw[R][R], m[R];
+    {
+      const Mat p0 = stationary_covariance(s);
+      for (int i = 0; i < R; ++i)
+        for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
+    }
+    const std::size_t n = y.size();
+    std::size_t t = 0;
+    bool steady = false;
+    while (t < n && !steady && t < kRiccatiSteps) {
+      const double f = p[0][0];
+      for (int i = 0; i < R; ++i) m[i] = p[i][0];
+      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : 0.0)) / f;
+      if (t == 0) {
+        for (int i = 0; i < R; ++i) wv[i] = k[i] * f;
+        mm = -1.0 / f;
+      } else {
+        const double w0 = wv[0];
+        mm += mm * mm * w0 * w0 / f_prev;
+        for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0) - k[i] * w0;
+      }
+      f_prev = f;
+      update(
+          y, t, shift, ones, f, [f](double x) { return x / f; }, raw, fvals);
+      for (int j = 0; j < R; ++j)
+        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
+      for (int j = 0; j < R; ++j)
+        for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : 0.0);
+      double change = 0, scale = 1.0;
+      for (int j = 0; j < R; ++j) {
+        for (int i = 0; i < R; ++i) {
+          const double v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : 0.0) + sel[i] * sel[j];
+          change = std::max(change, std::abs(v - p[i][j]));
+          scale = std::max(scale, std::abs(v));
+          p[i][j] = v;
+        }
+      }
+      ++t;
+      steady = change <= 1e-15 * scale;
+    }
+    next = t;
+    if (steady) {
+      f_steady = p[0][0];
+      for (int i = 0; i < R; ++i)
+        k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : 0.0)) / f_steady;
+      phase = t < n ? Phase::kSteady : Phase::kDone;
+    } else {
+      // Not converged after kRiccatiSteps (an MA root near the unit circle,
+      // where convergence is geometric at |root|^-2 and can outlast the
+      // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)
+      // per step instead of the O(r^2) Riccati step.
+      inv_f_prev = 1.0 / f_prev;
+      phase = t < n ? Phase::kChandrasekhar : Phase::kDone;
+    }
+  }
+
+  // One Chandrasekhar step at t == next; switches to the steady state once
+  // the next increment of P (M W W') is below rounding.
+  void chandrasekhar(std::span<const double> y, double shift, bool ones, double* raw,
+                     double* fvals) {
+    const std::size_t t = next;
+    const double w0 = wv[0], mw0 = mm * w0;
+    const double f = f_prev + mw0 * w0;
+    const double inv_f = 1.0 / f;
+    double tw0[R];
+    for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0);
+    for (int i = 0; i < R; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
+    mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
+    double w_max = 0;
+    for (int i = 0; i < R; ++i) {
+      wv[i] = tw0[i] - k[i] * w0;
+      w_max = std::max(w_max, std::abs(wv[i]));
+    }
+    f_prev = f;
+    inv_f_prev = inv_f;
+    update(
+        y, t, shift, ones, f, [inv_f](double x) { return x * inv_f; }, raw, fvals);
+    next = t + 1;
+    if (std::abs(mm) * w_max * w_max <= 1e-15 * std::max(1.0, f)) steady_gain();
+    if (next == y.size() && phase == Phase::kChandrasekhar) phase = Phase::kDone;
+  }
+
+  // The gain is steady: the next step's F and K, which the steady state
+  // keeps.
+  void steady_gain() {
+    const double w1 = wv[0], mw1 = mm * w1;
+    f_steady = f_prev + mw1 * w1;
+    for (int i = 0; i < R; ++i) {
+      const double tw1 = phi[i] * w1 + (i + 1 < R ? wv[i + 1] : 0.0);
+      k[i] = (k[i] * f_prev + tw1 * mw1) / f_steady;
+    }
+    phase = Phase::kSteady;
+  }
+
+  // One steady step at t == next.
+  void steady_step(std::span<const double> y, double shift, bool ones, double* raw) {
+    const std::size_t t = next;
+    const double vy = y[t] - shift - ay[0];
+    syy += vy * vy;
+    if (raw) raw[t] = vy;
+    const double a0 = ay[0];
+    for (int i = 0; i + 1 < R; ++i) ay[i] = phi[i] * a0 + ay[i + 1] + k[i] * vy;
+    ay[R - 1] = phi[R - 1] * a0 + k[R - 1] * vy;
+    if (ones) {
+      const double v1 = 1.0 - a1[0];
+      sy1 += vy * v1;
+      s11 += v1 * v1;
+      const double b0 = a1[0];
+      for (int i = 0; i + 1 < R; ++i) a1[i] = phi[i] * b0 + a1[i + 1] + k[i] * v1;
+      a1[R - 1] = phi[R - 1] * b0 + k[R - 1] * v1;
+    }
+    next = t + 1;
+  }
+
+  void step(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
+    if (phase == Phase::kChandrasekhar) {
+      chandrasekhar(y, shift, ones, raw, fvals);
+    } else if (phase == Phase::kSteady) {
+      steady_step(y, shift, ones, raw);
+    }
+  }
+
+  // The sums; `steady_from` is where the steady state began (n: never).
+  Sums finish(std::size_t n, std::size_t steady_from, double* fvals) {
+    logf.flush();
+    sums.logf = logf.sum;
+    if (steady_from < n) {
+      const double f = f_steady;
+      sums.logf += static_cast<double>(n - steady_from) * std::log(f);
+      if (fvals) std::fill(fvals + steady_from, fvals + n, f);
+      const double inv_f = 1.0 / f;
+      sums.syy += syy * inv_f;
+      sums.sy1 += sy1 * inv_f;
+      sums.s11 += s11 * inv_f;
+    }
+    return sums;
+  }
+};
+
+// The Chandrasekhar steps of C lanes, all at the same step, on plain
+// arrays (the arithmetic of Filter::chandrasekhar, lane by lane), until a
+// lane's gain is steady or the record ends.
+template <int R, int C>
+void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
+  double phi[C][R], ay[C][R], a1[C][R], k[C][R], wv[C][R], mm[C], f_prev[C], inv_f_prev[C];
+  Sums sums[C];
+  LogSum logf[C];
+  for (int l = 0; l < C; ++l) {
+    for (int i = 0; i < R; ++i) {
+      phi[l][i] = f[l]->phi[i], ay[l][i] = f[l]->ay[i], a1[l][i] = f[l]->a1[i];
+      k[l][i] = f[l]->k[i], wv[l][i] = f[l]->wv[i];
+    }
+    mm[l] = f[l]->mm, f_prev[l] = f[l]->f_prev, inv_f_prev[l] = f[l]->inv_f_prev;
+    sums[l] = f[l]->sums, logf[l] = f[l]->logf;
+  }
+  bool steady[C] = {};
+  bool any_steady = false;
+  const std::size_t n = y.size();
+  std::size_t t = f[0]->next;
+  for (; t < n && !any_steady; ++t) {
+    const double yt = y[t];
+    for (int l = 0; l < C; ++l) {
+      const double w0 = wv[l][0], mw0 = mm[l] * w0;
+      const double fl = f_prev[l] + mw0 * w0;
+      const double inv_f = 1.0 / fl;
+      double tw0[R];
+      for (int i = 0; i < R; ++i) tw0[i] = phi[l][i] * w0 + (i + 1 < R ? wv[l][i + 1] : 0.0);
+      for (int i = 0; i < R; ++i) k[l][i] = (k[l][i] * f_prev[l] + tw0[i] * mw0) * inv_f;
+      mm[l] += mw0 * mw0 * inv_f_prev[l];
+      double w_max = 0;
+      for (int i = 0; i < R; ++i) {
+        wv[l][i] = tw0[i] - k[l][i] * w0;
+        w_max = std::max(w_max, std::abs(wv[l][i]));
+      }
+      f_prev[l] = fl;
+      inv_f_prev[l] = inv_f;
+      // Filter::update with by_f = x * inv_f.
+      const double vy = yt - shift - ay[l][0];
+      sums[l].syy += vy * vy * inv_f;
+      logf[l].add(t, fl);
+      const double a0 = ay[l][0];
+      for (int i = 0; i < R; ++i)
+        ay[l][i] = phi[l][i] * a0 + (i + 1 < R ? ay[l][i + 1] : 0.0) + k[l][i] * vy;
+      if (ones) {
+        const double v1 = 1.0 - a1[l][0];
+        sums[l].sy1 += vy * v1 * inv_f;
+        sums[l].s11 += v1 * v1 * inv_f;
+        const double b0 = a1[l][0];
+        for (int i = 0; i < R; ++i)
+          a1[l][i] = phi[l][i] * b0 + (i + 1 < R ? a1[l][i + 1] : 0.0) + k[l][i] * v1;
+      }
+      if (std::abs(mm[l]) * w_max * w_max <= 1e-15 * std::max(1.0, fl)) {
+        steady[l] = true;
+        any_steady = true;
+      }
+    }
+  }
+  for (int l = 0; l < C; ++l) {
+    Filter<R>& out = *f[l];
+    for (int i = 0; i < R; ++i) {
+      out.ay[i] = ay[l][i], out.a1[i] = a1[l][i], out.k[i] = k[l][i], out.wv[i] = wv[l][i];
+    }
+    out.mm = mm[l], out.f_prev = f_prev[l], out.inv_f_prev = inv_f_prev[l];
+    out.sums = sums[l], out.logf = logf[l];
+    out.next = t;
+    if (steady[l]) {
+      out.steady_gain();
+    } else if (t == n) {
+      out.phase = Phase::kDone;
+    }
+  }
+}
+
+// The steady state of C lanes, from the same step on: the loop every long
+// record spends most of its samples in, on plain arrays.
+template <int R, int C>
+void steady_lanes(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
+  double ay[C][R], a1[C][R], phi[C][R], k[C][R], syy[C], sy1[C], s11[C];
+  for (int l = 0; l < C; ++l) {
+    for (int i = 0; i < R; ++i) {
+      ay[l][i] = f[l]->ay[i], a1[l][i] = f[l]->a1[i], phi[l][i] = f[l]->phi[i];
+      k[l][i] = f[l]->k[i];
+    }
+    syy[l] = f[l]->syy, sy1[l] = f[l]->sy1, s11[l] = f[l]->s11;
+  }
+  const std::size_t n = y.size();
+  for (std::size_t t = f[0]->next; t < n; ++t) {
+    const double yt = y[t];
+    for (int l = 0; l < C; ++l) {
+      const double vy = yt - shift - ay[l][0];
+      syy[l] += vy * vy;
+      const double a0 = ay[l][0];
+      for (int i = 0; i + 1 < R; ++i) ay[l][i] = phi[l][i] * a0 + ay[l][i + 1] + k[l][i] * vy;
+      ay[l][R - 1] = phi[l][R - 1] * a0 + k[l][R - 1] * vy;
+      if (ones) {
+        const double v1 = 1.0 - a1[l][0];
+        sy1[l] += vy * v1;
+        s11[l] += v1 * v1;
+        const double b0 = a1[l][0];
+        for (int i = 0; i + 1 < R; ++i) a1[l][i] = phi[l][i] * b0 + a1[l][i + 1] + k[l][i] * v1;
+        a1[l][R - 1] = phi[l][R - 1] * b0 + k[l][R - 1] * v1;
+      }
+    }
+  }
+  for (int l = 0; l < C; ++l) {
+    for (int i = 0; i < R; ++i) f[l]->ay[i] = ay[l][i], f[l]->a1[i] = a1[l][i];
+    f[l]->syy = syy[l], f[l]->sy1 = sy1[l], f[l]->s11 = s11[l];
+    f[l]->next = n;
+    f[l]->phase = Phase::kDone;
+  }
+}
+
+// Runs kernel<R, C> on the C lanes of `group` (C = group.size() <= kMaxLanes).
+template <int R, template <int, int> class Kernel>
+void on_group(std::span<Filter<R>* const> group, std::span<const double> y, double shift,
+              bool ones) {
+  switch (group.size()) {
+    case 1:
+      Kernel<R, 1>::run(group.data(), y, shift, ones);
+      break;
+    case 2:
+      Kernel<R, 2>::run(group.data(), y, shift, ones);
+      break;
+    case 3:
+      Kernel<R, 3>::run(group.data(), y, shift, ones);
+      break;
+    default:
+      Kernel<R, kMaxLanes>::run(group.data(), y, shift, ones);
+      break;
+  }
+}
+template <int R, int C>
+struct ChandrasekharKernel {
+  static void run(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
+    chandrasekhar_lanes<R, C>(f, y, shift, ones);
+  }
+};
+template <int R, int C>
+struct SteadyKernel {
+  static void run(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
+    steady_lanes<R, C>(f, y, shift, ones);
+  }
+};
+
+template <int R, int L>
+void run_lanes(const System* systems, std::span<const double> y, double shift, bool ones, Sums* out,
+               double* raw, double* fvals) {
+  std::array<Filter<R>, L> lanes;
+  Filter<R>* f = lanes.data();
+  for (int l = 0; l < L; ++l) f[l].init(systems[l]);
+  const std::size_t n = y.size();
+  std::size_t steady_from[L];
+  for (int l = 0; l < L; ++l) {
+    f[l].riccati(systems[l], y, shift, ones, raw, fvals);
+    steady_from[l] = f[l].phase == Phase::kSteady ? f[l].next : n;
+  }
+  if (raw || fvals) {  // one lane, its innovations asked for: step by step
+    while (f[0].phase != Phase::kDone && f[0].next < n) {
+      const Phase before = f[0].phase;
+      f[0].step(y, shift, ones, raw, fvals);
+      if (before == Phase::kChandrasekhar && f[0].phase == Phase::kSteady)
+        steady_from[0] = f[0].next;
+    }
+    out[0] = f[0].finish(n, steady_from[0], fvals);
+    return;
+  }
+  // The lanes in their transient are all at step kRiccatiSteps and step
+  // together, until one is steady; then the others go on together.
+  for (;;) {
+    Filter<R>* group[L];
+    std::size_t count = 0;
+    for (int l = 0; l < L; ++l)
+      if (f[l].phase == Phase::kChandrasekhar) group[count++] = &f[l];
+    if (count == 0) break;
+    on_group<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+    for (std::size_t g = 0; g < count; ++g)
+      if (group[g]->phase == Phase::kSteady) steady_from[group[g] - f] = group[g]->next;
+  }
+  // The steady lanes, brought one by one to the furthest of them, then
+  // together to the end.
+  Filter<R>* group[L];
+  std::size_t count = 0, furthest = 0;
+  for (int l = 0; l < L; ++l) {
+    if (f[l].phase != Phase::kSteady || f[l].next >= n) continue;
+    group[count++] = &f[l];
+    furthest = std::max(furthest, f[l].next);
+  }
+  for (std::size_t g = 0; g < count; ++g)
+    while (group[g]->next < furthest) group[g]->steady_step(y, shift, ones, nullptr);
+  if (count > 0)
+    on_group<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+  for (int l = 0; l < L; ++l) out[l] = f[l].finish(n, steady_from[l], fvals);
+}
+
+using LanesFn = void (*)(const System*, std::span<const double>, double, bool, Sums*, double*,
+                         double*);
+
+template <int R, int... Ls>
+constexpr std::array<LanesFn, sizeof...(Ls)> lanes_of(std::integer_sequence<int, Ls...>) {
+  return {&run_lanes<R, Ls + 1>...};
+}
+template <int... Rs>
+constexpr auto make_table(std::integer_sequence<int, Rs...>) {
+  return std::array<std::array<LanesFn, kMaxLanes>, sizeof...(Rs)>{
+      lanes_of<Rs + 1>(std::make_integer_sequence<int, kMaxLanes>{})...};
+}
+constexpr auto kLanes = make_table(std::make_integer_sequence<int, kMaxState>{});
+
+}  // namespace
+
+System make_system(std::span<const double> phi, std::span<const double> theta) {
+  System s;
+  s.r = std::max<int>(static_cast<int>(phi.size()), static_cast<int>(theta.size()) + 1);
+  for (std::size_t i = 0; i < phi.size(); ++i) s.phi[i] = phi[i];
+  s.sel[0] = 1.0;
+  for (std::size_t i = 0; i < theta.size(); ++i) s.sel[i + 1] = theta[i];
+  return s;
+}
+
+void run_filters(const System* systems, int count, std::span<const double> y, double shift,
+                 bool ones, Sums* out, double* raw, double* fvals) {
+  kLanes[systems[0].r - 1][count - 1](systems, y, shift, ones, out, count == 1 ? raw : nullptr,
+                                      count == 1 ? fvals : nullptr);
+}
+
+}  // namespace model_identifier::arma_filter

@@ -1,0 +1,48 @@
+#pragma once
+// The Kalman filter of an ARMA model in Harvey's state-space form, run on
+// several parameter points at once (internal to ArmaLikelihood; see
+// arma_likelihood.hpp for the model).
+//
+// Why several at once: along the record each filter is one long chain of
+// dependent operations (the Chandrasekhar step has a division on it), so a
+// single filter leaves most of the core idle. The probes of a
+// finite-difference gradient are independent filters over the same
+// samples; interleaving up to kMaxLanes of them step by step lets their
+// chains overlap. Each point's arithmetic is the same, in the same order,
+// whatever the number of points run beside it, so its sums are the same to
+// the bit.
+#include <cstddef>
+#include <span>
+
+#include "arma_likelihood.hpp"
+
+namespace model_identifier::arma_filter {
+
+constexpr int kMaxState = kMaxArmaOrder + 1;
+constexpr int kMaxLanes = 4;
+
+// Companion transition (phi in the first column, ones on the superdiagonal)
+// and selection vector of Harvey's ARMA form; unused entries are zero.
+struct System {
+  int r = 1;
+  double phi[kMaxState] = {};
+  double sel[kMaxState] = {};
+};
+
+System make_system(std::span<const double> phi, std::span<const double> theta);
+
+struct Sums {
+  double syy = 0;   // sum v_y^2 / F
+  double sy1 = 0;   // sum v_y v_1 / F   (v_1: innovations of a series of ones)
+  double s11 = 0;   // sum v_1^2 / F
+  double logf = 0;  // sum log F
+};
+
+// Runs the filter (sigma^2 = 1) of each of systems[0..count) on y - shift,
+// and on a series of ones when `ones` (for the GLS mean); count is 1 to
+// kMaxLanes and every system has the same r. With count == 1, raw and
+// fvals (when not null) receive the innovations and their variances F_t.
+void run_filters(const System* systems, int count, std::span<const double> y, double shift,
+                 bool ones, Sums* out, double* raw = nullptr, double* fvals = nullptr);
+
+}  // namespace model_identifier::arma_filter

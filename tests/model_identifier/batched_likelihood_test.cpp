@@ -1,0 +1,136 @@
+// ArmaLikelihood::profiles runs the filters of up to four parameter points
+// interleaved (arma_filter.hpp); each point's profile must be the one
+// profile() gives alone, to the bit, whatever the points beside it: a
+// filter that converges within the Riccati steps, one whose gain becomes
+// steady in the middle of the record (Chandrasekhar, then steady) and one
+// that never converges within it (an MA root at 0.999), in every mix.
+// minimize_bfgs's batched gradient must equal its point-by-point one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "arma_likelihood.hpp"
+#include "quasi_newton.hpp"
+
+namespace model_identifier {
+namespace {
+
+double binomial(int n, int k) {
+  return std::tgamma(n + 1) / (std::tgamma(k + 1) * std::tgamma(n - k + 1));
+}
+
+// Coefficients of (1 - b L)^p as an AR polynomial 1 - phi_1 L - ...:
+// phi_j = -C(p, j) (-b)^j; and of (1 - a L)(1 - 0.5 L)^(q-1) as an MA
+// polynomial 1 + theta_1 L + ... (one root at 1/a, the others well inside).
+std::vector<double> ar_of(int p, double b) {
+  std::vector<double> phi;
+  for (int j = 1; j <= p; ++j) phi.push_back(-binomial(p, j) * std::pow(-b, j));
+  return phi;
+}
+std::vector<double> ma_of(int q, double a) {
+  std::vector<double> poly{1.0};
+  for (int j = 0; j < q; ++j) {
+    const double root = j == 0 ? a : 0.5;
+    poly.push_back(0.0);
+    for (std::size_t i = poly.size() - 1; i > 0; --i) poly[i] -= root * poly[i - 1];
+  }
+  return std::vector<double>(poly.begin() + 1, poly.end());
+}
+
+TEST(BatchedLikelihood, EveryPointEqualsItsOwnProfileToTheBit) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> e(0.0, 0.05);
+  std::vector<double> y(3000);
+  double level = 0;
+  for (double& v : y) v = 9.8 + (level = 0.7 * level + e(rng));  // far from zero: trend n is hard
+  for (const auto& [p, q] : {std::pair{1, 0}, {0, 1}, {1, 1}, {2, 2}, {3, 2}, {3, 3}}) {
+    for (const bool constant : {false, true}) {
+      const ArmaLikelihood likelihood(y, p, q, constant);
+      std::vector<double> phis, thetas;
+      std::size_t points = 0;
+      for (const double b : {0.2, 0.9, 0.99}) {
+        for (const double a : {0.3, 0.97, 0.999}) {
+          const std::vector<double> phi = ar_of(p, b), theta = ma_of(q, a);
+          phis.insert(phis.end(), phi.begin(), phi.end());
+          thetas.insert(thetas.end(), theta.begin(), theta.end());
+          ++points;
+        }
+      }
+      // Every group size, and every offset of the points within a group.
+      for (std::size_t first = 0; first < points; ++first) {
+        for (std::size_t count = 1; first + count <= points && count <= 5; ++count) {
+          std::vector<ArmaLikelihood::Profile> batch(count);
+          likelihood.profiles(std::span<const double>(phis).subspan(first * p, count * p),
+                              std::span<const double>(thetas).subspan(first * q, count * q), batch);
+          for (std::size_t i = 0; i < count; ++i) {
+            const std::size_t point = first + i;
+            const ArmaLikelihood::Profile alone =
+                likelihood.profile(std::span<const double>(phis).subspan(point * p, p),
+                                   std::span<const double>(thetas).subspan(point * q, q));
+            const std::string where =
+                "ARMA(" + std::to_string(p) + "," + std::to_string(q) + (constant ? ") c" : ") n") +
+                ", point " + std::to_string(point) + " of a group of " + std::to_string(count);
+            ASSERT_TRUE(std::isfinite(alone.llf)) << where;
+            EXPECT_EQ(batch[i].llf, alone.llf) << where;
+            EXPECT_EQ(batch[i].mean, alone.mean) << where;
+            EXPECT_EQ(batch[i].sigma2, alone.sigma2) << where;
+            // The interleaved kernels against the step-by-step filter that
+            // residuals() runs (another code path): the same density.
+            if (count == 1) {
+              std::vector<double> raw, standardized;
+              const auto phi = std::span<const double>(phis).subspan(point * p, p);
+              const auto theta = std::span<const double>(thetas).subspan(point * q, q);
+              likelihood.residuals(phi, theta, alone.mean, alone.sigma2, raw, standardized);
+              double by_steps = 0;
+              for (std::size_t t = 0; t < raw.size(); ++t) {
+                const double variance = std::pow(raw[t] / standardized[t], 2);
+                by_steps -= 0.5 * (std::log(2 * std::numbers::pi * variance) +
+                                   standardized[t] * standardized[t]);
+              }
+              EXPECT_NEAR(by_steps, alone.llf, 1e-9 * std::abs(alone.llf)) << where;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(BatchedLikelihood, ProfilesRefusesCoefficientCountsThatDoNotMatchThePoints) {
+  const std::vector<double> y(100, 1.0);
+  const ArmaLikelihood likelihood(y, 2, 1, true);
+  std::vector<ArmaLikelihood::Profile> out(2);
+  EXPECT_THROW(likelihood.profiles(std::vector<double>(3), std::vector<double>(2), out),
+               std::invalid_argument);
+}
+
+TEST(BatchedLikelihood, BfgsWithABatchedGradientTakesTheSameSteps) {
+  // Rosenbrock's function: curved, so any difference in the gradients would
+  // show in the path.
+  const Objective f = [](std::span<const double> x) {
+    return 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2) + 0.5 * x[2] * x[2];
+  };
+  int batches = 0;
+  const BatchObjective batch = [&](std::span<const double> points, std::span<double> values) {
+    ++batches;
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = f(points.subspan(i * 3, 3));
+  };
+  const QuasiNewtonResult alone = minimize_bfgs(f, {-1.2, 1.0, 0.3});
+  const QuasiNewtonResult batched = minimize_bfgs(f, {-1.2, 1.0, 0.3}, {}, batch);
+  EXPECT_GT(batches, 10);
+  EXPECT_EQ(batched.x, alone.x);
+  EXPECT_EQ(batched.iterations, alone.iterations);
+  EXPECT_EQ(batched.evaluations, alone.evaluations);
+  EXPECT_NEAR(alone.x[0], 1.0, 1e-5);
+  EXPECT_NEAR(alone.x[1], 1.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace model_identifier
