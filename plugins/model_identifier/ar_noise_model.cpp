@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "arma_likelihood.hpp"
 #include "arma_transform.hpp"
 #include "parallel_for.hpp"
 #include "quasi_newton.hpp"
@@ -86,19 +87,66 @@ std::vector<double> moment_start(std::span<const double> z, int p, double share)
   return x;
 }
 
-struct Natural {
-  std::vector<double> phi;
-  double q = 0.0, r = 0.0;
-};
+// The search runs on the likelihood profiled over q: the filter of the
+// AR(p) state with unit innovation variance and measurement noise of
+// variance h = r / q (ArmaLikelihood with measurement noise), q the mean
+// square of the standardized innovations. Its parameters are u (phi in
+// statsmodels' stationary transform) and log h: one fewer than (phi, q, r),
+// and the probes of a gradient are filtered four at a time.
+class ProfiledSearch {
+ public:
+  ProfiledSearch(std::span<const double> z, int p)
+      : likelihood_(z, p, 0, false), n_(static_cast<double>(z.size())), p_(p) {}
 
-Natural natural(std::span<const double> x, int p, double var) {
-  Natural out;
-  out.phi.resize(static_cast<std::size_t>(p));
-  constrain_stationary(x.first(static_cast<std::size_t>(p)), out.phi);
-  out.q = var * std::exp(x[p]);
-  out.r = var * std::exp(x[p + 1]);
-  return out;
-}
+  // From a moment start (u, log(q / var), log(r / var)).
+  static std::vector<double> from_moments(std::vector<double> x) {
+    const std::size_t p = x.size() - 2;
+    x[p] = x[p + 1] - x[p];
+    x.pop_back();
+    return x;
+  }
+
+  double value(std::span<const double> x) {
+    double out = 0;
+    values(x, std::span<double>(&out, 1));
+    return out;
+  }
+
+  void values(std::span<const double> points, std::span<double> out) {
+    const std::size_t k = static_cast<std::size_t>(p_) + 1, count = out.size();
+    phis_.resize(count * static_cast<std::size_t>(p_));
+    noises_.resize(count);
+    profiles_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::span<const double> x = points.subspan(i * k, k);
+      constrain_stationary(x.first(static_cast<std::size_t>(p_)),
+                           std::span<double>(phis_).subspan(i * p_, p_));
+      noises_[i] = std::exp(x[p_]);
+    }
+    likelihood_.profiles(phis_, {}, profiles_, noises_);
+    for (std::size_t i = 0; i < count; ++i) out[i] = -profiles_[i].llf / n_;
+  }
+
+  // phi, q, r and the llf at x.
+  void natural(std::span<const double> x, ArNoiseFit& fit) {
+    fit.phi.resize(static_cast<std::size_t>(p_));
+    constrain_stationary(x.first(static_cast<std::size_t>(p_)), fit.phi);
+    const double noise = std::exp(x[p_]);
+    ArmaLikelihood::Profile profile;
+    likelihood_.profiles(fit.phi, {}, std::span<ArmaLikelihood::Profile>(&profile, 1),
+                         std::span<const double>(&noise, 1));
+    fit.q = profile.sigma2;
+    fit.r = noise * profile.sigma2;
+    fit.llf = profile.llf;
+  }
+
+ private:
+  ArmaLikelihood likelihood_;
+  double n_;
+  int p_;
+  std::vector<double> phis_, noises_;
+  std::vector<ArmaLikelihood::Profile> profiles_;
+};
 
 // Hessian of the log-likelihood in (phi, q, r) by central differences.
 Eigen::MatrixXd hessian(std::span<const double> z, const ArNoiseFit& fit, double var) {
@@ -234,34 +282,30 @@ ArNoiseFit fit_ar_noise(std::span<const double> z, int p) {
                                 " samples are too few for p = " + std::to_string(p));
   }
   const double var = variance_of(z);
-  const double n = static_cast<double>(z.size());
-  auto objective = [&](std::span<const double> x) {
-    const Natural m = natural(x, p, var);
-    return -ar_noise_loglike(z, m.phi, m.q, m.r) / n;
-  };
   ArNoiseFit best;
   best.p = p;
   best.llf = kMinusInfinity;
   QuasiNewtonOptions options;
-  options.bound = 30.0;  // log(r / var) -> -30 is r = 1e-13 var: the boundary r = 0
+  options.bound = 30.0;  // log(r / q) -> -30 is r = 1e-13 q: the boundary r = 0
   // The starts are independent: searched on every core, then compared in
   // their order, so the result does not depend on the number of cores.
   constexpr double kShares[] = {0.1, 0.5, 0.9};
   QuasiNewtonResult results[std::size(kShares)];
   parallel_for(std::size(kShares), [&](std::size_t i) {
-    results[i] = minimize_bfgs(objective, moment_start(z, p, kShares[i]), options);
+    ProfiledSearch search(z, p);
+    results[i] = minimize_bfgs(
+        [&](std::span<const double> x) { return search.value(x); },
+        ProfiledSearch::from_moments(moment_start(z, p, kShares[i])), options,
+        [&](std::span<const double> points, std::span<double> out) { search.values(points, out); });
   });
+  ProfiledSearch search(z, p);
   for (std::size_t i = 0; i < std::size(kShares); ++i) {
     const double share = kShares[i];
     const QuasiNewtonResult& result = results[i];
     ++best.starts_tried;
-    const double llf = -result.value * n;
+    const double llf = -result.value * static_cast<double>(z.size());
     if (!(llf > best.llf)) continue;
-    const Natural m = natural(result.x, p, var);
-    best.phi = m.phi;
-    best.q = m.q;
-    best.r = m.r;
-    best.llf = llf;
+    search.natural(result.x, best);
     best.converged = result.converged;
     char name[32];
     std::snprintf(name, sizeof name, "r=%.1f var", share);

@@ -6,12 +6,13 @@
 #include <cmath>
 #include <utility>
 
+#include "arma_filter_avx2.hpp"
+#include "arma_filter_step.hpp"
+
 namespace model_identifier::arma_filter {
-namespace {
 
-using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, kMaxState>;
+namespace detail {
 
-// Unconditional state covariance: vec(P) = (I - T (x) T)^-1 vec(R R').
 Mat stationary_covariance(const System& s) {
   const int r = s.r;
   Mat t = Mat::Zero(r, r);
@@ -37,221 +38,13 @@ Mat stationary_covariance(const System& s) {
   return p;
 }
 
-// Riccati steps before the Chandrasekhar recursions take over (models that
-// converge sooner, pure AR among them, never leave them).
-constexpr std::size_t kRiccatiSteps = 64;
+}  // namespace detail
 
-// Sum of log F_t: one log per step for the first steps, then one log per
-// block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of a
-// block never underflows; it is flushed before it could overflow.
-struct LogSum {
-  static constexpr std::size_t kExactSteps = kRiccatiSteps;
-  double sum = 0, product = 1;
-  int pending = 0;
-  void add(std::size_t t, double f) {
-    if (t < kExactSteps) {
-      sum += std::log(f);
-      return;
-    }
-    product *= f;
-    if (++pending == 16 || product > 1e150) flush();
-  }
-  void flush() {
-    if (pending > 0) sum += std::log(product);
-    product = 1, pending = 0;
-  }
-};
+namespace {
 
-enum class Phase { kChandrasekhar, kSteady, kDone };
-
-// One point's filter. R, the state dimension, is fixed so that the
-// covariance step (the cost of the transient, which on near-non-invertible
-// models lasts the whole record) is unrolled.
-template <int R>
-struct Filter {
-  double phi[R], sel[R];
-  double ay[R] = {}, a1[R] = {}, k[R] = {};
-  // Chandrasekhar factors of the covariance increment, P_{t+1} - P_t =
-  // M_t W_t W_t' (rank one: P_1 - P_0 = -L_0 L_0' / F_0 for the stationary
-  // P_0), kept alongside the Riccati steps for the switch:
-  //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
-  double wv[R] = {}, mm = 0, f_prev = 0, inv_f_prev = 0;
-  Sums sums;
-  LogSum logf;
-  Phase phase = Phase::kDone;
-  std::size_t next = 0;  // the next step to run
-  // Steady state: F and K fixed, each step O(r); the sums of the steady
-  // steps are kept apart and divided by F once at the end.
-  double f_steady = 0, syy = 0, sy1 = 0, s11 = 0;
-
-  void init(const System& s) {
-    for (int i = 0; i < R; ++i) phi[i] = s.phi[i], sel[i] = s.sel[i];
-  }
-
-  // The measurement update at a step with innovation variance f, shared by
-  // the Riccati and the Chandrasekhar steps; `by_f` divides by f the way
-  // each step does (a division, or a product with 1/f).
-  template <class ByF>
-  void update(std::span<const double> y, std::size_t step, double shift, bool ones, double f,
-              ByF by_f, double* raw, double* fvals) {
-    const double vy = y[step] - shift - ay[0];
-    sums.syy += by_f(vy * vy);
-    logf.add(step, f);
-    if (raw) raw[step] = vy;
-    if (fvals) fvals[step] = f;
-    const double a0 = ay[0];
-    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : 0.0) + k[i] * vy;
-    if (ones) {
-      const double v1 = 1.0 - a1[0];
-      sums.sy1 += by_f(vy * v1);
-      sums.s11 += by_f(v1 * v1);
-      const double b0 = a1[0];
-      for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : 0.0) + k[i] * v1;
-    }
-  }
-
-  // The first steps by the Riccati recursion, P <- T (P - m m' / F) T' + R R',
-  // from the stationary P_0, until P has converged, or kRiccatiSteps.
-  void riccati(const System& s, std::span<const double> y, double shift, bool ones, double* raw,
-               double* fvals) {
-    double p[R][R], w[R][R], tw[R][R], m[R];
-    {
-      const Mat p0 = stationary_covariance(s);
-      for (int i = 0; i < R; ++i)
-        for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
-    }
-    const std::size_t n = y.size();
-    std::size_t t = 0;
-    bool steady = false;
-    while (t < n && !steady && t < kRiccatiSteps) {
-      const double f = p[0][0];
-      for (int i = 0; i < R; ++i) m[i] = p[i][0];
-      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : 0.0)) / f;
-      if (t == 0) {
-        for (int i = 0; i < R; ++i) wv[i] = k[i] * f;
-        mm = -1.0 / f;
-      } else {
-        const double w0 = wv[0];
-        mm += mm * mm * w0 * w0 / f_prev;
-        for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0) - k[i] * w0;
-      }
-      f_prev = f;
-      update(
-          y, t, shift, ones, f, [f](double x) { return x / f; }, raw, fvals);
-      for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
-      for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : 0.0);
-      double change = 0, scale = 1.0;
-      for (int j = 0; j < R; ++j) {
-        for (int i = 0; i < R; ++i) {
-          const double v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : 0.0) + sel[i] * sel[j];
-          change = std::max(change, std::abs(v - p[i][j]));
-          scale = std::max(scale, std::abs(v));
-          p[i][j] = v;
-        }
-      }
-      ++t;
-      steady = change <= 1e-15 * scale;
-    }
-    next = t;
-    if (steady) {
-      f_steady = p[0][0];
-      for (int i = 0; i < R; ++i)
-        k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : 0.0)) / f_steady;
-      phase = t < n ? Phase::kSteady : Phase::kDone;
-    } else {
-      // Not converged after kRiccatiSteps (an MA root near the unit circle,
-      // where convergence is geometric at |root|^-2 and can outlast the
-      // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)
-      // per step instead of the O(r^2) Riccati step.
-      inv_f_prev = 1.0 / f_prev;
-      phase = t < n ? Phase::kChandrasekhar : Phase::kDone;
-    }
-  }
-
-  // One Chandrasekhar step at t == next; switches to the steady state once
-  // the next increment of P (M W W') is below rounding.
-  void chandrasekhar(std::span<const double> y, double shift, bool ones, double* raw,
-                     double* fvals) {
-    const std::size_t t = next;
-    const double w0 = wv[0], mw0 = mm * w0;
-    const double f = f_prev + mw0 * w0;
-    const double inv_f = 1.0 / f;
-    double tw0[R];
-    for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0);
-    for (int i = 0; i < R; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
-    mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
-    double w_max = 0;
-    for (int i = 0; i < R; ++i) {
-      wv[i] = tw0[i] - k[i] * w0;
-      w_max = std::max(w_max, std::abs(wv[i]));
-    }
-    f_prev = f;
-    inv_f_prev = inv_f;
-    update(
-        y, t, shift, ones, f, [inv_f](double x) { return x * inv_f; }, raw, fvals);
-    next = t + 1;
-    if (std::abs(mm) * w_max * w_max <= 1e-15 * std::max(1.0, f)) steady_gain();
-    if (next == y.size() && phase == Phase::kChandrasekhar) phase = Phase::kDone;
-  }
-
-  // The gain is steady: the next step's F and K, which the steady state
-  // keeps.
-  void steady_gain() {
-    const double w1 = wv[0], mw1 = mm * w1;
-    f_steady = f_prev + mw1 * w1;
-    for (int i = 0; i < R; ++i) {
-      const double tw1 = phi[i] * w1 + (i + 1 < R ? wv[i + 1] : 0.0);
-      k[i] = (k[i] * f_prev + tw1 * mw1) / f_steady;
-    }
-    phase = Phase::kSteady;
-  }
-
-  // One steady step at t == next.
-  void steady_step(std::span<const double> y, double shift, bool ones, double* raw) {
-    const std::size_t t = next;
-    const double vy = y[t] - shift - ay[0];
-    syy += vy * vy;
-    if (raw) raw[t] = vy;
-    const double a0 = ay[0];
-    for (int i = 0; i + 1 < R; ++i) ay[i] = phi[i] * a0 + ay[i + 1] + k[i] * vy;
-    ay[R - 1] = phi[R - 1] * a0 + k[R - 1] * vy;
-    if (ones) {
-      const double v1 = 1.0 - a1[0];
-      sy1 += vy * v1;
-      s11 += v1 * v1;
-      const double b0 = a1[0];
-      for (int i = 0; i + 1 < R; ++i) a1[i] = phi[i] * b0 + a1[i + 1] + k[i] * v1;
-      a1[R - 1] = phi[R - 1] * b0 + k[R - 1] * v1;
-    }
-    next = t + 1;
-  }
-
-  void step(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
-    if (phase == Phase::kChandrasekhar) {
-      chandrasekhar(y, shift, ones, raw, fvals);
-    } else if (phase == Phase::kSteady) {
-      steady_step(y, shift, ones, raw);
-    }
-  }
-
-  // The sums; `steady_from` is where the steady state began (n: never).
-  Sums finish(std::size_t n, std::size_t steady_from, double* fvals) {
-    logf.flush();
-    sums.logf = logf.sum;
-    if (steady_from < n) {
-      const double f = f_steady;
-      sums.logf += static_cast<double>(n - steady_from) * std::log(f);
-      if (fvals) std::fill(fvals + steady_from, fvals + n, f);
-      const double inv_f = 1.0 / f;
-      sums.syy += syy * inv_f;
-      sums.sy1 += sy1 * inv_f;
-      sums.s11 += s11 * inv_f;
-    }
-    return sums;
-  }
-};
+using detail::Filter;
+using detail::LogSum;
+using detail::Phase;
 
 // The Chandrasekhar steps of C lanes, all at the same step, on plain
 // arrays (the arithmetic of Filter::chandrasekhar, lane by lane), until a
@@ -428,7 +221,11 @@ void run_lanes(const System* systems, std::span<const double> y, double shift, b
     for (int l = 0; l < L; ++l)
       if (f[l].phase == Phase::kChandrasekhar) group[count++] = &f[l];
     if (count == 0) break;
-    on_group<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+    if (count > 1 && detail::have_avx2()) {
+      detail::chandrasekhar_avx2<R>(group, count, y, shift, ones);
+    } else {
+      on_group<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+    }
     for (std::size_t g = 0; g < count; ++g)
       if (group[g]->phase == Phase::kSteady) steady_from[group[g] - f] = group[g]->next;
   }

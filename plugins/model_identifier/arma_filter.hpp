@@ -27,6 +27,9 @@ struct System {
   int r = 1;
   double phi[kMaxState] = {};
   double sel[kMaxState] = {};
+  // Variance of white noise added to the measurement, relative to the
+  // innovation variance (0 for an ARMA model; r / q for AR(p) + noise).
+  double noise = 0;
 };
 
 System make_system(std::span<const double> phi, std::span<const double> theta);

@@ -50,13 +50,17 @@ ArmaLikelihood::Profile ArmaLikelihood::profile(std::span<const double> phi,
 }
 
 void ArmaLikelihood::profiles(std::span<const double> phis, std::span<const double> thetas,
-                              std::span<Profile> out) const {
+                              std::span<Profile> out, std::span<const double> noises) const {
   const std::size_t count = out.size();
   if (phis.size() != count * static_cast<std::size_t>(p_) ||
       thetas.size() != count * static_cast<std::size_t>(q_)) {
     throw std::invalid_argument("ArmaLikelihood: expected " + std::to_string(count) + " x " +
                                 std::to_string(p_) + " AR and " + std::to_string(count) + " x " +
                                 std::to_string(q_) + " MA coefficients");
+  }
+  if (!noises.empty() && noises.size() != count) {
+    throw std::invalid_argument("ArmaLikelihood: expected " + std::to_string(count) +
+                                " measurement noise variances");
   }
   const double n = static_cast<double>(y_.size());
   // Shift by the sample mean first: the GLS correction is then small and
@@ -74,6 +78,7 @@ void ArmaLikelihood::profiles(std::span<const double> phis, std::span<const doub
     for (int l = 0; l < lanes; ++l) {
       const std::size_t point = first + static_cast<std::size_t>(l);
       systems[l] = make_system(phis.subspan(point * p_, p_), thetas.subspan(point * q_, q_));
+      if (!noises.empty()) systems[l].noise = noises[point];
     }
     arma_filter::run_filters(systems, lanes, y_, ybar, constant_, sums);
     for (int l = 0; l < lanes; ++l) {

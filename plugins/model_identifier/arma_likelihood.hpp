@@ -36,8 +36,12 @@ class ArmaLikelihood {
   // in phis[i p, (i + 1) p), its MA coefficients likewise in thetas: the
   // filters of up to four points run interleaved (arma_filter.hpp), each
   // point's profile equal to profile()'s to the bit.
+  // With `noises` (one per point), white noise of that variance relative
+  // to sigma^2 is added to each measurement: the model is then ARMA plus
+  // measurement noise (AR(p) + noise with q = 0, as ar_noise_model.hpp),
+  // and sigma^2 is the state innovation variance.
   void profiles(std::span<const double> phis, std::span<const double> thetas,
-                std::span<Profile> out) const;
+                std::span<Profile> out, std::span<const double> noises = {}) const;
 
   // Full log-likelihood at given mean and sigma^2 (for checks against a
   // reference fit).

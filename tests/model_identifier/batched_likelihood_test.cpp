@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "ar_noise_model.hpp"
 #include "arma_likelihood.hpp"
 #include "quasi_newton.hpp"
 
@@ -130,6 +131,47 @@ TEST(BatchedLikelihood, BfgsWithABatchedGradientTakesTheSameSteps) {
   EXPECT_EQ(batched.evaluations, alone.evaluations);
   EXPECT_NEAR(alone.x[0], 1.0, 1e-5);
   EXPECT_NEAR(alone.x[1], 1.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace model_identifier
+
+namespace model_identifier {
+namespace {
+
+// The AR + noise fit searches ArmaLikelihood with measurement noise,
+// profiled over q; ar_noise_loglike is the companion-form filter of
+// AR(p) + noise written apart (ar_noise_model.cpp). At the profiled q the
+// two must give the same density, for small and large noise and roots near
+// the unit circle, in a batch of mixed points.
+TEST(BatchedLikelihood, MeasurementNoiseProfileEqualsTheArPlusNoiseDensity) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> e(0.0, 1.0);
+  std::vector<double> z(4000);
+  double state = 0;
+  for (double& v : z) v = (state = 0.95 * state + 0.1 * e(rng)) + 0.2 * e(rng);
+  for (int p = 1; p <= 3; ++p) {
+    const ArmaLikelihood likelihood(z, p, 0, false);
+    std::vector<double> phis, noises;
+    for (const double b : {0.3, 0.95, 0.99}) {
+      for (const double h : {0.0, 1e-3, 4.0, 1e3}) {
+        const std::vector<double> phi = ar_of(p, b);
+        phis.insert(phis.end(), phi.begin(), phi.end());
+        noises.push_back(h);
+      }
+    }
+    std::vector<ArmaLikelihood::Profile> out(noises.size());
+    likelihood.profiles(phis, {}, out, noises);
+    for (std::size_t i = 0; i < noises.size(); ++i) {
+      const auto phi = std::span<const double>(phis).subspan(i * p, p);
+      const double direct = ar_noise_loglike(z, phi, out[i].sigma2, noises[i] * out[i].sigma2);
+      // 1e-7: a triple root at 0.99 makes the stationary covariance's
+      // solve ill-conditioned (1e-8 relative apart between the two forms);
+      // a wrong formula would be off by whole units.
+      EXPECT_NEAR(out[i].llf, direct, 1e-7 * std::abs(direct))
+          << "p " << p << " point " << i << " noise " << noises[i];
+    }
+  }
 }
 
 }  // namespace

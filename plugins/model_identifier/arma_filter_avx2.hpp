@@ -1,0 +1,29 @@
+#pragma once
+// AVX2 kernels of the lanes: four parameter points in the four doubles of
+// each vector register, running Filter<R>'s Chandrasekhar and steady-state
+// steps operation for operation (the build never fuses a multiply and an
+// add), so that each point's sums are the scalar filter's to the bit. A
+// group of fewer than four points fills the spare lanes with copies of its
+// first point and drops their results. Called only where have_avx2().
+#include <cstddef>
+#include <span>
+
+#include "arma_filter_step.hpp"
+
+namespace model_identifier::arma_filter::detail {
+
+// True when this processor runs AVX2 (checked once).
+bool have_avx2();
+
+// The Chandrasekhar steps of f[0..count) (count <= 4, all at the same step),
+// until a point's gain is steady or the record ends.
+template <int R>
+void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y,
+                        double shift, bool ones);
+
+// The steady steps of f[0..count) (all at the same step) to the end.
+template <int R>
+void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
+                 bool ones);
+
+}  // namespace model_identifier::arma_filter::detail
