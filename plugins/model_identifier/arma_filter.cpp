@@ -240,8 +240,11 @@ void run_lanes(const System* systems, std::span<const double> y, double shift, b
   }
   for (std::size_t g = 0; g < count; ++g)
     while (group[g]->next < furthest) group[g]->steady_step(y, shift, ones, nullptr);
-  if (count > 0)
+  if (count > 1 && detail::have_avx2()) {
+    detail::steady_avx2<R>(group, count, y, shift, ones);
+  } else if (count > 0) {
     on_group<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+  }
   for (int l = 0; l < L; ++l) out[l] = f[l].finish(n, steady_from[l], fvals);
 }
 

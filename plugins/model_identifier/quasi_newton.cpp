@@ -61,6 +61,53 @@ void gradient(Counted& f, const Eigen::VectorXd& x, double rel_step, Eigen::Vect
   }
 }
 
+// Armijo backtracking from `step`, halving up to kBacktracks times; on
+// success x_new, f_new and step are the accepted point.
+constexpr int kBacktracks = 50;
+
+bool backtrack(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx,
+               double slope, double& step, Eigen::VectorXd& x_new, double& f_new) {
+  for (int ls = 0; ls < kBacktracks; ++ls) {
+    x_new = x + step * d;
+    f_new = f(x_new);
+    if (f_new <= fx + 1e-4 * step * slope) return true;
+    step *= 0.5;
+  }
+  return false;
+}
+
+// The same steps, four trial points per batch (about the cost of one when
+// the objective interleaves them): the first that passes is the one the
+// one-by-one search accepts, so the search takes the same path.
+bool backtrack_batched(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx,
+                       double slope, double& step, Eigen::VectorXd& x_new, double& f_new) {
+  constexpr int kTrials = 4;
+  const Eigen::Index k = x.size();
+  for (int ls = 0; ls < kBacktracks; ls += kTrials) {
+    const int trials = std::min(kTrials, kBacktracks - ls);
+    double steps[kTrials];
+    f.points.resize(static_cast<std::size_t>(trials * k));
+    f.values.resize(static_cast<std::size_t>(trials));
+    for (int j = 0; j < trials; ++j) {
+      steps[j] = j == 0 ? step : steps[j - 1] * 0.5;
+      Eigen::Map<Eigen::VectorXd>(f.points.data() + j * k, k) = x + steps[j] * d;
+    }
+    f.batch(f.points, f.values);
+    f.evaluations += trials;
+    for (int j = 0; j < trials; ++j) {
+      const double value = Counted::finite_or_inf(f.values[static_cast<std::size_t>(j)]);
+      if (value <= fx + 1e-4 * steps[j] * slope) {
+        step = steps[j];
+        x_new = Eigen::Map<const Eigen::VectorXd>(f.points.data() + j * k, k);
+        f_new = value;
+        return true;
+      }
+    }
+    step = steps[trials - 1] * 0.5;
+  }
+  return false;
+}
+
 }  // namespace
 
 QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> x0,
@@ -96,16 +143,8 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
     }
     double step = 1.0;
     double f_new = std::numeric_limits<double>::infinity();
-    bool accepted = false;
-    for (int ls = 0; ls < 50; ++ls) {
-      x_new = x + step * d;
-      f_new = f(x_new);
-      if (f_new <= fx + 1e-4 * step * slope) {
-        accepted = true;
-        break;
-      }
-      step *= 0.5;
-    }
+    const bool accepted = f.batch ? backtrack_batched(f, x, d, fx, slope, step, x_new, f_new)
+                                  : backtrack(f, x, d, fx, slope, step, x_new, f_new);
     if (!accepted) {
       if (h.isIdentity()) break;  // steepest descent also failed: stuck
       h.setIdentity();
