@@ -76,13 +76,18 @@ bool backtrack(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, d
   return false;
 }
 
-// The same steps, four trial points per batch (about the cost of one when
-// the objective interleaves them): the first that passes is the one the
-// one-by-one search accepts, so the search takes the same path.
+// With a batch objective the trial steps cost about one evaluation four at
+// a time, so the search also looks beyond the full step: 4, 2, 1, 1/2, then
+// on halving; of the steps of a batch that pass Armijo's condition the
+// lowest value wins. On the long curved valleys of over-parameterized
+// ARMA likelihoods (near-cancelling roots, roots near the unit circle) the
+// one-step-at-a-time search crawls for hundreds of iterations; this one
+// takes up to 4 times its step where the valley allows.
 bool backtrack_batched(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx,
                        double slope, double& step, Eigen::VectorXd& x_new, double& f_new) {
   constexpr int kTrials = 4;
   const Eigen::Index k = x.size();
+  step *= 4;
   for (int ls = 0; ls < kBacktracks; ls += kTrials) {
     const int trials = std::min(kTrials, kBacktracks - ls);
     double steps[kTrials];
@@ -94,14 +99,18 @@ bool backtrack_batched(Counted& f, const Eigen::VectorXd& x, const Eigen::Vector
     }
     f.batch(f.points, f.values);
     f.evaluations += trials;
+    int chosen = -1;
     for (int j = 0; j < trials; ++j) {
       const double value = Counted::finite_or_inf(f.values[static_cast<std::size_t>(j)]);
-      if (value <= fx + 1e-4 * steps[j] * slope) {
-        step = steps[j];
-        x_new = Eigen::Map<const Eigen::VectorXd>(f.points.data() + j * k, k);
+      if (value <= fx + 1e-4 * steps[j] * slope && (chosen < 0 || value < f_new)) {
+        chosen = j;
         f_new = value;
-        return true;
       }
+    }
+    if (chosen >= 0) {
+      step = steps[chosen];
+      x_new = Eigen::Map<const Eigen::VectorXd>(f.points.data() + chosen * k, k);
+      return true;
     }
     step = steps[trials - 1] * 0.5;
   }

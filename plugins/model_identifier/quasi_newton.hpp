@@ -29,14 +29,16 @@ struct QuasiNewtonResult {
 
 using Objective = std::function<double(std::span<const double>)>;
 // The objective at values.size() points at once, point i in
-// points[i k, (i + 1) k): the 2k probes of a gradient, which an objective
-// may evaluate faster together than one by one. Must give what Objective
-// gives at each point.
+// points[i k, (i + 1) k): the 2k probes of a gradient and the trial steps
+// of a line search, which an objective may evaluate faster together than
+// one by one. Must give what Objective gives at each point.
 using BatchObjective =
     std::function<void(std::span<const double> points, std::span<double> values)>;
 
 // Minimizes `f` from `x0`. Non-finite values count as +infinity. With
-// `batch`, gradients are evaluated through it.
+// `batch`, gradients and line searches are evaluated through it, and the
+// line search, whose trial steps then cost about one evaluation four at a
+// time, also tries steps of 4 and 2 (quasi_newton.cpp says why).
 QuasiNewtonResult minimize_bfgs(const Objective& f, std::vector<double> x0,
                                 const QuasiNewtonOptions& options = {},
                                 const BatchObjective& batch = {});

@@ -4,7 +4,7 @@
 // filter that converges within the Riccati steps, one whose gain becomes
 // steady in the middle of the record (Chandrasekhar, then steady) and one
 // that never converges within it (an MA root at 0.999), in every mix.
-// minimize_bfgs's batched gradient must equal its point-by-point one.
+// minimize_bfgs with a batch objective must reach the same minimum.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,9 +112,11 @@ TEST(BatchedLikelihood, ProfilesRefusesCoefficientCountsThatDoNotMatchThePoints)
                std::invalid_argument);
 }
 
-TEST(BatchedLikelihood, BfgsWithABatchedGradientTakesTheSameSteps) {
-  // Rosenbrock's function: curved, so any difference in the gradients would
-  // show in the path.
+TEST(BatchedLikelihood, BfgsWithABatchObjectiveReachesTheSameMinimum) {
+  // Rosenbrock's function plus a quadratic: a curved valley, where the
+  // batched line search (steps up to 4) must not lose the minimum the
+  // one-by-one search finds. A batch objective that gave other values than
+  // the point objective would not converge to (1, 1, 0).
   const Objective f = [](std::span<const double> x) {
     return 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2) + 0.5 * x[2] * x[2];
   };
@@ -123,14 +125,20 @@ TEST(BatchedLikelihood, BfgsWithABatchedGradientTakesTheSameSteps) {
     ++batches;
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = f(points.subspan(i * 3, 3));
   };
-  const QuasiNewtonResult alone = minimize_bfgs(f, {-1.2, 1.0, 0.3});
-  const QuasiNewtonResult batched = minimize_bfgs(f, {-1.2, 1.0, 0.3}, {}, batch);
+  for (const std::vector<double>& start :
+       {std::vector<double>{-1.2, 1.0, 0.3}, {2.0, -1.0, -5.0}, {0.0, 0.0, 0.0}}) {
+    const QuasiNewtonResult alone = minimize_bfgs(f, start);
+    const QuasiNewtonResult batched = minimize_bfgs(f, start, {}, batch);
+    EXPECT_TRUE(alone.converged);
+    EXPECT_TRUE(batched.converged);
+    for (const QuasiNewtonResult* r : {&alone, &batched}) {
+      EXPECT_NEAR(r->x[0], 1.0, 1e-6);
+      EXPECT_NEAR(r->x[1], 1.0, 1e-6);
+      EXPECT_NEAR(r->x[2], 0.0, 1e-6);
+      EXPECT_LT(r->gradient_norm, 1e-6);
+    }
+  }
   EXPECT_GT(batches, 10);
-  EXPECT_EQ(batched.x, alone.x);
-  EXPECT_EQ(batched.iterations, alone.iterations);
-  EXPECT_EQ(batched.evaluations, alone.evaluations);
-  EXPECT_NEAR(alone.x[0], 1.0, 1e-5);
-  EXPECT_NEAR(alone.x[1], 1.0, 1e-5);
 }
 
 }  // namespace
