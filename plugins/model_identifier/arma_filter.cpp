@@ -159,23 +159,28 @@ void steady_lanes(Filter<R>* const* f, std::span<const double> y, double shift, 
   }
 }
 
-// Runs kernel<R, C> on the C lanes of `group` (C = group.size() <= kMaxLanes).
+// Runs kernel<R, C> on the lanes of `group` in chunks of at most
+// kScalarLanes.
+constexpr std::size_t kScalarLanes = 4;
 template <int R, template <int, int> class Kernel>
-void on_group(std::span<Filter<R>* const> group, std::span<const double> y, double shift,
-              bool ones) {
-  switch (group.size()) {
-    case 1:
-      Kernel<R, 1>::run(group.data(), y, shift, ones);
-      break;
-    case 2:
-      Kernel<R, 2>::run(group.data(), y, shift, ones);
-      break;
-    case 3:
-      Kernel<R, 3>::run(group.data(), y, shift, ones);
-      break;
-    default:
-      Kernel<R, kMaxLanes>::run(group.data(), y, shift, ones);
-      break;
+void on_chunks(std::span<Filter<R>* const> group, std::span<const double> y, double shift,
+               bool ones) {
+  for (std::size_t first = 0; first < group.size(); first += kScalarLanes) {
+    Filter<R>* const* chunk = group.data() + first;
+    switch (std::min(kScalarLanes, group.size() - first)) {
+      case 1:
+        Kernel<R, 1>::run(chunk, y, shift, ones);
+        break;
+      case 2:
+        Kernel<R, 2>::run(chunk, y, shift, ones);
+        break;
+      case 3:
+        Kernel<R, 3>::run(chunk, y, shift, ones);
+        break;
+      default:
+        Kernel<R, 4>::run(chunk, y, shift, ones);
+        break;
+    }
   }
 }
 template <int R, int C>
@@ -191,15 +196,15 @@ struct SteadyKernel {
   }
 };
 
-template <int R, int L>
-void run_lanes(const System* systems, std::span<const double> y, double shift, bool ones, Sums* out,
-               double* raw, double* fvals) {
-  std::array<Filter<R>, L> lanes;
-  Filter<R>* f = lanes.data();
-  for (int l = 0; l < L; ++l) f[l].init(systems[l]);
+template <int R>
+void run_lanes(const System* systems, std::size_t lanes, std::span<const double> y, double shift,
+               bool ones, Sums* out, double* raw, double* fvals) {
+  std::array<Filter<R>, kMaxLanes> filters;
+  Filter<R>* f = filters.data();
   const std::size_t n = y.size();
-  std::size_t steady_from[L];
-  for (int l = 0; l < L; ++l) {
+  std::size_t steady_from[kMaxLanes];
+  for (std::size_t l = 0; l < lanes; ++l) {
+    f[l].init(systems[l]);
     f[l].riccati(systems[l], y, shift, ones, raw, fvals);
     steady_from[l] = f[l].phase == Phase::kSteady ? f[l].next : n;
   }
@@ -213,52 +218,48 @@ void run_lanes(const System* systems, std::span<const double> y, double shift, b
     out[0] = f[0].finish(n, steady_from[0], fvals);
     return;
   }
+  const bool vectors = detail::have_avx2();
   // The lanes in their transient are all at step kRiccatiSteps and step
   // together, until one is steady; then the others go on together.
   for (;;) {
-    Filter<R>* group[L];
+    Filter<R>* group[kMaxLanes];
     std::size_t count = 0;
-    for (int l = 0; l < L; ++l)
+    for (std::size_t l = 0; l < lanes; ++l)
       if (f[l].phase == Phase::kChandrasekhar) group[count++] = &f[l];
     if (count == 0) break;
-    if (count > 1 && detail::have_avx2()) {
+    if (count > 1 && vectors) {
       detail::chandrasekhar_avx2<R>(group, count, y, shift, ones);
     } else {
-      on_group<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+      on_chunks<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
     }
     for (std::size_t g = 0; g < count; ++g)
       if (group[g]->phase == Phase::kSteady) steady_from[group[g] - f] = group[g]->next;
   }
   // The steady lanes, brought one by one to the furthest of them, then
   // together to the end.
-  Filter<R>* group[L];
+  Filter<R>* group[kMaxLanes];
   std::size_t count = 0, furthest = 0;
-  for (int l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < lanes; ++l) {
     if (f[l].phase != Phase::kSteady || f[l].next >= n) continue;
     group[count++] = &f[l];
     furthest = std::max(furthest, f[l].next);
   }
   for (std::size_t g = 0; g < count; ++g)
     while (group[g]->next < furthest) group[g]->steady_step(y, shift, ones, nullptr);
-  if (count > 1 && detail::have_avx2()) {
+  if (count > 1 && vectors) {
     detail::steady_avx2<R>(group, count, y, shift, ones);
   } else if (count > 0) {
-    on_group<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
+    on_chunks<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
   }
-  for (int l = 0; l < L; ++l) out[l] = f[l].finish(n, steady_from[l], fvals);
+  for (std::size_t l = 0; l < lanes; ++l) out[l] = f[l].finish(n, steady_from[l], fvals);
 }
 
-using LanesFn = void (*)(const System*, std::span<const double>, double, bool, Sums*, double*,
-                         double*);
+using LanesFn = void (*)(const System*, std::size_t, std::span<const double>, double, bool, Sums*,
+                         double*, double*);
 
-template <int R, int... Ls>
-constexpr std::array<LanesFn, sizeof...(Ls)> lanes_of(std::integer_sequence<int, Ls...>) {
-  return {&run_lanes<R, Ls + 1>...};
-}
 template <int... Rs>
 constexpr auto make_table(std::integer_sequence<int, Rs...>) {
-  return std::array<std::array<LanesFn, kMaxLanes>, sizeof...(Rs)>{
-      lanes_of<Rs + 1>(std::make_integer_sequence<int, kMaxLanes>{})...};
+  return std::array<LanesFn, sizeof...(Rs)>{&run_lanes<Rs + 1>...};
 }
 constexpr auto kLanes = make_table(std::make_integer_sequence<int, kMaxState>{});
 
@@ -275,8 +276,8 @@ System make_system(std::span<const double> phi, std::span<const double> theta) {
 
 void run_filters(const System* systems, int count, std::span<const double> y, double shift,
                  bool ones, Sums* out, double* raw, double* fvals) {
-  kLanes[systems[0].r - 1][count - 1](systems, y, shift, ones, out, count == 1 ? raw : nullptr,
-                                      count == 1 ? fvals : nullptr);
+  kLanes[systems[0].r - 1](systems, static_cast<std::size_t>(count), y, shift, ones, out,
+                           count == 1 ? raw : nullptr, count == 1 ? fvals : nullptr);
 }
 
 }  // namespace model_identifier::arma_filter

@@ -7,9 +7,8 @@
 // dependent operations (the Chandrasekhar step has a division on it), so a
 // single filter leaves most of the core idle. The probes of a
 // finite-difference gradient are independent filters over the same
-// samples; interleaving up to kMaxLanes of them step by step lets their
-// chains overlap. Each point's arithmetic is the same, in the same order,
-// whatever the number of points run beside it, so its sums are the same to
+// samples; interleaving them step by step lets their chains overlap. Each point's arithmetic is the
+// same, in the same order, whatever the number of points run beside it, so its sums are the same to
 // the bit.
 #include <cstddef>
 #include <span>
@@ -19,7 +18,9 @@
 namespace model_identifier::arma_filter {
 
 constexpr int kMaxState = kMaxArmaOrder + 1;
-constexpr int kMaxLanes = 4;
+// Points one run_filters call takes: three AVX2 vectors of four (the 2k
+// probes of a gradient of up to six parameters).
+constexpr int kMaxLanes = 12;
 
 // Companion transition (phi in the first column, ones on the superdiagonal)
 // and selection vector of Harvey's ARMA form; unused entries are zero.

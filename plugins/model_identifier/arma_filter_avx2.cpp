@@ -1,5 +1,6 @@
 #include "arma_filter_avx2.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -39,78 +40,103 @@ DRIFTFLOW_AVX2_INLINE inline int mask_of(Bits m) { return _mm256_movemask_pd((__
 
 namespace {
 
-template <int R>
+// G vectors of four lanes each, stepped together: one vector's chain of
+// dependent operations (a division on it) leaves the core idle, G of them
+// overlap. Lane l is element l % 4 of vector l / 4; lanes past `count`
+// repeat lane 0.
+template <int R, int G>
 DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
                                          std::span<const double> y, double shift, bool ones) {
-  V phi[R], ay[R], a1[R], k[R], wv[R], mm, f_prev, inv_f_prev, syy, sy1, s11, product;
-  double log_sum[kLanes];
-  int pending[kLanes];
-  for (int l = 0; l < kLanes; ++l) {
+  constexpr int kLanesHere = G * kLanes;
+  V phi[G][R], ay[G][R], a1[G][R], k[G][R], wv[G][R];
+  V mm[G], f_prev[G], inv_f_prev[G], syy[G], sy1[G], s11[G], product[G];
+  double log_sum[kLanesHere];
+  int pending[kLanesHere];
+  for (int l = 0; l < kLanesHere; ++l) {
+    const int g = l / kLanes, e = l % kLanes;
     const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
     for (int i = 0; i < R; ++i) {
-      phi[i][l] = in.phi[i], ay[i][l] = in.ay[i], a1[i][l] = in.a1[i];
-      k[i][l] = in.k[i], wv[i][l] = in.wv[i];
+      phi[g][i][e] = in.phi[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
+      k[g][i][e] = in.k[i], wv[g][i][e] = in.wv[i];
     }
-    mm[l] = in.mm, f_prev[l] = in.f_prev, inv_f_prev[l] = in.inv_f_prev;
-    syy[l] = in.sums.syy, sy1[l] = in.sums.sy1, s11[l] = in.sums.s11;
-    product[l] = in.logf.product, log_sum[l] = in.logf.sum, pending[l] = in.logf.pending;
+    mm[g][e] = in.mm, f_prev[g][e] = in.f_prev, inv_f_prev[g][e] = in.inv_f_prev;
+    syy[g][e] = in.sums.syy, sy1[g][e] = in.sums.sy1, s11[g][e] = in.sums.s11;
+    product[g][e] = in.logf.product, log_sum[l] = in.logf.sum;
+    pending[l] = in.logf.pending;
   }
   const V one = splat(1.0), zero = splat(0.0), tolerance = splat(1e-15), overflow = splat(1e150);
   const V shift_v = splat(shift);
-  const int real_lanes = (1 << count) - 1;
-  int steady = 0;
+  int real[G];
+  for (int g = 0; g < G; ++g) {
+    const int from = g * kLanes;
+    const int here = std::clamp(static_cast<int>(count) - from, 0, kLanes);
+    real[g] = (1 << here) - 1;
+  }
+  int steady[G] = {};
+  bool any_steady = false;
   const std::size_t n = y.size();
   std::size_t t = f[0]->next;
-  for (; t < n && !steady; ++t) {
-    const V w0 = wv[0], mw0 = mm * w0;
-    const V fl = f_prev + mw0 * w0;
-    const V inv_f = one / fl;
-    V tw0[R];
-    for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : zero);
-    for (int i = 0; i < R; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
-    mm = mm + mw0 * mw0 * inv_f_prev;
-    V w_max = zero;
-    for (int i = 0; i < R; ++i) {
-      wv[i] = tw0[i] - k[i] * w0;
-      w_max = max_of(w_max, abs_of(wv[i]));
-    }
-    f_prev = fl;
-    inv_f_prev = inv_f;
-    // Filter::update with by_f = x * inv_f; LogSum::add past its exact steps.
-    const V vy = splat(y[t]) - shift_v - ay[0];
-    syy = syy + vy * vy * inv_f;
-    product = product * fl;
-    bool flush = mask_of(product > overflow) != 0;
-    for (int l = 0; l < kLanes; ++l) flush |= ++pending[l] == 16;
-    if (flush) {
-      for (int l = 0; l < kLanes; ++l) {
-        if (pending[l] == 16 || product[l] > 1e150) {
-          log_sum[l] += std::log(product[l]);
-          product[l] = 1, pending[l] = 0;
+  for (; t < n && !any_steady; ++t) {
+    const V yt = splat(y[t]);
+    for (int g = 0; g < G; ++g) {
+      const V w0 = wv[g][0], mw0 = mm[g] * w0;
+      const V fl = f_prev[g] + mw0 * w0;
+      const V inv_f = one / fl;
+      V tw0[R];
+      for (int i = 0; i < R; ++i) tw0[i] = phi[g][i] * w0 + (i + 1 < R ? wv[g][i + 1] : zero);
+      for (int i = 0; i < R; ++i) k[g][i] = (k[g][i] * f_prev[g] + tw0[i] * mw0) * inv_f;
+      mm[g] = mm[g] + mw0 * mw0 * inv_f_prev[g];
+      V w_max = zero;
+      for (int i = 0; i < R; ++i) {
+        wv[g][i] = tw0[i] - k[g][i] * w0;
+        w_max = max_of(w_max, abs_of(wv[g][i]));
+      }
+      f_prev[g] = fl;
+      inv_f_prev[g] = inv_f;
+      // Filter::update with by_f = x * inv_f; LogSum::add past its exact
+      // steps (a block of 16 products, or one about to overflow, is
+      // flushed into the sum of logs).
+      const V vy = yt - shift_v - ay[g][0];
+      syy[g] = syy[g] + vy * vy * inv_f;
+      product[g] = product[g] * fl;
+      bool flush = mask_of(product[g] > overflow) != 0;
+      for (int e = 0; e < kLanes; ++e) flush |= ++pending[g * kLanes + e] == 16;
+      if (flush) {
+        for (int e = 0; e < kLanes; ++e) {
+          if (pending[g * kLanes + e] == 16 || product[g][e] > 1e150) {
+            log_sum[g * kLanes + e] += std::log(product[g][e]);
+            product[g][e] = 1, pending[g * kLanes + e] = 0;
+          }
         }
       }
+      const V a0 = ay[g][0];
+      for (int i = 0; i < R; ++i)
+        ay[g][i] = phi[g][i] * a0 + (i + 1 < R ? ay[g][i + 1] : zero) + k[g][i] * vy;
+      if (ones) {
+        const V v1 = one - a1[g][0];
+        sy1[g] = sy1[g] + vy * v1 * inv_f;
+        s11[g] = s11[g] + v1 * v1 * inv_f;
+        const V b0 = a1[g][0];
+        for (int i = 0; i < R; ++i)
+          a1[g][i] = phi[g][i] * b0 + (i + 1 < R ? a1[g][i + 1] : zero) + k[g][i] * v1;
+      }
+      steady[g] = mask_of(abs_of(mm[g]) * w_max * w_max <= tolerance * max_of(one, fl)) & real[g];
+      any_steady |= steady[g] != 0;
     }
-    const V a0 = ay[0];
-    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : zero) + k[i] * vy;
-    if (ones) {
-      const V v1 = one - a1[0];
-      sy1 = sy1 + vy * v1 * inv_f;
-      s11 = s11 + v1 * v1 * inv_f;
-      const V b0 = a1[0];
-      for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : zero) + k[i] * v1;
-    }
-    steady = mask_of(abs_of(mm) * w_max * w_max <= tolerance * max_of(one, fl)) & real_lanes;
   }
   for (std::size_t l = 0; l < count; ++l) {
+    const std::size_t g = l / kLanes, e = l % kLanes;
     Filter<R>& out = *f[l];
     for (int i = 0; i < R; ++i) {
-      out.ay[i] = ay[i][l], out.a1[i] = a1[i][l], out.k[i] = k[i][l], out.wv[i] = wv[i][l];
+      out.ay[i] = ay[g][i][e], out.a1[i] = a1[g][i][e], out.k[i] = k[g][i][e];
+      out.wv[i] = wv[g][i][e];
     }
-    out.mm = mm[l], out.f_prev = f_prev[l], out.inv_f_prev = inv_f_prev[l];
-    out.sums.syy = syy[l], out.sums.sy1 = sy1[l], out.sums.s11 = s11[l];
-    out.logf.product = product[l], out.logf.sum = log_sum[l], out.logf.pending = pending[l];
+    out.mm = mm[g][e], out.f_prev = f_prev[g][e], out.inv_f_prev = inv_f_prev[g][e];
+    out.sums.syy = syy[g][e], out.sums.sy1 = sy1[g][e], out.sums.s11 = s11[g][e];
+    out.logf.product = product[g][e], out.logf.sum = log_sum[l];
+    out.logf.pending = pending[l];
     out.next = t;
-    if (steady & (1 << l)) {
+    if (steady[g] & (1 << e)) {
       out.steady_gain();
     } else if (t == n) {
       out.phase = Phase::kDone;
@@ -118,37 +144,44 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
   }
 }
 
-template <int R>
+template <int R, int G>
 DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                                   double shift, bool ones) {
-  V phi[R], ay[R], a1[R], k[R], syy, sy1, s11;
-  for (int l = 0; l < kLanes; ++l) {
+  constexpr int kLanesHere = G * kLanes;
+  V phi[G][R], ay[G][R], a1[G][R], k[G][R], syy[G], sy1[G], s11[G];
+  for (int l = 0; l < kLanesHere; ++l) {
+    const int g = l / kLanes, e = l % kLanes;
     const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
     for (int i = 0; i < R; ++i) {
-      phi[i][l] = in.phi[i], ay[i][l] = in.ay[i], a1[i][l] = in.a1[i], k[i][l] = in.k[i];
+      phi[g][i][e] = in.phi[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
+      k[g][i][e] = in.k[i];
     }
-    syy[l] = in.syy, sy1[l] = in.sy1, s11[l] = in.s11;
+    syy[g][e] = in.syy, sy1[g][e] = in.sy1, s11[g][e] = in.s11;
   }
   const V one = splat(1.0), shift_v = splat(shift);
   const std::size_t n = y.size();
   for (std::size_t t = f[0]->next; t < n; ++t) {
-    const V vy = splat(y[t]) - shift_v - ay[0];
-    syy = syy + vy * vy;
-    const V a0 = ay[0];
-    for (int i = 0; i + 1 < R; ++i) ay[i] = phi[i] * a0 + ay[i + 1] + k[i] * vy;
-    ay[R - 1] = phi[R - 1] * a0 + k[R - 1] * vy;
-    if (ones) {
-      const V v1 = one - a1[0];
-      sy1 = sy1 + vy * v1;
-      s11 = s11 + v1 * v1;
-      const V b0 = a1[0];
-      for (int i = 0; i + 1 < R; ++i) a1[i] = phi[i] * b0 + a1[i + 1] + k[i] * v1;
-      a1[R - 1] = phi[R - 1] * b0 + k[R - 1] * v1;
+    const V yt = splat(y[t]);
+    for (int g = 0; g < G; ++g) {
+      const V vy = yt - shift_v - ay[g][0];
+      syy[g] = syy[g] + vy * vy;
+      const V a0 = ay[g][0];
+      for (int i = 0; i + 1 < R; ++i) ay[g][i] = phi[g][i] * a0 + ay[g][i + 1] + k[g][i] * vy;
+      ay[g][R - 1] = phi[g][R - 1] * a0 + k[g][R - 1] * vy;
+      if (ones) {
+        const V v1 = one - a1[g][0];
+        sy1[g] = sy1[g] + vy * v1;
+        s11[g] = s11[g] + v1 * v1;
+        const V b0 = a1[g][0];
+        for (int i = 0; i + 1 < R; ++i) a1[g][i] = phi[g][i] * b0 + a1[g][i + 1] + k[g][i] * v1;
+        a1[g][R - 1] = phi[g][R - 1] * b0 + k[g][R - 1] * v1;
+      }
     }
   }
   for (std::size_t l = 0; l < count; ++l) {
-    for (int i = 0; i < R; ++i) f[l]->ay[i] = ay[i][l], f[l]->a1[i] = a1[i][l];
-    f[l]->syy = syy[l], f[l]->sy1 = sy1[l], f[l]->s11 = s11[l];
+    const std::size_t g = l / kLanes, e = l % kLanes;
+    for (int i = 0; i < R; ++i) f[l]->ay[i] = ay[g][i][e], f[l]->a1[i] = a1[g][i][e];
+    f[l]->syy = syy[g][e], f[l]->sy1 = sy1[g][e], f[l]->s11 = s11[g][e];
     f[l]->next = n;
     f[l]->phase = Phase::kDone;
   }
@@ -160,12 +193,24 @@ DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::s
 template <int R>
 void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                         double shift, bool ones) {
-  chandrasekhar_kernel<R>(f, count, y, shift, ones);
+  if (count <= 4) {
+    chandrasekhar_kernel<R, 1>(f, count, y, shift, ones);
+  } else if (count <= 8) {
+    chandrasekhar_kernel<R, 2>(f, count, y, shift, ones);
+  } else {
+    chandrasekhar_kernel<R, 3>(f, count, y, shift, ones);
+  }
 }
 template <int R>
 void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                  bool ones) {
-  steady_kernel<R>(f, count, y, shift, ones);
+  if (count <= 4) {
+    steady_kernel<R, 1>(f, count, y, shift, ones);
+  } else if (count <= 8) {
+    steady_kernel<R, 2>(f, count, y, shift, ones);
+  } else {
+    steady_kernel<R, 3>(f, count, y, shift, ones);
+  }
 }
 
 #else  // no AVX2 kernels on this target: the scalar lanes run

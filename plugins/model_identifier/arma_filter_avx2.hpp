@@ -1,10 +1,12 @@
 #pragma once
-// AVX2 kernels of the lanes: four parameter points in the four doubles of
-// each vector register, running Filter<R>'s Chandrasekhar and steady-state
-// steps operation for operation (the build never fuses a multiply and an
-// add), so that each point's sums are the scalar filter's to the bit. A
-// group of fewer than four points fills the spare lanes with copies of its
-// first point and drops their results. Called only where have_avx2().
+// AVX2 kernels of the lanes: up to kMaxLanes parameter points, four in the
+// four doubles of each vector register and up to three registers stepped
+// together (one register's chain of dependent operations, a division on
+// it, leaves the core idle), running Filter<R>'s Chandrasekhar and
+// steady-state steps operation for operation (the build never fuses a
+// multiply and an add), so that each point's sums are the scalar filter's
+// to the bit. Spare lanes of the last register repeat the first point and
+// their results are dropped. Called only where have_avx2().
 #include <cstddef>
 #include <span>
 
@@ -15,13 +17,13 @@ namespace model_identifier::arma_filter::detail {
 // True when this processor runs AVX2 (checked once).
 bool have_avx2();
 
-// The Chandrasekhar steps of f[0..count) (count <= 4, all at the same step),
+// The Chandrasekhar steps of f[0..count) (count <= kMaxLanes, all at the same step),
 // until a point's gain is steady or the record ends.
 template <int R>
 void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                         double shift, bool ones);
 
-// The steady steps of f[0..count) (all at the same step) to the end.
+// The steady steps of f[0..count) (count <= kMaxLanes, all at the same step) to the end.
 template <int R>
 void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                  bool ones);

@@ -52,24 +52,35 @@ enum class Phase { kChandrasekhar, kSteady, kDone };
 // models lasts the whole record) is unrolled.
 template <int R>
 struct Filter {
-  double phi[R], sel[R], noise = 0;
-  double ay[R] = {}, a1[R] = {}, k[R] = {};
+  // Set by init(): a batch holds kMaxLanes filters and uses a few, so
+  // construction does nothing.
+  double phi[R], sel[R], noise;
+  double ay[R], a1[R], k[R];
   // Chandrasekhar factors of the covariance increment, P_{t+1} - P_t =
   // M_t W_t W_t' (rank one: P_1 - P_0 = -L_0 L_0' / F_0 for the stationary
   // P_0), kept alongside the Riccati steps for the switch:
   //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
-  double wv[R] = {}, mm = 0, f_prev = 0, inv_f_prev = 0;
+  double wv[R], mm, f_prev, inv_f_prev;
   Sums sums;
   LogSum logf;
-  Phase phase = Phase::kDone;
-  std::size_t next = 0;  // the next step to run
+  Phase phase;
+  std::size_t next;  // the next step to run
   // Steady state: F and K fixed, each step O(r); the sums of the steady
   // steps are kept apart and divided by F once at the end.
-  double f_steady = 0, syy = 0, sy1 = 0, s11 = 0;
+  double f_steady, syy, sy1, s11;
 
   void init(const System& s) {
-    for (int i = 0; i < R; ++i) phi[i] = s.phi[i], sel[i] = s.sel[i];
+    for (int i = 0; i < R; ++i) {
+      phi[i] = s.phi[i], sel[i] = s.sel[i];
+      ay[i] = a1[i] = k[i] = wv[i] = 0;
+    }
     noise = s.noise;
+    mm = f_prev = inv_f_prev = 0;
+    sums = Sums{};
+    logf = LogSum{};
+    phase = Phase::kDone;
+    next = 0;
+    f_steady = syy = sy1 = s11 = 0;
   }
 
   // The measurement update at a step with innovation variance f, shared by

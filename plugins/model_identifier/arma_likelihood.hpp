@@ -34,7 +34,7 @@ class ArmaLikelihood {
 
   // The same at out.size() points at once, the AR coefficients of point i
   // in phis[i p, (i + 1) p), its MA coefficients likewise in thetas: the
-  // filters of up to four points run interleaved (arma_filter.hpp), each
+  // filters of up to twelve points run interleaved (arma_filter.hpp), each
   // point's profile equal to profile()'s to the bit.
   // With `noises` (one per point), white noise of that variance relative
   // to sigma^2 is added to each measurement: the model is then ARMA plus

@@ -1,4 +1,4 @@
-// ArmaLikelihood::profiles runs the filters of up to four parameter points
+// ArmaLikelihood::profiles runs the filters of up to twelve parameter points
 // interleaved (arma_filter.hpp); each point's profile must be the one
 // profile() gives alone, to the bit, whatever the points beside it: a
 // filter that converges within the Riccati steps, one whose gain becomes
@@ -56,17 +56,18 @@ TEST(BatchedLikelihood, EveryPointEqualsItsOwnProfileToTheBit) {
       const ArmaLikelihood likelihood(y, p, q, constant);
       std::vector<double> phis, thetas;
       std::size_t points = 0;
-      for (const double b : {0.2, 0.9, 0.99}) {
-        for (const double a : {0.3, 0.97, 0.999}) {
+      for (const double b : {0.2, 0.9, 0.99, 0.5}) {
+        for (const double a : {0.3, 0.97, 0.999, 0.6}) {
           const std::vector<double> phi = ar_of(p, b), theta = ma_of(q, a);
           phis.insert(phis.end(), phi.begin(), phi.end());
           thetas.insert(thetas.end(), theta.begin(), theta.end());
           ++points;
         }
       }
-      // Every group size, and every offset of the points within a group.
+      // Every group size up to three vectors of four and one more, and
+      // every offset of the points within a group.
       for (std::size_t first = 0; first < points; ++first) {
-        for (std::size_t count = 1; first + count <= points && count <= 5; ++count) {
+        for (std::size_t count = 1; first + count <= points && count <= 13; ++count) {
           std::vector<ArmaLikelihood::Profile> batch(count);
           likelihood.profiles(std::span<const double>(phis).subspan(first * p, count * p),
                               std::span<const double>(thetas).subspan(first * q, count * q), batch);
