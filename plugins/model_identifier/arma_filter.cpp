@@ -20,9 +20,14 @@ Mat stationary_covariance(const System& s) {
     t(i, 0) = s.phi[i];
     if (i + 1 < r) t(i, i + 1) = 1.0;
   }
+  // On the stack, at most 81 x 81: no allocation per likelihood evaluation.
+  constexpr int kMaxUnknowns = kMaxState * kMaxState;
+  using Square =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
   const int m = r * r;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m);
-  Eigen::VectorXd b(m);
+  Square a = Square::Identity(m, m);
+  Column b(m);
   for (int j = 0; j < r; ++j) {
     for (int i = 0; i < r; ++i) {
       b[j * r + i] = s.sel[i] * s.sel[j];
@@ -31,7 +36,7 @@ Mat stationary_covariance(const System& s) {
       }
     }
   }
-  const Eigen::VectorXd v = a.partialPivLu().solve(b);
+  const Column v = a.partialPivLu().solve(b);
   Mat p(r, r);
   for (int j = 0; j < r; ++j)
     for (int i = 0; i < r; ++i) p(i, j) = 0.5 * (v[j * r + i] + v[i * r + j]);

@@ -21,7 +21,11 @@ using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, 
 Mat stationary_covariance(const System& s);
 
 // Riccati steps before the Chandrasekhar recursions take over (models that
-// converge sooner, pure AR among them, never leave them).
+// converge sooner, pure AR among them, never leave them). Fewer would be
+// cheaper on short records, but the recursions started from an
+// ill-conditioned P_0 (several AR roots near the unit circle) drift: with
+// two Riccati steps an AR(3) with a triple root at 0.99 is 5e-3 off the
+// companion-form density, with 64 within 1e-5.
 constexpr std::size_t kRiccatiSteps = 64;
 
 // Sum of log F_t: one log per step for the first steps, then one log per

@@ -54,5 +54,46 @@ TEST(SlowConvergenceLikelihood, NearNonInvertibleMaEqualsTheDenseGaussianDensity
   }
 }
 
+// An AR root next to the unit circle with no mean, on data far from zero
+// (a trend-n fit of an uncentered record near its supremum): the
+// stationary P_0 is of order 1e8, the Chandrasekhar recursions take over
+// after two steps, and the result must still be the Gaussian density,
+// computed here in long double from the closed-form autocovariances.
+TEST(SlowConvergenceLikelihood, RootNextToTheUnitCircleOnUncenteredDataEqualsTheDenseDensity) {
+  using Real = long double;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> e(0.0, 0.08);
+  std::vector<double> y(500);
+  for (double& v : y) v = -9.8 + e(rng);
+  const Eigen::Index n = static_cast<Eigen::Index>(y.size());
+  for (const double gap : {1e-4, 1e-6, 1e-8, 5e-9}) {
+    const Real phi = 1 - static_cast<Real>(gap), theta = -0.95L;
+    std::vector<Real> g(y.size());
+    g[0] = (1 + 2 * phi * theta + theta * theta) / (1 - phi * phi);
+    g[1] = (1 + phi * theta) * (phi + theta) / (1 - phi * phi);
+    for (std::size_t h = 2; h < g.size(); ++h) g[h] = phi * g[h - 1];
+    Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic> cov(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) cov(i, j) = g[static_cast<std::size_t>(std::abs(i - j))];
+    const Eigen::LLT<Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>> llt(cov);
+    Eigen::Matrix<Real, Eigen::Dynamic, 1> d(n);
+    for (Eigen::Index i = 0; i < n; ++i) d[i] = y[static_cast<std::size_t>(i)];
+    const Eigen::Matrix<Real, Eigen::Dynamic, 1> z = llt.matrixL().solve(d);
+    Real log_det = 0;
+    for (Eigen::Index i = 0; i < n; ++i) log_det += 2 * std::log(llt.matrixL()(i, i));
+    // Profiled over sigma^2, as ArmaLikelihood::profile.
+    const Real dense = -0.5L * static_cast<Real>(n) *
+                           (std::log(2 * std::numbers::pi_v<Real>) + 1 +
+                            std::log(z.squaredNorm() / static_cast<Real>(n))) -
+                       0.5L * log_det;
+    const ArmaLikelihood likelihood(y, 1, 1, false);
+    const double ours = likelihood
+                            .profile(std::vector<double>{static_cast<double>(phi)},
+                                     std::vector<double>{static_cast<double>(theta)})
+                            .llf;
+    EXPECT_NEAR(ours, static_cast<double>(dense), 1e-7) << "1 - phi = " << gap;
+  }
+}
+
 }  // namespace
 }  // namespace model_identifier
