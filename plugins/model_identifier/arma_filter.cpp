@@ -208,11 +208,17 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   Filter<R>* f = filters.data();
   const std::size_t n = y.size();
   std::size_t steady_from[kMaxLanes];
-  for (std::size_t l = 0; l < lanes; ++l) {
-    f[l].init(systems[l]);
-    f[l].riccati(systems[l], y, shift, ones, raw, fvals);
-    steady_from[l] = f[l].phase == Phase::kSteady ? f[l].next : n;
+  const bool vectors = detail::have_avx2() && lanes > 1 && !raw && !fvals;
+  for (std::size_t l = 0; l < lanes; ++l) f[l].start(systems[l], n);
+  if (vectors) {
+    Filter<R>* all[kMaxLanes];
+    for (std::size_t l = 0; l < lanes; ++l) all[l] = &f[l];
+    detail::riccati_avx2<R>(all, lanes, y, shift, ones);
+  } else {
+    for (std::size_t l = 0; l < lanes; ++l) f[l].riccati(y, shift, ones, raw, fvals);
   }
+  for (std::size_t l = 0; l < lanes; ++l)
+    steady_from[l] = f[l].phase == Phase::kSteady ? f[l].next : n;
   if (raw || fvals) {  // one lane, its innovations asked for: step by step
     while (f[0].phase != Phase::kDone && f[0].next < n) {
       const Phase before = f[0].phase;
@@ -223,7 +229,6 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
     out[0] = f[0].finish(n, steady_from[0], fvals);
     return;
   }
-  const bool vectors = detail::have_avx2();
   // The lanes in their transient are all at step kRiccatiSteps and step
   // together, until one is steady; then the others go on together.
   for (;;) {

@@ -40,6 +40,87 @@ DRIFTFLOW_AVX2_INLINE inline int mask_of(Bits m) { return _mm256_movemask_pd((__
 
 namespace {
 
+// Filter<R>::riccati for four lanes (lanes past `count` repeat lane 0),
+// until a real lane has converged or all are at kRiccatiSteps or the end.
+template <int R>
+DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
+                                   std::span<const double> y, double shift, bool ones) {
+  V phi[R], sel[R], ay[R], a1[R], k[R], wv[R], p[R][R], noise, mm, f_prev, syy, sy1, s11;
+  double log_sum[kLanes];
+  for (int e = 0; e < kLanes; ++e) {
+    const Filter<R>& in = *f[static_cast<std::size_t>(e) < count ? e : 0];
+    for (int i = 0; i < R; ++i) {
+      phi[i][e] = in.phi[i], sel[i][e] = in.sel[i], ay[i][e] = in.ay[i], a1[i][e] = in.a1[i];
+      k[i][e] = in.k[i], wv[i][e] = in.wv[i];
+      for (int j = 0; j < R; ++j) p[i][j][e] = in.p[i][j];
+    }
+    noise[e] = in.noise, mm[e] = in.mm, f_prev[e] = in.f_prev;
+    syy[e] = in.sums.syy, sy1[e] = in.sums.sy1, s11[e] = in.sums.s11, log_sum[e] = in.logf.sum;
+  }
+  const V one = splat(1.0), zero = splat(0.0), minus_one = splat(-1.0), tolerance = splat(1e-15);
+  const V shift_v = splat(shift);
+  const int real = (1 << count) - 1;
+  const std::size_t n = y.size();
+  std::size_t t = f[0]->next;
+  int steady = 0;
+  while (t < n && !steady && t < kRiccatiSteps) {
+    const V fv = p[0][0] + noise;
+    V m[R];
+    for (int i = 0; i < R; ++i) m[i] = p[i][0];
+    for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : zero)) / fv;
+    if (t == 0) {
+      for (int i = 0; i < R; ++i) wv[i] = k[i] * fv;
+      mm = minus_one / fv;
+    } else {
+      const V w0 = wv[0];
+      mm = mm + mm * mm * w0 * w0 / f_prev;
+      for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : zero) - k[i] * w0;
+    }
+    f_prev = fv;
+    // Filter::update with by_f = x / f; LogSum::add in its exact steps.
+    const V vy = splat(y[t]) - shift_v - ay[0];
+    syy = syy + vy * vy / fv;
+    for (int e = 0; e < kLanes; ++e) log_sum[e] += std::log(fv[e]);
+    const V a0 = ay[0];
+    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : zero) + k[i] * vy;
+    if (ones) {
+      const V v1 = one - a1[0];
+      sy1 = sy1 + vy * v1 / fv;
+      s11 = s11 + v1 * v1 / fv;
+      const V b0 = a1[0];
+      for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : zero) + k[i] * v1;
+    }
+    V w[R][R], tw[R][R];
+    for (int j = 0; j < R; ++j)
+      for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / fv;
+    for (int j = 0; j < R; ++j)
+      for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : zero);
+    V change = zero, scale = one;
+    for (int j = 0; j < R; ++j) {
+      for (int i = 0; i < R; ++i) {
+        const V v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : zero) + sel[i] * sel[j];
+        change = max_of(change, abs_of(v - p[i][j]));
+        scale = max_of(scale, abs_of(v));
+        p[i][j] = v;
+      }
+    }
+    ++t;
+    steady = mask_of(change <= tolerance * scale) & real;
+  }
+  for (std::size_t e = 0; e < count; ++e) {
+    Filter<R>& out = *f[e];
+    for (int i = 0; i < R; ++i) {
+      out.ay[i] = ay[i][e], out.a1[i] = a1[i][e], out.k[i] = k[i][e], out.wv[i] = wv[i][e];
+      for (int j = 0; j < R; ++j) out.p[i][j] = p[i][j][e];
+    }
+    out.mm = mm[e], out.f_prev = f_prev[e];
+    out.sums.syy = syy[e], out.sums.sy1 = sy1[e], out.sums.s11 = s11[e];
+    out.logf.sum = log_sum[e];
+    out.next = t;
+    out.end_riccati((steady >> e) & 1, n);
+  }
+}
+
 // G vectors of four lanes each, stepped together: one vector's chain of
 // dependent operations (a division on it) leaves the core idle, G of them
 // overlap. Lane l is element l % 4 of vector l / 4; lanes past `count`
@@ -191,6 +272,27 @@ DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::s
 
 // Plain entry points: only pointers and scalars cross into the AVX2 code.
 template <int R>
+void riccati_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
+                  bool ones) {
+  // Four at a time; the lanes of four stay at one step, so those left in
+  // their Riccati steps after a kernel go on together.
+  for (std::size_t first = 0; first < count; first += kLanes) {
+    const std::size_t here = std::min<std::size_t>(kLanes, count - first);
+    for (;;) {
+      Filter<R>* group[kLanes];
+      std::size_t left = 0;
+      for (std::size_t l = first; l < first + here; ++l)
+        if (f[l]->phase == Phase::kRiccati) group[left++] = f[l];
+      if (left == 0) break;
+      if (left == 1) {
+        group[0]->riccati(y, shift, ones, nullptr, nullptr);
+      } else {
+        riccati_kernel<R>(group, left, y, shift, ones);
+      }
+    }
+  }
+}
+template <int R>
 void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                         double shift, bool ones) {
   if (count <= 4) {
@@ -217,16 +319,20 @@ void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double>
 
 bool have_avx2() { return false; }
 template <int R>
+void riccati_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
+template <int R>
 void chandrasekhar_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
 template <int R>
 void steady_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
 
 #endif
 
-#define DRIFTFLOW_KERNELS(R)                                                                    \
-  template void chandrasekhar_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>,  \
-                                      double, bool);                                            \
-  template void steady_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double, \
+#define DRIFTFLOW_KERNELS(R)                                                                     \
+  template void riccati_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double, \
+                                bool);                                                           \
+  template void chandrasekhar_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>,   \
+                                      double, bool);                                             \
+  template void steady_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double,  \
                                bool);
 DRIFTFLOW_KERNELS(1)
 DRIFTFLOW_KERNELS(2)

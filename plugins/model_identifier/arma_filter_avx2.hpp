@@ -17,6 +17,13 @@ namespace model_identifier::arma_filter::detail {
 // True when this processor runs AVX2 (checked once).
 bool have_avx2();
 
+// The Riccati steps of f[0..count) (count <= kMaxLanes, all at their
+// first step), four at a time, until each has converged or is at
+// kRiccatiSteps or the end.
+template <int R>
+void riccati_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
+                  bool ones);
+
 // The Chandrasekhar steps of f[0..count) (count <= kMaxLanes, all at the same step),
 // until a point's gain is steady or the record ends.
 template <int R>

@@ -49,7 +49,7 @@ struct LogSum {
   }
 };
 
-enum class Phase { kChandrasekhar, kSteady, kDone };
+enum class Phase { kRiccati, kChandrasekhar, kSteady, kDone };
 
 // One point's filter. R, the state dimension, is fixed so that the
 // covariance step (the cost of the transient, which on near-non-invertible
@@ -65,6 +65,7 @@ struct Filter {
   // P_0), kept alongside the Riccati steps for the switch:
   //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
   double wv[R], mm, f_prev, inv_f_prev;
+  double p[R][R];  // the state covariance of the Riccati steps
   Sums sums;
   LogSum logf;
   Phase phase;
@@ -109,18 +110,21 @@ struct Filter {
     }
   }
 
-  // The first steps by the Riccati recursion, P <- T (P - m m' / F) T' + R R',
-  // from the stationary P_0, until P has converged, or kRiccatiSteps.
-  void riccati(const System& s, std::span<const double> y, double shift, bool ones, double* raw,
-               double* fvals) {
-    double p[R][R], w[R][R], tw[R][R], m[R];
-    {
-      const Mat p0 = stationary_covariance(s);
-      for (int i = 0; i < R; ++i)
-        for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
-    }
+  // The stationary P_0: the Riccati steps start here.
+  void start(const System& s, std::size_t n) {
+    init(s);
+    const Mat p0 = stationary_covariance(s);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
+    phase = n > 0 ? Phase::kRiccati : Phase::kDone;
+  }
+
+  // The Riccati steps, P <- T (P - m m' / F) T' + R R', from `next` until P
+  // has converged, or kRiccatiSteps, or the end.
+  void riccati(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
+    double w[R][R], tw[R][R], m[R];
     const std::size_t n = y.size();
-    std::size_t t = 0;
+    std::size_t t = next;
     bool steady = false;
     while (t < n && !steady && t < kRiccatiSteps) {
       const double f = p[0][0] + noise;
@@ -154,18 +158,24 @@ struct Filter {
       steady = change <= 1e-15 * scale;
     }
     next = t;
+    end_riccati(steady, n);
+  }
+
+  // After the Riccati step before `next`: steady, or on to the Chandrasekhar
+  // recursions at kRiccatiSteps, or still Riccati.
+  void end_riccati(bool steady, std::size_t n) {
     if (steady) {
       f_steady = p[0][0] + noise;
       for (int i = 0; i < R; ++i)
         k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : 0.0)) / f_steady;
-      phase = t < n ? Phase::kSteady : Phase::kDone;
-    } else {
+      phase = next < n ? Phase::kSteady : Phase::kDone;
+    } else if (next >= n || next >= kRiccatiSteps) {
       // Not converged after kRiccatiSteps (an MA root near the unit circle,
       // where convergence is geometric at |root|^-2 and can outlast the
       // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)
       // per step instead of the O(r^2) Riccati step.
       inv_f_prev = 1.0 / f_prev;
-      phase = t < n ? Phase::kChandrasekhar : Phase::kDone;
+      phase = next < n ? Phase::kChandrasekhar : Phase::kDone;
     }
   }
 
