@@ -15,6 +15,7 @@
 #include "correlogram.hpp"
 #include "parallel_for.hpp"
 #include "quasi_newton.hpp"
+#include "task_graph.hpp"
 
 namespace model_identifier {
 
@@ -285,8 +286,8 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // phi_p = 0, (p, q-1) with theta_q = 0) can always reach the neighbour's
   // likelihood, and from there often a higher maximum than from the cold
   // starts (statsmodels' own best fits of the fixture set come from such
-  // starts); the same (phi, theta) is a start for the other trend. In waves
-  // of p + q, so each candidate starts from its neighbours' final optima.
+  // starts); the same (phi, theta) is a start for the other trend. Each
+  // candidate starts from its neighbours' final optima.
   const std::size_t other = trends.size() > 1 ? 1 : 0;
   // The starts each candidate was searched from: a search is deterministic,
   // so one from a start already tried (the other trend's optimum when it
@@ -300,38 +301,68 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     searched[i].push_back(std::move(start));
     refine_arma(y, fits[i], ar, ma, label, false, stop);
   };
-  auto warm = [&](const std::vector<ArmaFit>& before, std::size_t i, bool neighbours) {
+  // What each warm start reads: the neighbours' optima as their own warm
+  // starts left them, the other trend's as its cold fit left it (in waves
+  // of p + q, the other trend's candidate is in the same wave) and, for
+  // the last pass, as its warm starts left it.
+  const std::vector<ArmaFit> cold = fits;
+  std::vector<ArmaFit> warmed = fits;
+  auto warm = [&](std::size_t i) {
     const Task& t = tasks[i];
-    if (neighbours && t.p > 0) {
-      const ArmaFit& from = before[slot(t.trend_index, t.p - 1, t.q)];
+    if (t.p > 0) {
+      const ArmaFit& from = warmed[slot(t.trend_index, t.p - 1, t.q)];
       std::vector<double> ar = from.ar;
       ar.push_back(0.0);
       search_from(i, std::move(ar), from.ma, "warm from ARMA(p-1,q)");
     }
-    if (neighbours && t.q > 0) {
-      const ArmaFit& from = before[slot(t.trend_index, t.p, t.q - 1)];
+    if (t.q > 0) {
+      const ArmaFit& from = warmed[slot(t.trend_index, t.p, t.q - 1)];
       std::vector<double> ma = from.ma;
       ma.push_back(0.0);
       search_from(i, from.ar, ma, "warm from ARMA(p,q-1)");
     }
     if (other) {
-      const ArmaFit& from = before[slot(1 - t.trend_index, t.p, t.q)];
+      const ArmaFit& from = cold[slot(1 - t.trend_index, t.p, t.q)];
       search_from(i, from.ar, from.ma, "warm from the other trend");
     }
+    warmed[i] = fits[i];
   };
-  for (int wave = 1; wave <= max_p + max_q; ++wave) {
-    std::vector<std::size_t> members;
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-      if (tasks[i].p + tasks[i].q == wave) members.push_back(i);
-    const std::vector<ArmaFit> before = fits;
-    parallel_for(members.size(), [&](std::size_t j) { warm(before, members[j], true); });
+  auto once_more = [&](std::size_t i) {  // the other trend's final optimum
+    const Task& t = tasks[i];
+    const ArmaFit& from = warmed[slot(1 - t.trend_index, t.p, t.q)];
+    search_from(i, from.ar, from.ma, "warm from the other trend");
+  };
+  // The candidates as a task graph (node i: the warm starts of candidate i;
+  // node tasks.size() + i: its last start from the other trend), each
+  // started as soon as what it reads is final: the same starts as waves of
+  // p + q would make, without a wave's last candidate leaving a core idle.
+  const std::size_t m = tasks.size();
+  std::vector<std::vector<std::size_t>> after(2 * m);
+  std::vector<int> priority(2 * m);
+  std::vector<bool> skip(2 * m, false);
+  for (std::size_t i = 0; i < m; ++i) {
+    const Task& t = tasks[i];
+    priority[i] = priority[m + i] = t.p + t.q;
+    if (t.p + t.q == 0) {
+      skip[i] = skip[m + i] = true;
+      continue;
+    }
+    if (t.p > 0) after[i].push_back(slot(t.trend_index, t.p - 1, t.q));
+    if (t.q > 0) after[i].push_back(slot(t.trend_index, t.p, t.q - 1));
+    if (other) {
+      after[m + i] = {i, slot(1 - t.trend_index, t.p, t.q)};
+    } else {
+      skip[m + i] = true;
+    }
   }
-  if (other) {  // the other trend's final optimum, once more
-    const std::vector<ArmaFit> before = fits;
-    parallel_for(tasks.size(), [&](std::size_t i) {
-      if (tasks[i].p + tasks[i].q > 0) warm(before, i, false);
-    });
-  }
+  run_task_graph(after, priority, [&](std::size_t node) {
+    if (skip[node]) return;
+    if (node < m) {
+      warm(node);
+    } else {
+      once_more(node - m);
+    }
+  });
   return fits;
 }
 
