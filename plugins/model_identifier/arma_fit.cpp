@@ -290,8 +290,8 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // candidate starts from its neighbours' final optima.
   const std::size_t other = trends.size() > 1 ? 1 : 0;
   // The starts each candidate was searched from: a search is deterministic,
-  // so one from a start already tried (the other trend's optimum when it
-  // did not move since the last wave, mostly) would end where that one did.
+  // so one from a start already tried (the other trend's optimum, when its
+  // warm starts did not move it, mostly) would end where that one did.
   std::vector<std::vector<std::vector<double>>> searched(tasks.size());
   auto search_from = [&](std::size_t i, std::vector<double> ar, std::span<const double> ma,
                          const char* label) {
@@ -302,9 +302,9 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     refine_arma(y, fits[i], ar, ma, label, false, stop);
   };
   // What each warm start reads: the neighbours' optima as their own warm
-  // starts left them, the other trend's as its cold fit left it (in waves
-  // of p + q, the other trend's candidate is in the same wave) and, for
-  // the last pass, as its warm starts left it.
+  // starts left them, the other trend's as its cold fit left it (the two
+  // trends of one order are searched at the same time) and, for the last
+  // start, as its warm starts left it.
   const std::vector<ArmaFit> cold = fits;
   std::vector<ArmaFit> warmed = fits;
   auto warm = [&](std::size_t i) {
