@@ -200,7 +200,9 @@ node { name: "count" plugin: "null_sink" input_stream: "short" }
 // Killed after the whole stream has arrived, while the identifier fits
 // its models on it: the checkpoint taken just before the end covers the
 // whole stream, so the resumed graph finishes without the sender, which
-// was let go once that checkpoint was committed.
+// was let go once that checkpoint was committed. The identifier's grid is
+// ARMA(3,3): on 10^5 samples its fits take seconds, long after the capture
+// has exited (a smaller one now finishes before the kill).
 TEST(NetworkKillResume, KilledAfterTheEndOfStreamFinishesWithoutTheSender) {
   if (!plugins_built({"centering", "model_identifier", "ar_kalman", "allan_sink", "csv_sink"})) {
     GTEST_SKIP() << "the identification chain's plugins are not built";
@@ -212,7 +214,7 @@ TEST(NetworkKillResume, KilledAfterTheEndOfStreamFinishesWithoutTheSender) {
 node { name: "center" plugin: "centering" input_stream: "raw" output_stream: "centered" }
 node { name: "identify" plugin: "model_identifier" input_stream: "in:centered"
   output_stream: "out:identified" output_stream: "model:model"
-  param { key: "max_p" value: "2" } param { key: "max_q" value: "1" } }
+  param { key: "max_p" value: "3" } param { key: "max_q" value: "3" } }
 node { name: "kalman" plugin: "ar_kalman" input_stream: "in:identified" input_stream: "model:model"
   output_stream: "out:filtered" }
 node { name: "csv" plugin: "csv_sink" input_stream: "filtered" param { key: "report_file" value: "filtered.csv" } }
