@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <utility>
 
@@ -50,6 +51,12 @@ namespace {
 using detail::Filter;
 using detail::LogSum;
 using detail::Phase;
+
+std::atomic<bool> vectors_allowed{true};
+
+bool vector_kernels() {
+  return vectors_allowed.load(std::memory_order_relaxed) && detail::have_avx2();
+}
 
 // The Chandrasekhar steps of C lanes, all at the same step, on plain
 // arrays (the arithmetic of Filter::chandrasekhar, lane by lane), until a
@@ -208,7 +215,7 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   Filter<R>* f = filters.data();
   const std::size_t n = y.size();
   std::size_t steady_from[kMaxLanes];
-  const bool vectors = detail::have_avx2() && lanes > 1 && !raw && !fvals;
+  const bool vectors = vector_kernels() && lanes > 1 && !raw && !fvals;
   for (std::size_t l = 0; l < lanes; ++l) f[l].start(systems[l], n);
   if (vectors) {
     Filter<R>* all[kMaxLanes];
@@ -229,13 +236,18 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
     out[0] = f[0].finish(n, steady_from[0], fvals);
     return;
   }
-  // The lanes in their transient are all at step kRiccatiSteps and step
-  // together, until one is steady; then the others go on together.
+  // The lanes in their transient all begin it at step kRiccatiSteps and
+  // step together until one is steady; then the others go on together.
+  // (Scalar lanes step four at a time, so those of one four can be ahead
+  // of another's: each round takes the lanes furthest behind.)
   for (;;) {
+    std::size_t at = n;
+    for (std::size_t l = 0; l < lanes; ++l)
+      if (f[l].phase == Phase::kChandrasekhar) at = std::min(at, f[l].next);
     Filter<R>* group[kMaxLanes];
     std::size_t count = 0;
     for (std::size_t l = 0; l < lanes; ++l)
-      if (f[l].phase == Phase::kChandrasekhar) group[count++] = &f[l];
+      if (f[l].phase == Phase::kChandrasekhar && f[l].next == at) group[count++] = &f[l];
     if (count == 0) break;
     if (count > 1 && vectors) {
       detail::chandrasekhar_avx2<R>(group, count, y, shift, ones);
@@ -274,6 +286,8 @@ constexpr auto make_table(std::integer_sequence<int, Rs...>) {
 constexpr auto kLanes = make_table(std::make_integer_sequence<int, kMaxState>{});
 
 }  // namespace
+
+void allow_vector_kernels(bool allowed) { vectors_allowed.store(allowed); }
 
 System make_system(std::span<const double> phi, std::span<const double> theta) {
   System s;

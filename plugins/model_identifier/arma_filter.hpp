@@ -49,4 +49,9 @@ struct Sums {
 void run_filters(const System* systems, int count, std::span<const double> y, double shift,
                  bool ones, Sums* out, double* raw = nullptr, double* fvals = nullptr);
 
+// Whether the AVX2 kernels may run where the processor has them (default
+// true); false runs the scalar lanes, which give the same bits: for tests
+// of the path a processor without AVX2 takes.
+void allow_vector_kernels(bool allowed);
+
 }  // namespace model_identifier::arma_filter

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ar_noise_model.hpp"
+#include "arma_filter.hpp"
 #include "arma_likelihood.hpp"
 #include "quasi_newton.hpp"
 
@@ -45,7 +46,18 @@ std::vector<double> ma_of(int q, double a) {
   return std::vector<double>(poly.begin() + 1, poly.end());
 }
 
-TEST(BatchedLikelihood, EveryPointEqualsItsOwnProfileToTheBit) {
+class BatchedLikelihoodPath : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { arma_filter::allow_vector_kernels(GetParam()); }
+  void TearDown() override { arma_filter::allow_vector_kernels(true); }
+};
+
+// Both paths: the AVX2 kernels (where the processor has them) and the
+// scalar lanes a processor without them runs.
+INSTANTIATE_TEST_SUITE_P(Kernels, BatchedLikelihoodPath, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "vectors" : "scalar"; });
+
+TEST_P(BatchedLikelihoodPath, EveryPointEqualsItsOwnProfileToTheBit) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> e(0.0, 0.05);
   std::vector<double> y(3000);
