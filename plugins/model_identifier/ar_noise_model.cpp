@@ -172,7 +172,9 @@ Eigen::MatrixXd hessian(std::span<const double> z, const ArNoiseFit& fit, double
     for (int j = i; j < k; ++j) entries.emplace_back(i, j);
   Eigen::MatrixXd out(k, k);
   parallel_for(entries.size(), [&](std::size_t e) {
-    const auto [i, j] = entries[e];
+    // Plain copies: clang 14 (the fuzz build) cannot capture structured
+    // bindings in a lambda, which C++20 allows.
+    const int i = entries[e].first, j = entries[e].second;
     auto at = [&](double si, double sj) {
       Eigen::VectorXd t = theta;
       t(i) += si * h(i);
