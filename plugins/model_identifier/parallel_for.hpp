@@ -13,6 +13,21 @@
 
 namespace model_identifier {
 
+// Runs work() on this thread and on helpers, one per further core, at most
+// `tasks` threads in all (none when there are no tasks); returns when all
+// have returned. work must not throw.
+template <typename Work>
+void on_every_core(std::size_t tasks, const Work& work) {
+  if (tasks == 0) return;
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t helpers = std::min(cores, tasks) - 1;
+  std::vector<std::thread> threads;
+  threads.reserve(helpers);
+  for (std::size_t i = 0; i < helpers; ++i) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+}
+
 template <typename Fn>
 void parallel_for(std::size_t n, const Fn& fn) {
   std::atomic<std::size_t> next{0};
@@ -28,13 +43,7 @@ void parallel_for(std::size_t n, const Fn& fn) {
       }
     }
   };
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t helpers = n == 0 ? 0 : std::min(cores, n) - 1;
-  std::vector<std::thread> threads;
-  threads.reserve(helpers);
-  for (std::size_t i = 0; i < helpers; ++i) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
+  on_every_core(n, work);
   if (error) std::rethrow_exception(error);
 }
 

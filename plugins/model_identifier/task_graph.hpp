@@ -12,8 +12,9 @@
 #include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <vector>
+
+#include "parallel_for.hpp"
 
 namespace model_identifier {
 
@@ -72,13 +73,7 @@ void run_task_graph(const std::vector<std::vector<std::size_t>>& after,
       changed.notify_all();
     }
   };
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t helpers = n == 0 ? 0 : std::min(cores, n) - 1;
-  std::vector<std::thread> threads;
-  threads.reserve(helpers);
-  for (std::size_t i = 0; i < helpers; ++i) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
+  on_every_core(n, work);
   if (error) std::rethrow_exception(error);
 }
 
