@@ -40,6 +40,13 @@ ArmaLikelihood::ArmaLikelihood(std::span<const double> y, int p, int q, bool con
                                 std::to_string(kMaxArmaOrder) + "]");
   }
   if (y.empty()) throw std::invalid_argument("ArmaLikelihood: empty series");
+  // Every profile shifts by the sample mean first: the GLS correction is
+  // then small and the sums do not cancel for series far from zero (e.g.
+  // 9.8 m/s^2). Once here, not a pass over the record per evaluation.
+  if (constant_) {
+    for (double v : y_) ybar_ += v;
+    ybar_ /= static_cast<double>(y_.size());
+  }
 }
 
 ArmaLikelihood::Profile ArmaLikelihood::profile(std::span<const double> phi,
@@ -63,13 +70,7 @@ void ArmaLikelihood::profiles(std::span<const double> phis, std::span<const doub
                                 " measurement noise variances");
   }
   const double n = static_cast<double>(y_.size());
-  // Shift by the sample mean first: the GLS correction is then small and
-  // the sums do not cancel for series far from zero (e.g. 9.8 m/s^2).
-  double ybar = 0;
-  if (constant_) {
-    for (double v : y_) ybar += v;
-    ybar /= n;
-  }
+  const double ybar = ybar_;
   for (std::size_t first = 0; first < count; first += arma_filter::kMaxLanes) {
     const int lanes =
         static_cast<int>(std::min<std::size_t>(arma_filter::kMaxLanes, count - first));

@@ -60,6 +60,7 @@ class ArmaLikelihood {
 
  private:
   std::span<const double> y_;
+  double ybar_ = 0;  // sample mean with a constant, else 0
   int p_, q_;
   bool constant_;
 };
