@@ -14,34 +14,44 @@ namespace model_identifier::arma_filter {
 
 namespace detail {
 
-Mat stationary_covariance(const System& s) {
+Mat companion(const System& s) {
   const int r = s.r;
   Mat t = Mat::Zero(r, r);
   for (int i = 0; i < r; ++i) {
     t(i, 0) = s.phi[i];
     if (i + 1 < r) t(i, i + 1) = 1.0;
   }
-  // On the stack, at most 81 x 81: no allocation per likelihood evaluation.
-  constexpr int kMaxUnknowns = kMaxState * kMaxState;
-  using Square =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
-  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
-  const int m = r * r;
-  Square a = Square::Identity(m, m);
-  Column b(m);
-  for (int j = 0; j < r; ++j) {
-    for (int i = 0; i < r; ++i) {
-      b[j * r + i] = s.sel[i] * s.sel[j];
-      for (int l = 0; l < r; ++l) {
+  return t;
+}
+
+LyapunovSolver::LyapunovSolver(const System& s) : r_(s.r) {
+  const Mat t = companion(s);
+  const int r = r_;
+  Square a = Square::Identity(r * r, r * r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < r; ++i)
+      for (int l = 0; l < r; ++l)
         for (int k = 0; k < r; ++k) a(j * r + i, l * r + k) -= t(i, k) * t(j, l);
-      }
-    }
-  }
-  const Column v = a.partialPivLu().solve(b);
+  lu_.compute(a);
+}
+
+Mat LyapunovSolver::solve(const Mat& rhs) const {
+  const int r = r_;
+  Column b(r * r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < r; ++i) b[j * r + i] = rhs(i, j);
+  const Column v = lu_.solve(b);
   Mat p(r, r);
   for (int j = 0; j < r; ++j)
     for (int i = 0; i < r; ++i) p(i, j) = 0.5 * (v[j * r + i] + v[i * r + j]);
   return p;
+}
+
+Mat stationary_covariance(const System& s) {
+  Mat rr(s.r, s.r);
+  for (int j = 0; j < s.r; ++j)
+    for (int i = 0; i < s.r; ++i) rr(i, j) = s.sel[i] * s.sel[j];
+  return LyapunovSolver(s).solve(rr);
 }
 
 }  // namespace detail

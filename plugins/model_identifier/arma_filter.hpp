@@ -35,12 +35,15 @@ struct System {
 
 System make_system(std::span<const double> phi, std::span<const double> theta);
 
-struct Sums {
-  double syy = 0;   // sum v_y^2 / F
-  double sy1 = 0;   // sum v_y v_1 / F   (v_1: innovations of a series of ones)
-  double s11 = 0;   // sum v_1^2 / F
-  double logf = 0;  // sum log F
+// Of doubles, or of dual numbers (arma_tangent_filter.hpp).
+template <class S>
+struct SumsOf {
+  S syy = 0;   // sum v_y^2 / F
+  S sy1 = 0;   // sum v_y v_1 / F   (v_1: innovations of a series of ones)
+  S s11 = 0;   // sum v_1^2 / F
+  S logf = 0;  // sum log F
 };
+using Sums = SumsOf<double>;
 
 // Runs the filter (sigma^2 = 1) of each of systems[0..count) on y - shift,
 // and on a series of ones when `ones` (for the GLS mean); count is 1 to

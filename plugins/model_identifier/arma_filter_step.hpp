@@ -12,12 +12,33 @@
 #include <span>
 
 #include "arma_filter.hpp"
+#include "dual.hpp"
 
 namespace model_identifier::arma_filter::detail {
 
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, kMaxState>;
 
-// Unconditional state covariance: vec(P) = (I - T (x) T)^-1 vec(R R').
+// The companion transition T of `s`.
+Mat companion(const System& s);
+
+// Solves P = T P T' + Q for P (symmetrized) with Q given:
+// vec(P) = (I - T (x) T)^-1 vec(Q), one LU for every Q. On the stack, at
+// most 81 x 81: no allocation per likelihood evaluation.
+class LyapunovSolver {
+ public:
+  explicit LyapunovSolver(const System& s);
+  Mat solve(const Mat& q) const;
+
+ private:
+  static constexpr int kMaxUnknowns = kMaxState * kMaxState;
+  using Square =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+  int r_;
+  Eigen::PartialPivLU<Square> lu_;
+};
+
+// Unconditional state covariance: P = T P T' + R R'.
 Mat stationary_covariance(const System& s);
 
 // Riccati steps before the Chandrasekhar recursions take over (models that
@@ -31,58 +52,72 @@ constexpr std::size_t kRiccatiSteps = 64;
 // Sum of log F_t: one log per step for the first steps, then one log per
 // block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of a
 // block never underflows; it is flushed before it could overflow.
-struct LogSum {
+// Of doubles or of dual numbers (S).
+template <class S>
+struct LogSumOf {
   static constexpr std::size_t kExactSteps = kRiccatiSteps;
-  double sum = 0, product = 1;
+  S sum = 0, product = 1;
   int pending = 0;
-  void add(std::size_t t, double f) {
+  void add(std::size_t t, const S& f) {
+    using std::log;
     if (t < kExactSteps) {
-      sum += std::log(f);
+      sum += log(f);
       return;
     }
     product *= f;
-    if (++pending == 16 || product > 1e150) flush();
+    if (++pending == 16 || value(product) > 1e150) flush();
   }
   void flush() {
-    if (pending > 0) sum += std::log(product);
+    using std::log;
+    if (pending > 0) sum += log(product);
     product = 1, pending = 0;
   }
 };
+using LogSum = LogSumOf<double>;
+
+inline double magnitude(double x) { return std::abs(x); }
+inline double magnitude(const Dual& x) { return std::abs(x.v); }
 
 enum class Phase { kRiccati, kChandrasekhar, kSteady, kDone };
 
 // One point's filter. R, the state dimension, is fixed so that the
 // covariance step (the cost of the transient, which on near-non-invertible
-// models lasts the whole record) is unrolled.
-template <int R>
+// models lasts the whole record) is unrolled. S is double, or Dual for the
+// filter that also carries the derivatives (arma_tangent_filter.hpp): the
+// same steps, with every decision (convergence, the switch of phase) taken
+// on the values.
+template <int R, class S = double>
 struct Filter {
   // Set by init(): a batch holds kMaxLanes filters and uses a few, so
   // construction does nothing.
-  double phi[R], sel[R], noise;
-  double ay[R], a1[R], k[R];
+  S phi[R], sel[R];
+  double noise;
+  S ay[R], a1[R], k[R];
   // Chandrasekhar factors of the covariance increment, P_{t+1} - P_t =
   // M_t W_t W_t' (rank one: P_1 - P_0 = -L_0 L_0' / F_0 for the stationary
   // P_0), kept alongside the Riccati steps for the switch:
   //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
-  double wv[R], mm, f_prev, inv_f_prev;
-  double p[R][R];  // the state covariance of the Riccati steps
-  Sums sums;
-  LogSum logf;
+  S wv[R], mm, f_prev, inv_f_prev;
+  S p[R][R];  // the state covariance of the Riccati steps
+  SumsOf<S> sums;
+  LogSumOf<S> logf;
   Phase phase;
   std::size_t next;  // the next step to run
   // Steady state: F and K fixed, each step O(r); the sums of the steady
   // steps are kept apart and divided by F once at the end.
-  double f_steady, syy, sy1, s11;
+  S f_steady, syy, sy1, s11;
 
-  void init(const System& s) {
+  // `s`: a System, or a TangentSystem for S = Dual.
+  template <class Sys>
+  void init(const Sys& s) {
     for (int i = 0; i < R; ++i) {
       phi[i] = s.phi[i], sel[i] = s.sel[i];
       ay[i] = a1[i] = k[i] = wv[i] = 0;
     }
     noise = s.noise;
     mm = f_prev = inv_f_prev = 0;
-    sums = Sums{};
-    logf = LogSum{};
+    sums = SumsOf<S>{};
+    logf = LogSumOf<S>{};
     phase = Phase::kDone;
     next = 0;
     f_steady = syy = sy1 = s11 = 0;
@@ -92,21 +127,22 @@ struct Filter {
   // the Riccati and the Chandrasekhar steps; `by_f` divides by f the way
   // each step does (a division, or a product with 1/f).
   template <class ByF>
-  void update(std::span<const double> y, std::size_t step, double shift, bool ones, double f,
+  void update(std::span<const double> y, std::size_t step, double shift, bool ones, const S& f,
               ByF by_f, double* raw, double* fvals) {
-    const double vy = y[step] - shift - ay[0];
+    const S vy = y[step] - shift - ay[0];
     sums.syy += by_f(vy * vy);
     logf.add(step, f);
-    if (raw) raw[step] = vy;
-    if (fvals) fvals[step] = f;
-    const double a0 = ay[0];
-    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : 0.0) + k[i] * vy;
+    if (raw) raw[step] = value(vy);
+    if (fvals) fvals[step] = value(f);
+    const S a0 = ay[0];
+    for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : S(0.0)) + k[i] * vy;
     if (ones) {
-      const double v1 = 1.0 - a1[0];
+      const S v1 = 1.0 - a1[0];
       sums.sy1 += by_f(vy * v1);
       sums.s11 += by_f(v1 * v1);
-      const double b0 = a1[0];
-      for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : 0.0) + k[i] * v1;
+      const S b0 = a1[0];
+      for (int i = 0; i < R; ++i)
+        a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : S(0.0)) + k[i] * v1;
     }
   }
 
@@ -119,38 +155,49 @@ struct Filter {
     phase = n > 0 ? Phase::kRiccati : Phase::kDone;
   }
 
+  // The same from a given P_0 (with its derivatives, for S = Dual).
+  template <class Sys>
+  void start(const Sys& s, const S (&p0)[R][R], std::size_t n) {
+    init(s);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < R; ++j) p[i][j] = p0[i][j];
+    phase = n > 0 ? Phase::kRiccati : Phase::kDone;
+  }
+
   // The Riccati steps, P <- T (P - m m' / F) T' + R R', from `next` until P
   // has converged, or kRiccatiSteps, or the end.
   void riccati(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
-    double w[R][R], tw[R][R], m[R];
+    S w[R][R], tw[R][R], m[R];
     const std::size_t n = y.size();
     std::size_t t = next;
     bool steady = false;
     while (t < n && !steady && t < kRiccatiSteps) {
-      const double f = p[0][0] + noise;
+      const S f = p[0][0] + noise;
       for (int i = 0; i < R; ++i) m[i] = p[i][0];
-      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : 0.0)) / f;
+      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) / f;
       if (t == 0) {
         for (int i = 0; i < R; ++i) wv[i] = k[i] * f;
         mm = -1.0 / f;
       } else {
-        const double w0 = wv[0];
+        const S w0 = wv[0];
         mm += mm * mm * w0 * w0 / f_prev;
-        for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0) - k[i] * w0;
+        for (int i = 0; i < R; ++i)
+          wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : S(0.0)) - k[i] * w0;
       }
       f_prev = f;
       update(
-          y, t, shift, ones, f, [f](double x) { return x / f; }, raw, fvals);
+          y, t, shift, ones, f, [&f](const S& x) { return x / f; }, raw, fvals);
       for (int j = 0; j < R; ++j)
         for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
       for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : 0.0);
+        for (int i = 0; i < R; ++i)
+          tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : S(0.0));
       double change = 0, scale = 1.0;
       for (int j = 0; j < R; ++j) {
         for (int i = 0; i < R; ++i) {
-          const double v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : 0.0) + sel[i] * sel[j];
-          change = std::max(change, std::abs(v - p[i][j]));
-          scale = std::max(scale, std::abs(v));
+          const S v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : S(0.0)) + sel[i] * sel[j];
+          change = std::max(change, magnitude(v - p[i][j]));
+          scale = std::max(scale, magnitude(v));
           p[i][j] = v;
         }
       }
@@ -167,7 +214,7 @@ struct Filter {
     if (steady) {
       f_steady = p[0][0] + noise;
       for (int i = 0; i < R; ++i)
-        k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : 0.0)) / f_steady;
+        k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : S(0.0))) / f_steady;
       phase = next < n ? Phase::kSteady : Phase::kDone;
     } else if (next >= n || next >= kRiccatiSteps) {
       // Not converged after kRiccatiSteps (an MA root near the unit circle,
@@ -184,34 +231,34 @@ struct Filter {
   void chandrasekhar(std::span<const double> y, double shift, bool ones, double* raw,
                      double* fvals) {
     const std::size_t t = next;
-    const double w0 = wv[0], mw0 = mm * w0;
-    const double f = f_prev + mw0 * w0;
-    const double inv_f = 1.0 / f;
-    double tw0[R];
-    for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : 0.0);
+    const S w0 = wv[0], mw0 = mm * w0;
+    const S f = f_prev + mw0 * w0;
+    const S inv_f = 1.0 / f;
+    S tw0[R];
+    for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : S(0.0));
     for (int i = 0; i < R; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
     mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
     double w_max = 0;
     for (int i = 0; i < R; ++i) {
       wv[i] = tw0[i] - k[i] * w0;
-      w_max = std::max(w_max, std::abs(wv[i]));
+      w_max = std::max(w_max, magnitude(wv[i]));
     }
     f_prev = f;
     inv_f_prev = inv_f;
     update(
-        y, t, shift, ones, f, [inv_f](double x) { return x * inv_f; }, raw, fvals);
+        y, t, shift, ones, f, [&inv_f](const S& x) { return x * inv_f; }, raw, fvals);
     next = t + 1;
-    if (std::abs(mm) * w_max * w_max <= 1e-15 * std::max(1.0, f)) steady_gain();
+    if (magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f))) steady_gain();
     if (next == y.size() && phase == Phase::kChandrasekhar) phase = Phase::kDone;
   }
 
   // The gain is steady: the next step's F and K, which the steady state
   // keeps.
   void steady_gain() {
-    const double w1 = wv[0], mw1 = mm * w1;
+    const S w1 = wv[0], mw1 = mm * w1;
     f_steady = f_prev + mw1 * w1;
     for (int i = 0; i < R; ++i) {
-      const double tw1 = phi[i] * w1 + (i + 1 < R ? wv[i + 1] : 0.0);
+      const S tw1 = phi[i] * w1 + (i + 1 < R ? wv[i + 1] : S(0.0));
       k[i] = (k[i] * f_prev + tw1 * mw1) / f_steady;
     }
     phase = Phase::kSteady;
@@ -220,17 +267,17 @@ struct Filter {
   // One steady step at t == next.
   void steady_step(std::span<const double> y, double shift, bool ones, double* raw) {
     const std::size_t t = next;
-    const double vy = y[t] - shift - ay[0];
+    const S vy = y[t] - shift - ay[0];
     syy += vy * vy;
-    if (raw) raw[t] = vy;
-    const double a0 = ay[0];
+    if (raw) raw[t] = value(vy);
+    const S a0 = ay[0];
     for (int i = 0; i + 1 < R; ++i) ay[i] = phi[i] * a0 + ay[i + 1] + k[i] * vy;
     ay[R - 1] = phi[R - 1] * a0 + k[R - 1] * vy;
     if (ones) {
-      const double v1 = 1.0 - a1[0];
+      const S v1 = 1.0 - a1[0];
       sy1 += vy * v1;
       s11 += v1 * v1;
-      const double b0 = a1[0];
+      const S b0 = a1[0];
       for (int i = 0; i + 1 < R; ++i) a1[i] = phi[i] * b0 + a1[i + 1] + k[i] * v1;
       a1[R - 1] = phi[R - 1] * b0 + k[R - 1] * v1;
     }
@@ -246,14 +293,15 @@ struct Filter {
   }
 
   // The sums; `steady_from` is where the steady state began (n: never).
-  Sums finish(std::size_t n, std::size_t steady_from, double* fvals) {
+  SumsOf<S> finish(std::size_t n, std::size_t steady_from, double* fvals) {
+    using std::log;
     logf.flush();
     sums.logf = logf.sum;
     if (steady_from < n) {
-      const double f = f_steady;
-      sums.logf += static_cast<double>(n - steady_from) * std::log(f);
-      if (fvals) std::fill(fvals + steady_from, fvals + n, f);
-      const double inv_f = 1.0 / f;
+      const S f = f_steady;
+      sums.logf += static_cast<double>(n - steady_from) * log(f);
+      if (fvals) std::fill(fvals + steady_from, fvals + n, value(f));
+      const S inv_f = 1.0 / f;
       sums.syy += syy * inv_f;
       sums.sy1 += sy1 * inv_f;
       sums.s11 += s11 * inv_f;

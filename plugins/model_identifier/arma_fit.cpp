@@ -13,6 +13,7 @@
 #include "arma_likelihood.hpp"
 #include "arma_transform.hpp"
 #include "correlogram.hpp"
+#include "dual.hpp"
 #include "parallel_for.hpp"
 #include "quasi_newton.hpp"
 #include "task_graph.hpp"
@@ -140,6 +141,29 @@ class CandidateSearch {
     for (std::size_t i = 0; i < count; ++i) out[i] = -batch_profiles_[i].llf / n_;
   }
 
+  // The objective and its exact gradient (ArmaLikelihood::profile_gradient)
+  // in the unconstrained parameters: the transform's Jacobians carry the
+  // derivatives from x to (phi, theta).
+  double value_and_gradient(std::span<const double> x, std::span<double> gradient) {
+    if (stop_ && stop_()) throw FitStopped();
+    const std::size_t p = static_cast<std::size_t>(p_), q = static_cast<std::size_t>(q_);
+    const std::size_t k = p + q;
+    double jp[kTangents * kTangents], jq[kTangents * kTangents];
+    constrain_stationary_jacobian(x.subspan(0, p), phi_, std::span<double>(jp, p * p));
+    constrain_stationary_jacobian(x.subspan(p, q), theta_, std::span<double>(jq, q * q));
+    for (double& v : theta_) v = -v;
+    dphi_.assign(p * k, 0.0);
+    dtheta_.assign(q * k, 0.0);
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t j = 0; j < p; ++j) dphi_[i * k + j] = jp[i * p + j];
+    for (std::size_t i = 0; i < q; ++i)  // theta = -(the constrained values)
+      for (std::size_t j = 0; j < q; ++j) dtheta_[i * k + p + j] = -jq[i * q + j];
+    const ArmaLikelihood::Profile at =
+        likelihood_.profile_gradient(phi_, theta_, dphi_, dtheta_, static_cast<int>(k), gradient);
+    for (double& g : gradient) g = -g / n_;
+    return -at.llf / n_;
+  }
+
   QuasiNewtonResult search(std::vector<double> x0) {
     QuasiNewtonOptions options;
     options.bound = kUnitCircle;
@@ -166,6 +190,19 @@ class CandidateSearch {
     fit.converged = opt.converged;
     fit.at_unit_circle = opt.at_bound;
     fit.gradient_norm = opt.gradient_norm;
+    if (p_ + q_ > 0 && p_ + q_ <= kTangents) {
+      // The search's gradients are central differences (batched, they cost
+      // less than one exact gradient: see dual.hpp); the verdict at the
+      // optimum is taken on the exact one. Converged: below the search's
+      // stopping tolerance, or within the 100 times it allows a search that
+      // stopped on a flat objective.
+      std::vector<double> gradient(static_cast<std::size_t>(p_ + q_));
+      value_and_gradient(opt.x, gradient);
+      double norm = 0;
+      for (double g : gradient) norm = std::max(norm, std::abs(g));
+      fit.gradient_norm = norm;
+      fit.converged = norm < 100 * QuasiNewtonOptions{}.gradient_tolerance;
+    }
     fit.iterations = opt.iterations;
     return fit;
   }
@@ -187,6 +224,7 @@ class CandidateSearch {
   std::vector<double> phi_, theta_;
   std::vector<double> batch_phi_, batch_theta_;
   std::vector<ArmaLikelihood::Profile> batch_profiles_;
+  std::vector<double> dphi_, dtheta_;
 };
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "arma_filter.hpp"
+#include "arma_tangent_filter.hpp"
+#include "dual.hpp"
 
 namespace model_identifier {
 namespace {
@@ -95,6 +97,49 @@ void ArmaLikelihood::profiles(std::span<const double> phis, std::span<const doub
       profile.llf = -0.5 * n * (kLog2Pi + 1.0 + std::log(profile.sigma2)) - 0.5 * sums[l].logf;
     }
   }
+}
+
+ArmaLikelihood::Profile ArmaLikelihood::profile_gradient(std::span<const double> phi,
+                                                         std::span<const double> theta,
+                                                         std::span<const double> dphi,
+                                                         std::span<const double> dtheta, int k,
+                                                         std::span<double> gradient) const {
+  check_orders(phi, theta, p_, q_);
+  const std::size_t kk = static_cast<std::size_t>(k);
+  if (k < 0 || k > kTangents || dphi.size() != phi.size() * kk ||
+      dtheta.size() != theta.size() * kk || gradient.size() != kk) {
+    throw std::invalid_argument("ArmaLikelihood::profile_gradient: at most " +
+                                std::to_string(kTangents) + " parameters, with a " +
+                                std::to_string(p_) + " x k and a " + std::to_string(q_) +
+                                " x k Jacobian and k gradient entries");
+  }
+  arma_filter::TangentSystem s;
+  s.r = std::max(p_, q_ + 1);
+  for (int i = 0; i < p_; ++i) {
+    s.phi[i] = Dual(phi[i]);
+    for (int j = 0; j < k; ++j) s.phi[i].d[j] = dphi[i * kk + j];
+  }
+  s.sel[0] = Dual(1.0);
+  for (int i = 0; i < q_; ++i) {
+    s.sel[i + 1] = Dual(theta[i]);
+    for (int j = 0; j < k; ++j) s.sel[i + 1].d[j] = dtheta[i * kk + j];
+  }
+  const arma_filter::SumsOf<Dual> sums = arma_filter::run_tangent_filter(s, y_, ybar_, constant_);
+  // ArmaLikelihood::profiles' arithmetic, on dual numbers.
+  const double n = static_cast<double>(y_.size());
+  Profile out;
+  Dual ssq = sums.syy;
+  if (constant_) {
+    const Dual delta = sums.sy1 / sums.s11;
+    out.mean = ybar_ + delta.v;
+    ssq = sums.syy - delta * sums.sy1;
+  }
+  const Dual sigma2 = ssq / n;
+  const Dual llf = -0.5 * n * (kLog2Pi + 1.0 + log(sigma2)) - 0.5 * sums.logf;
+  out.sigma2 = sigma2.v;
+  out.llf = llf.v;
+  for (std::size_t j = 0; j < kk; ++j) gradient[j] = llf.d[j];
+  return out;
 }
 
 double ArmaLikelihood::loglike(std::span<const double> phi, std::span<const double> theta,

@@ -43,6 +43,18 @@ class ArmaLikelihood {
   void profiles(std::span<const double> phis, std::span<const double> thetas,
                 std::span<Profile> out, std::span<const double> noises = {}) const;
 
+  // The profile at (phi, theta) and the exact gradient of its llf with
+  // respect to k <= kTangents parameters x (dual.hpp), given the Jacobians
+  // d phi_i / d x_j in dphi[i k + j] and d theta_i / d x_j in
+  // dtheta[i k + j]: one pass of the filter on dual numbers
+  // (arma_tangent_filter.hpp). Identity Jacobians give the gradient in
+  // (phi, theta). Since the mean and sigma^2 are at their maximum, this is
+  // also the gradient of the full log-likelihood there with the mean and
+  // sigma^2 held. r = max(p, q + 1) must be at most kMaxArmaOrder + 1.
+  Profile profile_gradient(std::span<const double> phi, std::span<const double> theta,
+                           std::span<const double> dphi, std::span<const double> dtheta, int k,
+                           std::span<double> gradient) const;
+
   // Full log-likelihood at given mean and sigma^2 (for checks against a
   // reference fit).
   double loglike(std::span<const double> phi, std::span<const double> theta, double mean,

@@ -12,6 +12,12 @@ namespace model_identifier {
 // 1 - phi_1 L - ... - phi_p L^p. Works in place on at most 8 values.
 void constrain_stationary(std::span<const double> unconstrained, std::span<double> out);
 
+// constrain_stationary and its Jacobian: jacobian[i n + j] =
+// d out_i / d unconstrained_j (n = unconstrained.size()); out is
+// constrain_stationary's to the bit.
+void constrain_stationary_jacobian(std::span<const double> unconstrained, std::span<double> out,
+                                   std::span<double> jacobian);
+
 // statsmodels unconstrain_stationary_univariate (the inverse). Returns false
 // when `constrained` is not stationary (some partial autocorrelation |r| >= 1).
 bool unconstrain_stationary(std::span<const double> constrained, std::span<double> out);

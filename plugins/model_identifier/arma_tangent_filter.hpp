@@ -1,0 +1,30 @@
+#pragma once
+// The ARMA Kalman filter of arma_filter.hpp run on dual numbers: the sums
+// and, beside each, its derivatives with respect to up to kTangents
+// parameters on which the AR and MA coefficients depend, in one pass.
+// The same phases as the plain filter, exact throughout: the Riccati steps
+// from the stationary P_0 (whose derivatives solve the differentiated
+// Lyapunov equation), the Chandrasekhar steps, and the steady state once
+// the gain has converged, where the derivatives of F and K are those at
+// the switch and only the state's are carried on. Internal to
+// ArmaLikelihood::profile_gradient.
+#include <span>
+
+#include "arma_filter.hpp"
+#include "dual.hpp"
+
+namespace model_identifier::arma_filter {
+
+struct TangentSystem {
+  int r = 1;
+  Dual phi[kMaxState];  // transition's first column, as System::phi
+  Dual sel[kMaxState];  // selection vector, as System::sel
+  double noise = 0;     // measurement noise relative to sigma^2 (a constant)
+};
+
+// The sums of the filter of `s` on y - shift (and on a series of ones
+// when `ones`), with their derivatives.
+SumsOf<Dual> run_tangent_filter(const TangentSystem& s, std::span<const double> y, double shift,
+                                bool ones);
+
+}  // namespace model_identifier::arma_filter
