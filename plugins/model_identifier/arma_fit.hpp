@@ -71,8 +71,11 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
 // from statsmodels' start for each, then warm starts (refine_arma) from the
-// optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend.
-// The fits run on every core; the result does not depend on how many.
+// optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend,
+// then restarts where an optimum is of a multi-modal shape
+// (perturbed_starts.hpp), their gains carried to the candidates that nest
+// it (arma_grid.cpp). The fits run on every core; the result does not
+// depend on how many.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
                                    std::span<const bool> trends, const StopCheck& stop = {});
 

@@ -12,11 +12,13 @@
 namespace model_identifier::test {
 namespace {
 
-TEST(CliIdentify, Arma11SeriesMatchesStatsmodels) {
-  const auto& ref = reference()["series"]["arma11"];
+// AR(2): a series whose best order statsmodels' fits find (on ARMA(1,1)
+// our restarts find a higher ARMA(3,3) maximum, see reference_test.cpp).
+TEST(CliIdentify, Ar2SeriesMatchesStatsmodels) {
+  const auto& ref = reference()["series"]["ar2"];
   const auto x = ref["values"].get<std::vector<double>>();
-  const driftflow::testing::ScratchDir dir("cli_arma11");
-  const auto csv = dir / "arma11.csv";
+  const driftflow::testing::ScratchDir dir("cli_ar2");
+  const auto csv = dir / "ar2.csv";
   driftflow::testing::write_column(csv, x);
   // stdout is only the JSON; what the graph logs goes to stderr.
   const auto r = driftflow::testing::run_cli({"identify", csv.string()}, {.merge_stderr = false});

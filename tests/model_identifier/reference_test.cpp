@@ -173,8 +173,11 @@ TEST_P(Reference, BestOrderMatchesArima) {
   // Where our optimizer finds a higher maximum than statsmodels' default fit
   // (warm starts from the neighbouring orders, see fit_arma_grid), AIC can
   // pick another order: then ours must be better by AIC, by more than rounding.
+  // On ARMA(1,1) the restarts (perturbed_starts.hpp) find an ARMA(3,3)
+  // maximum 5 units above statsmodels' (a nearly cancelling complex pair
+  // at modulus 0.997), enough for AIC to prefer it.
   if (GetParam() == "white_noise" || GetParam() == "random_walk" || GetParam() == "ar1_0p0316" ||
-      GetParam() == "trend_ar1") {
+      GetParam() == "trend_ar1" || GetParam() == "arma11") {
     EXPECT_FALSE(same) << "statsmodels now finds the better candidate: tighten this test";
     EXPECT_LT(best.aic, want["aic"].get<double>() - 0.05);
   } else {
