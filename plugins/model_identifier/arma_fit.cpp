@@ -184,19 +184,6 @@ class CandidateSearch {
     fit.converged = opt.converged;
     fit.at_unit_circle = opt.at_bound;
     fit.gradient_norm = opt.gradient_norm;
-    if (p_ + q_ > 0 && p_ + q_ <= kTangents) {
-      // The search's gradients are central differences (batched, they cost
-      // less than one exact gradient: see arma_tangent_filter.hpp); the
-      // verdict at the optimum is taken on the exact one. Converged: below the search's
-      // stopping tolerance, or within the 100 times it allows a search that
-      // stopped on a flat objective.
-      std::vector<double> gradient(static_cast<std::size_t>(p_ + q_));
-      value_and_gradient(opt.x, gradient);
-      double norm = 0;
-      for (double g : gradient) norm = std::max(norm, std::abs(g));
-      fit.gradient_norm = norm;
-      fit.converged = norm < 100 * QuasiNewtonOptions{}.gradient_tolerance;
-    }
     fit.iterations = opt.iterations;
     return fit;
   }
@@ -282,6 +269,21 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
   better.start_won = label;
   fit = std::move(better);
   return true;
+}
+
+void take_exact_verdict(std::span<const double> y, ArmaFit& fit) {
+  const int k = fit.p + fit.q;
+  if (k == 0 || k > kTangents) return;
+  CandidateSearch search(y, fit.p, fit.q, fit.constant, {});
+  std::vector<double> x, gradient(static_cast<std::size_t>(k));
+  if (!search.unconstrained(fit.ar, fit.ma, x)) return;
+  search.value_and_gradient(x, gradient);
+  double norm = 0;
+  for (double g : gradient) norm = std::max(norm, std::abs(g));
+  fit.gradient_norm = norm;
+  // Below the search's stopping tolerance, or within the 100 times it
+  // allows a search that stopped on a flat objective.
+  fit.converged = !fit.at_unit_circle && norm < 100 * QuasiNewtonOptions{}.gradient_tolerance;
 }
 
 std::size_t best_fit(std::span<const ArmaFit> fits, Criterion criterion) {

@@ -29,7 +29,9 @@ struct ArmaFit {
   // (a root on the unit circle): the likelihood's supremum is there, not
   // attained; converged is then false.
   bool at_unit_circle = false;
-  double gradient_norm = 0;  // infinity norm of d(-llf/n)/d(unconstrained parameters) at the end
+  // Infinity norm of d(-llf/n)/d(unconstrained parameters) at the end:
+  // exact from fit_arma_grid (take_exact_verdict), else central differences.
+  double gradient_norm = 0;
   int iterations = 0;
   int evaluations = 0;    // likelihood evaluations spent, every start included
   int starts_tried = 0;   // local searches run
@@ -67,6 +69,14 @@ ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool fr
 bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
                  std::span<const double> ma, const std::string& label, bool only_if_better,
                  const StopCheck& stop = {});
+
+// fit.gradient_norm and fit.converged from the exact gradient at fit's
+// optimum (ArmaLikelihood::profile_gradient, p + q <= kTangents; else
+// unchanged) instead of the search's central differences: those cost less
+// per search step (arma_tangent_filter.hpp), the exact one is the verdict.
+// fit_arma and refine_arma leave it to the caller; fit_arma_grid takes it
+// on every candidate it returns.
+void take_exact_verdict(std::span<const double> y, ArmaFit& fit);
 
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma

@@ -171,6 +171,7 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
                    }
                    moved[i] = fits[i].llf > settled[i];
                  });
+  parallel_for(m, [&](std::size_t i) { take_exact_verdict(y, fits[i]); });
   return fits;
 }
 
