@@ -82,12 +82,13 @@ void take_exact_verdict(std::span<const double> y, ArmaFit& fit);
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
 // from statsmodels' start for each, then warm starts (refine_arma) from the
 // optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend,
-// then restarts where an optimum is of a multi-modal shape
+// then (with `restarts`) restarts where an optimum is of a multi-modal shape
 // (perturbed_starts.hpp), their gains carried to the candidates that nest
 // it (arma_grid.cpp). The fits run on every core; the result does not
 // depend on how many.
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
-                                   std::span<const bool> trends, const StopCheck& stop = {});
+                                   std::span<const bool> trends, bool restarts = true,
+                                   const StopCheck& stop = {});
 
 // Index of the smallest criterion (first one on ties).
 std::size_t best_fit(std::span<const ArmaFit> fits, Criterion criterion);

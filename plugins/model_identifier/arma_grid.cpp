@@ -24,7 +24,8 @@ void pad(const ArmaFit& from, int p, int q, std::vector<double>& ar, std::vector
 }  // namespace
 
 std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max_q,
-                                   std::span<const bool> trends, const StopCheck& stop) {
+                                   std::span<const bool> trends, bool restarts,
+                                   const StopCheck& stop) {
   const std::size_t per_trend = static_cast<std::size_t>((max_p + 1) * (max_q + 1));
   auto slot = [&](std::size_t trend_index, int p, int q) {
     return trend_index * per_trend + static_cast<std::size_t>(p * (max_q + 1) + q);
@@ -144,33 +145,35 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // same with or without the restarts, and an optimum only ever rises.
   // Not at the unit circle itself: a supremum on the edge is approached,
   // not a maximum another start could better.
-  std::vector<double> settled(m);
-  for (std::size_t i = 0; i < m; ++i) settled[i] = fits[i].llf;
-  std::vector<char> moved(m, 0);
-  std::vector<std::vector<std::size_t>> nested(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    const Task& t = tasks[i];
-    if (t.p > 0) nested[i].push_back(slot(t.trend_index, t.p - 1, t.q));
-    if (t.q > 0) nested[i].push_back(slot(t.trend_index, t.p, t.q - 1));
-    if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
-      nested[i].push_back(slot(1 - t.trend_index, t.p, t.q));
+  if (restarts) {
+    std::vector<double> settled(m);
+    for (std::size_t i = 0; i < m; ++i) settled[i] = fits[i].llf;
+    std::vector<char> moved(m, 0);
+    std::vector<std::vector<std::size_t>> nested(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      const Task& t = tasks[i];
+      if (t.p > 0) nested[i].push_back(slot(t.trend_index, t.p - 1, t.q));
+      if (t.q > 0) nested[i].push_back(slot(t.trend_index, t.p, t.q - 1));
+      if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
+        nested[i].push_back(slot(1 - t.trend_index, t.p, t.q));
+    }
+    run_task_graph(nested, std::vector<int>(priority.begin(), priority.begin() + m),
+                   [&](std::size_t i) {
+                     const Task& t = tasks[i];
+                     if (t.p + t.q == 0) return;
+                     std::vector<double> ar, ma;
+                     for (std::size_t from : nested[i]) {
+                       if (!moved[from]) continue;
+                       pad(fits[from], t.p, t.q, ar, ma);
+                       search_from(i, ar, ma, "warm from a nested candidate's restart");
+                     }
+                     if (!fits[i].at_unit_circle) {
+                       for (const ArmaStart& start : perturbed_starts(fits[i].ar, fits[i].ma))
+                         search_from(i, start.ar, start.ma, start.label);
+                     }
+                     moved[i] = fits[i].llf > settled[i];
+                   });
   }
-  run_task_graph(nested, std::vector<int>(priority.begin(), priority.begin() + m),
-                 [&](std::size_t i) {
-                   const Task& t = tasks[i];
-                   if (t.p + t.q == 0) return;
-                   std::vector<double> ar, ma;
-                   for (std::size_t from : nested[i]) {
-                     if (!moved[from]) continue;
-                     pad(fits[from], t.p, t.q, ar, ma);
-                     search_from(i, ar, ma, "warm from a nested candidate's restart");
-                   }
-                   if (!fits[i].at_unit_circle) {
-                     for (const ArmaStart& start : perturbed_starts(fits[i].ar, fits[i].ma))
-                       search_from(i, start.ar, start.ma, start.label);
-                   }
-                   moved[i] = fits[i].llf > settled[i];
-                 });
   parallel_for(m, [&](std::size_t i) { take_exact_verdict(y, fits[i]); });
   return fits;
 }

@@ -90,7 +90,8 @@ Identification identify(std::span<const double> x_in, const IdentifyOptions& opt
   if (options.fit_with_constant) trend_flags.push_back(true);
   const bool trends[2] = {trend_flags[0], trend_flags.back()};
   out.candidates = fit_arma_grid(x, options.max_p, options.max_q,
-                                 std::span<const bool>(trends, trend_flags.size()), options.stop);
+                                 std::span<const bool>(trends, trend_flags.size()),
+                                 options.restarts, options.stop);
   out.best = best_fit(out.candidates, options.criterion);
 
   // Study's least-squares AR(1): regression of a_{i+1} on a_i, a centered.

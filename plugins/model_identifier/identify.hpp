@@ -24,7 +24,10 @@ struct IdentifyOptions {
   PacfMethod pacf_method = PacfMethod::kYuleWalker;
   bool fit_without_constant = true;  // trend "n" candidates
   bool fit_with_constant = true;     // trend "c" candidates
-  StopCheck stop;                    // asked during the fits (empty: never stop)
+  // Perturbed restarts of multi-modal optima (perturbed_starts.hpp): higher
+  // maxima on some candidates, at about twice the time of the fits.
+  bool restarts = true;
+  StopCheck stop;  // asked during the fits (empty: never stop)
 };
 
 // Kalman split of the noise for x_k = phi x_{k-1} + w_k (var q),

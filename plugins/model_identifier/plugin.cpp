@@ -62,6 +62,7 @@ model_identifier::IdentifyOptions options_from(const driftflow::Params& p) {
   o.adf_maxlag = static_cast<int>(p.get<std::int64_t>("adf_maxlag"));
   o.acf_lags = static_cast<int>(p.get<std::int64_t>("acf_lags"));
   o.pacf_method = p.get_enum<PacfMethod>("pacf_method");
+  o.restarts = p.get<bool>("restarts");
   return o;
 }
 
@@ -287,6 +288,9 @@ driftflow::PluginInfo describe() {
             "yw: Yule-Walker, adjusted autocovariances (statsmodels default); ywm: biased; ols")
           .one_of({"yw", "ywm", "ols"}),
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
+      param("restarts", ParamType::kBool, "true",
+            "restart the ARMA searches whose optimum has nearly cancelling roots or a root "
+            "near the unit circle: higher maxima on some candidates, about twice the time"),
       param("on_stop", ParamType::kString, "finish",
             "on a stop request (Ctrl-C): finish identifies what arrived (the end of a live "
             "capture); abandon gives up the fits at once, without a result")

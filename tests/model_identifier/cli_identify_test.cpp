@@ -35,6 +35,44 @@ TEST(CliIdentify, Ar2SeriesMatchesStatsmodels) {
   EXPECT_EQ(j["candidates"].size(), 32u);
 }
 
+// --no-restarts (the node's restarts = false) runs the grid's searches
+// alone; the restarts only add searches after them, so every candidate's
+// maximum is at least as high with them. On the ARMA(1,1) series they lift
+// ARMA(3,3) trend c far enough for AIC to pick it; without them the choice
+// is statsmodels' ARMA(1,1).
+TEST(CliIdentify, RestartsOnlyRaiseMaximaAndCanBeSwitchedOff) {
+  const auto& ref = reference()["series"]["arma11"];
+  const auto x = ref["values"].get<std::vector<double>>();
+  const driftflow::testing::ScratchDir dir("cli_restarts");
+  const auto csv = dir / "arma11.csv";
+  driftflow::testing::write_column(csv, x);
+  auto identify = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"identify", csv.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = driftflow::testing::run_cli(args, {.merge_stderr = false});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto with = identify({});
+  const auto without = identify({"--no-restarts"});
+  EXPECT_EQ(without["best"]["p"], ref["best"]["p"]);
+  EXPECT_EQ(without["best"]["q"], ref["best"]["q"]);
+  EXPECT_EQ(without["best"]["trend"], ref["best"]["trend"]);
+  EXPECT_EQ(with["best"]["p"], 3);
+  EXPECT_EQ(with["best"]["q"], 3);
+  ASSERT_EQ(with["candidates"].size(), without["candidates"].size());
+  int higher = 0;
+  for (std::size_t i = 0; i < with["candidates"].size(); ++i) {
+    const auto& a = with["candidates"][i];
+    const auto& b = without["candidates"][i];
+    const std::string won = b["start_won"];
+    EXPECT_EQ(won.find("restart"), std::string::npos) << i << ": " << won;
+    EXPECT_GE(a["llf"].get<double>(), b["llf"].get<double>()) << i;
+    if (a["llf"].get<double>() > b["llf"].get<double>() + 1e-6) ++higher;
+  }
+  EXPECT_GT(higher, 0);
+}
+
 // The same series as raw float64 (what a logger writes) gives the same
 // identification as its text, with --format or by the .f64 extension; a
 // binary record of two interleaved channels gives its second channel by

@@ -35,15 +35,19 @@ int identify_verb(const std::vector<std::string>& args) {
       "max-p", po::value(&max_p), "largest AR order (default 3)")("max-q", po::value(&max_q),
                                                                   "largest MA order (default 3)")(
       "criterion", po::value(&criterion), "aic or bic (default aic)")(
-      "center", "remove the mean before the analysis");
+      "center", "remove the mean before the analysis")(
+      "no-restarts",
+      "no perturbed restarts of the ARMA searches (about twice as fast; some candidates' "
+      "maxima lower)");
   add_graph_options(description, options);
   po::positional_options_description positional;
   positional.add("file", 1);
   po::variables_map vm;
-  if (auto code = parse_verb_args(args,
-                                  "driftflow identify FILE [--format csv|f32|f64] [--column K] "
-                                  "[--max-p 3] [--max-q 3] [--criterion aic|bic] [--center]",
-                                  description, positional, vm)) {
+  if (auto code = parse_verb_args(
+          args,
+          "driftflow identify FILE [--format csv|f32|f64] [--column K] "
+          "[--max-p 3] [--max-q 3] [--criterion aic|bic] [--center] [--no-restarts]",
+          description, positional, vm)) {
     return *code;
   }
   // Of a binary record, --column picks one of its interleaved channels.
@@ -82,6 +86,8 @@ int identify_verb(const std::vector<std::string>& args) {
         << "  param { key: \"max_q\" value: \"" << max_q << "\" }\n"
         << "  param { key: \"criterion\" value: " << quoted(criterion) << " }\n"
         << "  param { key: \"center\" value: \"" << (vm.count("center") ? "true" : "false")
+        << "\" }\n"
+        << "  param { key: \"restarts\" value: \"" << (vm.count("no-restarts") ? "false" : "true")
         << "\" } }\n"
         << "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"passed\"\n"
         << "  param { key: \"quiet\" value: \"true\" } }\n";
