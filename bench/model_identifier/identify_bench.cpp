@@ -7,7 +7,8 @@
 //
 // With DRIFTFLOW_IDENTIFY_SERIES=name=file,name=file (one value per line),
 // the whole identification of each of those series is registered as well
-// (BM_Identify/<name>): ratio_table.py beside this file writes the series,
+// (BM_Identify/<name>, and BM_IdentifyNoRestarts/<name> without the
+// perturbed restarts): ratio_table.py beside this file writes the series,
 // times statsmodels on them and runs this in the same run.
 #include <benchmark/benchmark.h>
 
@@ -100,16 +101,21 @@ void register_series_from_environment() {
     std::ifstream in(item.substr(eq + 1));
     for (double v; in >> v;) x->push_back(v);
     if (x->empty()) continue;
-    benchmark::RegisterBenchmark(
-        ("BM_Identify/" + item.substr(0, eq)).c_str(),
-        [x](benchmark::State& state) {
-          model_identifier::IdentifyOptions options;
-          for (auto _ : state) {
-            benchmark::DoNotOptimize(model_identifier::identify(*x, options));
-          }
-        })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
+    // BM_Identify: the defaults; BM_IdentifyNoRestarts: without the
+    // perturbed restarts (restarts = false, driftflow identify --no-restarts).
+    for (const bool restarts : {true, false}) {
+      benchmark::RegisterBenchmark(
+          ((restarts ? "BM_Identify/" : "BM_IdentifyNoRestarts/") + item.substr(0, eq)).c_str(),
+          [x, restarts](benchmark::State& state) {
+            model_identifier::IdentifyOptions options;
+            options.restarts = restarts;
+            for (auto _ : state) {
+              benchmark::DoNotOptimize(model_identifier::identify(*x, options));
+            }
+          })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   }
 }
 

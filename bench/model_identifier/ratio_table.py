@@ -12,7 +12,8 @@ Work on each series, as the C++ side's identify() with default options:
   ARIMA(x, order=(p, 0, q), trend=t).fit() for p, q in 0..3, t in n, c;
   the best model's test_serial_correlation("ljungbox").
 statsmodels runs first on every series, then bench_model_identifier times
-ours (BM_Identify/<name>, DRIFTFLOW_IDENTIFY_SERIES) on the same samples.
+ours (BM_Identify/<name>, DRIFTFLOW_IDENTIFY_SERIES) on the same samples, and
+ours without the perturbed restarts (BM_IdentifyNoRestarts/<name>).
 Both are wall-clock times (ours uses both cores; statsmodels one); the
 statsmodels CPU time is printed too.
 
@@ -94,15 +95,19 @@ def main():
             print(f"statsmodels {name}: {rows[-1][2]:.2f} s", file=sys.stderr, flush=True)
         env = dict(os.environ, DRIFTFLOW_IDENTIFY_SERIES=",".join(files))
         out = subprocess.run([os.path.join(BUILD, "bench", "model_identifier", "bench_model_identifier"),
-                              "--benchmark_filter=BM_Identify/", "--benchmark_format=json"],
+                              "--benchmark_filter=BM_Identify(NoRestarts)?/", "--benchmark_format=json"],
                              env=env, check=True, capture_output=True, text=True).stdout
-    ours = {b["name"].split("/")[1].split("/")[0]: b["real_time"] / 1e3 for b in json.loads(out)["benchmarks"]}
+    ours, no_restarts = {}, {}
+    for b in json.loads(out)["benchmarks"]:
+        kind, name = b["name"].split("/")[:2]
+        (ours if kind == "BM_Identify" else no_restarts)[name] = b["real_time"] / 1e3
     print(f"statsmodels {statsmodels.__version__}, numpy {np.__version__}; wall-clock seconds; "
           f"{os.cpu_count()} cores\n")
-    print("| series | n | statsmodels | statsmodels CPU | ours | ratio |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    print("| series | n | statsmodels | statsmodels CPU | ours | ratio | ours, no restarts | ratio |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for name, n, wall, cpu in rows:
-        print(f"| {name} | {n} | {wall:.2f} s | {cpu:.2f} s | {ours[name]:.3f} s | {wall / ours[name]:.0f}x |")
+        print(f"| {name} | {n} | {wall:.2f} s | {cpu:.2f} s | {ours[name]:.3f} s | {wall / ours[name]:.0f}x "
+              f"| {no_restarts[name]:.3f} s | {wall / no_restarts[name]:.0f}x |")
 
 
 if __name__ == "__main__":
