@@ -274,7 +274,8 @@ bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double
 void take_exact_verdict(std::span<const double> y, ArmaFit& fit) {
   const int k = fit.p + fit.q;
   if (k == 0 || k > kTangents) return;
-  CandidateSearch search(y, fit.p, fit.q, fit.constant, {});
+  const StopCheck never;  // CandidateSearch keeps a reference: it must outlive the search
+  CandidateSearch search(y, fit.p, fit.q, fit.constant, never);
   std::vector<double> x, gradient(static_cast<std::size_t>(k));
   if (!search.unconstrained(fit.ar, fit.ma, x)) return;
   search.value_and_gradient(x, gradient);

@@ -30,7 +30,8 @@ struct ArmaFit {
   // attained; converged is then false.
   bool at_unit_circle = false;
   // Infinity norm of d(-llf/n)/d(unconstrained parameters) at the end:
-  // exact from fit_arma_grid (take_exact_verdict), else central differences.
+  // exact from fit_arma_grid where p + q <= 6 (take_exact_verdict; then
+  // converged is this norm < 1e-6), else the search's central differences.
   double gradient_norm = 0;
   int iterations = 0;
   int evaluations = 0;    // likelihood evaluations spent, every start included

@@ -25,7 +25,7 @@ struct IdentifyOptions {
   bool fit_without_constant = true;  // trend "n" candidates
   bool fit_with_constant = true;     // trend "c" candidates
   // Perturbed restarts of multi-modal optima (perturbed_starts.hpp): higher
-  // maxima on some candidates, at about twice the time of the fits.
+  // maxima on some candidates, at up to twice the time of the fits.
   bool restarts = true;
   StopCheck stop;  // asked during the fits (empty: never stop)
 };

@@ -43,11 +43,14 @@ std::vector<double> negated(std::span<const double> v) {
   return out;
 }
 
-// Replaces roots[i] (and, when complex, its conjugate) by `to`.
+bool is_real(Complex root) { return std::abs(root.imag()) <= 1e-12; }
+
+// Replaces roots[i] (and, when complex, its conjugate) by `to` (and its
+// conjugate); `to` is real where roots[i] is.
 void replace_root(std::vector<Complex>& roots, std::size_t i, Complex to) {
   const Complex was = roots[i];
   roots[i] = to;
-  if (std::abs(was.imag()) > 1e-12) {
+  if (!is_real(was)) {
     std::size_t partner = roots.size();
     double best = 1e300;
     for (std::size_t j = 0; j < roots.size(); ++j) {
@@ -80,7 +83,10 @@ std::vector<ArmaStart> perturbed_starts(std::span<const double> ar, std::span<co
       if (const double d = std::abs(ar_roots[i] - ma_roots[j]); d < closest)
         closest = d, best_i = i, best_j = j;
   if (closest < kCancellingDistance) {
-    const Complex pair = 0.5 * (ar_roots[best_i] + ma_roots[best_j]);
+    // Where a pair, the midpoint; where either root is real (the other then
+    // has no conjugate to move with it), the real part of it.
+    Complex pair = 0.5 * (ar_roots[best_i] + ma_roots[best_j]);
+    if (is_real(ar_roots[best_i]) || is_real(ma_roots[best_j])) pair = pair.real();
     for (const auto& [to, label] :
          {std::pair<Complex, const char*>{0.0, "restart: cancelling roots removed"},
           std::pair<Complex, const char*>{-pair, "restart: cancelling roots reflected"}}) {

@@ -10,7 +10,7 @@
 //   maxima).
 // For such an optimum the restarts are the same polynomials with the pair
 // moved to 0 (removed) and reflected to the opposite side, or with the
-// root pulled inside, to 0.9 of its modulus. Deterministic, so a fit is
+// root pulled inside, to modulus 0.9. Deterministic, so a fit is
 // reproducible.
 #include <span>
 #include <vector>

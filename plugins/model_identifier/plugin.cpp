@@ -290,7 +290,7 @@ driftflow::PluginInfo describe() {
       param("center", ParamType::kBool, "false", "remove the window mean before the analysis"),
       param("restarts", ParamType::kBool, "true",
             "restart the ARMA searches whose optimum has nearly cancelling roots or a root "
-            "near the unit circle: higher maxima on some candidates, about twice the time"),
+            "near the unit circle: higher maxima on some candidates, up to twice the time"),
       param("on_stop", ParamType::kString, "finish",
             "on a stop request (Ctrl-C): finish identifies what arrived (the end of a live "
             "capture); abandon gives up the fits at once, without a result")

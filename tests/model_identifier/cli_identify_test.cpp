@@ -60,6 +60,7 @@ TEST(CliIdentify, RestartsOnlyRaiseMaximaAndCanBeSwitchedOff) {
   EXPECT_EQ(without["best"]["trend"], ref["best"]["trend"]);
   EXPECT_EQ(with["best"]["p"], 3);
   EXPECT_EQ(with["best"]["q"], 3);
+  EXPECT_EQ(with["best"]["trend"], "c");
   ASSERT_EQ(with["candidates"].size(), without["candidates"].size());
   int higher = 0;
   for (std::size_t i = 0; i < with["candidates"].size(); ++i) {

@@ -117,14 +117,15 @@ TEST(ProfileGradient, ThroughTheTransformIsTheGradientInTheSearchParameters) {
 }
 
 TEST(ConstrainStationaryJacobian, ValuesAreTheTransformsAndDerivativesItsSlopes) {
-  // Order 1 in closed form: phi = u / sqrt(1 + u^2), d phi / du = (1 + u^2)^(-3/2).
+  // Order 1 in closed form (statsmodels' sign): phi = -u / sqrt(1 + u^2),
+  // d phi / du = -(1 + u^2)^(-3/2).
   for (double u : {-3.0, -0.5, 0.0, 0.25, 40.0}) {
     double phi, jac, plain;
     constrain_stationary_jacobian(std::span(&u, 1), std::span(&phi, 1), std::span(&jac, 1));
     constrain_stationary(std::span(&u, 1), std::span(&plain, 1));
     EXPECT_EQ(phi, plain);
-    EXPECT_NEAR(std::abs(phi), std::abs(u) / std::sqrt(1 + u * u), 1e-15);
-    EXPECT_NEAR(std::abs(jac), std::pow(1 + u * u, -1.5), 1e-15);
+    EXPECT_NEAR(phi, -u / std::sqrt(1 + u * u), 1e-15);
+    EXPECT_NEAR(jac, -std::pow(1 + u * u, -1.5), 1e-15);
   }
   // Order 5 against central differences.
   const std::vector<double> u{0.4, -1.1, 0.7, 2.5, -0.3};

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -51,11 +52,29 @@ TEST(PerturbedStarts, ComplexPairIsReplacedWithItsConjugate) {
   const std::vector<double> ar{2 * ra * std::cos(wa), -ra * ra};
   const std::vector<double> ma{-2 * rm * std::cos(wm), rm * rm};
   const std::vector<ArmaStart> starts = perturbed_starts(ar, ma);
-  ASSERT_GE(starts.size(), 1u);
+  ASSERT_EQ(starts.size(), 2u);
   // Removed: both conjugates of each pair at 0, so every coefficient is 0.
   EXPECT_STREQ(starts[0].label, "restart: cancelling roots removed");
   expect_coefficients(starts[0].ar, {0.0, 0.0}, "removed ar ");
   expect_coefficients(starts[0].ma, {0.0, 0.0}, "removed ma ");
+  // Reflected: both polynomials get the pair -m, -conj(m), m the midpoint of
+  // the two roots: 1 + 2 Re(m) z + |m|^2 z^2.
+  const std::complex<double> m = 0.5 * (std::polar(ra, wa) + std::polar(rm, wm));
+  EXPECT_STREQ(starts[1].label, "restart: cancelling roots reflected");
+  expect_coefficients(starts[1].ar, {-2 * m.real(), -std::norm(m)}, "reflected ar ");
+  expect_coefficients(starts[1].ma, {2 * m.real(), std::norm(m)}, "reflected ma ");
+}
+
+TEST(PerturbedStarts, RealRootNearAComplexOneMovesToARealPlace) {
+  // AR root 0.7 (real), MA pair 0.7 +- 0.05i (within 0.1 of it): the
+  // reflected start must keep real coefficients of a polynomial whose
+  // moved roots are real, -0.7 in the AR part and twice in the MA part.
+  const std::vector<double> ar{0.7};
+  const std::vector<double> ma{-1.4, 0.7 * 0.7 + 0.05 * 0.05};
+  const std::vector<ArmaStart> starts = perturbed_starts(ar, ma);
+  ASSERT_EQ(starts.size(), 2u);
+  expect_coefficients(starts[1].ar, {-0.7}, "reflected ar ");
+  expect_coefficients(starts[1].ma, {1.4, 0.49}, "reflected ma ");
 }
 
 TEST(PerturbedStarts, RootNearTheUnitCircleIsPulledInside) {
@@ -80,10 +99,13 @@ TEST(PerturbedStarts, NoneForAnOrdinaryOptimum) {
   EXPECT_TRUE(perturbed_starts(std::vector<double>{0.5, -0.2}, std::vector<double>{}).empty());
 }
 
-TEST(PerturbedStarts, EveryStartIsStationaryAndInvertible) {
+// On random stationary / invertible optima: a removed pair leaves a zero
+// root in both polynomials (their last coefficients 0), and every start
+// differs from the optimum it restarts.
+TEST(PerturbedStarts, RemovedPairsLeaveZeroRootsAndEveryStartMoves) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-4.0, 4.0);
-  int with_starts = 0;
+  int with_starts = 0, removed_total = 0;
   for (int trial = 0; trial < 500; ++trial) {
     const int p = 1 + trial % 3, q = 1 + (trial / 3) % 3;
     std::vector<double> x(static_cast<std::size_t>(p + q));
@@ -91,15 +113,28 @@ TEST(PerturbedStarts, EveryStartIsStationaryAndInvertible) {
     std::vector<double> ar(static_cast<std::size_t>(p)), ma(static_cast<std::size_t>(q));
     constrain_stationary(std::span(x).subspan(0, p), ar);
     constrain_stationary(std::span(x).subspan(p, q), ma);
+    ma = negated(ma);  // theta of an invertible 1 + theta(z), as the search's
+    int removed = 0;
     for (const ArmaStart& s : perturbed_starts(ar, ma)) {
       ++with_starts;
       ASSERT_EQ(s.ar.size(), ar.size());
       ASSERT_EQ(s.ma.size(), ma.size());
-      EXPECT_TRUE(is_stationary(s.ar)) << s.label;
-      EXPECT_TRUE(is_stationary(negated(s.ma))) << s.label;
+      double moved = 0;
+      for (std::size_t i = 0; i < ar.size(); ++i)
+        moved = std::max(moved, std::abs(s.ar[i] - ar[i]));
+      for (std::size_t i = 0; i < ma.size(); ++i)
+        moved = std::max(moved, std::abs(s.ma[i] - ma[i]));
+      EXPECT_GT(moved, 1e-6) << s.label;
+      if (std::string(s.label) == "restart: cancelling roots removed") {
+        ++removed;
+        EXPECT_NEAR(s.ar.back(), 0.0, 1e-12);
+        EXPECT_NEAR(s.ma.back(), 0.0, 1e-12);
+      }
     }
+    removed_total += removed;
   }
   EXPECT_GT(with_starts, 50);  // the draws do reach both shapes
+  EXPECT_GT(removed_total, 5);
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ int identify_verb(const std::vector<std::string>& args) {
       "criterion", po::value(&criterion), "aic or bic (default aic)")(
       "center", "remove the mean before the analysis")(
       "no-restarts",
-      "no perturbed restarts of the ARMA searches (about twice as fast; some candidates' "
+      "no perturbed restarts of the ARMA searches (up to twice as fast; some candidates' "
       "maxima lower)");
   add_graph_options(description, options);
   po::positional_options_description positional;
