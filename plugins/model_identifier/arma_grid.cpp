@@ -149,11 +149,10 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     std::vector<double> settled(m);
     for (std::size_t i = 0; i < m; ++i) settled[i] = fits[i].llf;
     std::vector<char> moved(m, 0);
-    std::vector<std::vector<std::size_t>> nested(m);
+    // The warm starts' neighbours, and for trend c the same order of trend n.
+    std::vector<std::vector<std::size_t>> nested(after.begin(), after.begin() + m);
     for (std::size_t i = 0; i < m; ++i) {
       const Task& t = tasks[i];
-      if (t.p > 0) nested[i].push_back(slot(t.trend_index, t.p - 1, t.q));
-      if (t.q > 0) nested[i].push_back(slot(t.trend_index, t.p, t.q - 1));
       if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
         nested[i].push_back(slot(1 - t.trend_index, t.p, t.q));
     }

@@ -33,6 +33,24 @@ void check_orders(std::span<const double> phi, std::span<const double> theta, in
 
 const double kLog2Pi = std::log(2.0 * std::numbers::pi);
 
+// The filter's sums to the profile: the GLS mean (with a constant, shifted
+// back by ybar) and sigma^2 concentrated out. S is double, or Dual for
+// profile_gradient, which carries the derivatives through the same steps.
+template <class S>
+void concentrate(const arma_filter::SumsOf<S>& sums, double n, double ybar, bool constant,
+                 double& mean, S& sigma2, S& llf) {
+  using std::log;
+  S ssq = sums.syy;
+  mean = 0;
+  if (constant) {
+    const S delta = sums.sy1 / sums.s11;
+    mean = ybar + value(delta);
+    ssq = sums.syy - delta * sums.sy1;
+  }
+  sigma2 = ssq / n;
+  llf = -0.5 * n * (kLog2Pi + 1.0 + log(sigma2)) - 0.5 * sums.logf;
+}
+
 }  // namespace
 
 ArmaLikelihood::ArmaLikelihood(std::span<const double> y, int p, int q, bool constant)
@@ -86,15 +104,7 @@ void ArmaLikelihood::profiles(std::span<const double> phis, std::span<const doub
     arma_filter::run_filters(systems, lanes, y_, ybar, constant_, sums);
     for (int l = 0; l < lanes; ++l) {
       Profile& profile = out[first + static_cast<std::size_t>(l)];
-      double ssq = sums[l].syy;
-      profile.mean = 0;
-      if (constant_) {
-        const double delta = sums[l].sy1 / sums[l].s11;
-        profile.mean = ybar + delta;
-        ssq = sums[l].syy - delta * sums[l].sy1;
-      }
-      profile.sigma2 = ssq / n;
-      profile.llf = -0.5 * n * (kLog2Pi + 1.0 + std::log(profile.sigma2)) - 0.5 * sums[l].logf;
+      concentrate(sums[l], n, ybar, constant_, profile.mean, profile.sigma2, profile.llf);
     }
   }
 }
@@ -125,17 +135,9 @@ ArmaLikelihood::Profile ArmaLikelihood::profile_gradient(std::span<const double>
     for (int j = 0; j < k; ++j) s.sel[i + 1].d[j] = dtheta[i * kk + j];
   }
   const arma_filter::SumsOf<Dual> sums = arma_filter::run_tangent_filter(s, y_, ybar_, constant_);
-  // ArmaLikelihood::profiles' arithmetic, on dual numbers.
-  const double n = static_cast<double>(y_.size());
   Profile out;
-  Dual ssq = sums.syy;
-  if (constant_) {
-    const Dual delta = sums.sy1 / sums.s11;
-    out.mean = ybar_ + delta.v;
-    ssq = sums.syy - delta * sums.sy1;
-  }
-  const Dual sigma2 = ssq / n;
-  const Dual llf = -0.5 * n * (kLog2Pi + 1.0 + log(sigma2)) - 0.5 * sums.logf;
+  Dual sigma2, llf;
+  concentrate(sums, static_cast<double>(y_.size()), ybar_, constant_, out.mean, sigma2, llf);
   out.sigma2 = sigma2.v;
   out.llf = llf.v;
   for (std::size_t j = 0; j < kk; ++j) gradient[j] = llf.d[j];

@@ -12,20 +12,28 @@
 namespace model_identifier::test {
 namespace {
 
+// `driftflow identify` on a fixture series written as a one-column CSV in
+// `dir`, with `extra` arguments: its identify.json (stdout is only the
+// JSON; what the graph logs goes to stderr).
+nlohmann::json identify_series(const std::filesystem::path& dir, const std::string& name,
+                               const std::vector<std::string>& extra = {}) {
+  const auto csv = dir / (name + ".csv");
+  driftflow::testing::write_column(
+      csv, reference()["series"][name]["values"].get<std::vector<double>>());
+  std::vector<std::string> args{"identify", csv.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = driftflow::testing::run_cli(args, {.merge_stderr = false});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
 // AR(2): a series whose best order statsmodels' fits find (on ARMA(1,1)
 // our restarts find a higher ARMA(3,3) maximum, see reference_test.cpp).
 TEST(CliIdentify, Ar2SeriesMatchesStatsmodels) {
   const auto& ref = reference()["series"]["ar2"];
-  const auto x = ref["values"].get<std::vector<double>>();
   const driftflow::testing::ScratchDir dir("cli_ar2");
-  const auto csv = dir / "ar2.csv";
-  driftflow::testing::write_column(csv, x);
-  // stdout is only the JSON; what the graph logs goes to stderr.
-  const auto r = driftflow::testing::run_cli({"identify", csv.string()}, {.merge_stderr = false});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string& text = r.out;
-  const auto j = nlohmann::json::parse(text);
-  EXPECT_EQ(j["n"].get<std::size_t>(), x.size());
+  const auto j = identify_series(dir, "ar2");
+  EXPECT_EQ(j["n"].get<std::size_t>(), ref["values"].size());
   EXPECT_EQ(j["best"]["p"], ref["best"]["p"]);
   EXPECT_EQ(j["best"]["q"], ref["best"]["q"]);
   EXPECT_EQ(j["best"]["trend"], ref["best"]["trend"]);
@@ -42,19 +50,9 @@ TEST(CliIdentify, Ar2SeriesMatchesStatsmodels) {
 // is statsmodels' ARMA(1,1).
 TEST(CliIdentify, RestartsOnlyRaiseMaximaAndCanBeSwitchedOff) {
   const auto& ref = reference()["series"]["arma11"];
-  const auto x = ref["values"].get<std::vector<double>>();
   const driftflow::testing::ScratchDir dir("cli_restarts");
-  const auto csv = dir / "arma11.csv";
-  driftflow::testing::write_column(csv, x);
-  auto identify = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args{"identify", csv.string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    const auto r = driftflow::testing::run_cli(args, {.merge_stderr = false});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return nlohmann::json::parse(r.out);
-  };
-  const auto with = identify({});
-  const auto without = identify({"--no-restarts"});
+  const auto with = identify_series(dir, "arma11");
+  const auto without = identify_series(dir, "arma11", {"--no-restarts"});
   EXPECT_EQ(without["best"]["p"], ref["best"]["p"]);
   EXPECT_EQ(without["best"]["q"], ref["best"]["q"]);
   EXPECT_EQ(without["best"]["trend"], ref["best"]["trend"]);
