@@ -125,7 +125,16 @@ node { name: "identify" plugin: "model_identifier" input_stream: "in:raw" output
 node { name: "sink" plugin: "null_sink" input_stream: "passed" param { key: "quiet" value: "true" } }
 )";
   testing::Child child = start(dir, graph);
-  std::this_thread::sleep_for(300ms);
+  // The first Ctrl-C must find the identifier draining, so it waits for
+  // the source to have sent the whole file (its closing log line): a fixed
+  // delay was sometimes shorter than an ASan build's start-up, and the
+  // first signal then ended a graph that had read nothing.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (testing::read_text(dir / "log.txt").find("static_sim_100hz.csv: 12000 samples") ==
+             std::string::npos &&
+         testing::running(child) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
   ASSERT_TRUE(testing::running(child)) << testing::read_text(dir / "log.txt");
   ::kill(child.pid, SIGINT);
   std::this_thread::sleep_for(100ms);
