@@ -25,25 +25,36 @@ Mat companion(const System& s) {
 }
 
 LyapunovSolver::LyapunovSolver(const System& s) : r_(s.r) {
-  const Mat t = companion(s);
   const int r = r_;
-  Square a = Square::Identity(r * r, r * r);
-  for (int j = 0; j < r; ++j)
-    for (int i = 0; i < r; ++i)
-      for (int l = 0; l < r; ++l)
-        for (int k = 0; k < r; ++k) a(j * r + i, l * r + k) -= t(i, k) * t(j, l);
+  const int m = r * (r + 1) / 2;
+  Square a = Square::Identity(m, m);
+  // (T P T')(i, j) = sum of T(i, k) T(j, l) P(k, l) over the nonzeros of
+  // rows i and j: T(i, 0) = phi_i and T(i, i + 1) = 1.
+  for (int i = 0; i < r; ++i) {
+    for (int j = i; j < r; ++j) {
+      const int row = unknown(i, j);
+      const int col_i[2] = {0, i + 1}, col_j[2] = {0, j + 1};
+      const double t_i[2] = {s.phi[i], 1.0}, t_j[2] = {s.phi[j], 1.0};
+      for (int u = 0; u < 2; ++u) {
+        if (col_i[u] >= r) continue;
+        for (int v = 0; v < 2; ++v) {
+          if (col_j[v] < r) a(row, unknown(col_i[u], col_j[v])) -= t_i[u] * t_j[v];
+        }
+      }
+    }
+  }
   lu_.compute(a);
 }
 
 Mat LyapunovSolver::solve(const Mat& rhs) const {
   const int r = r_;
-  Column b(r * r);
-  for (int j = 0; j < r; ++j)
-    for (int i = 0; i < r; ++i) b[j * r + i] = rhs(i, j);
+  Column b(r * (r + 1) / 2);
+  for (int i = 0; i < r; ++i)
+    for (int j = i; j < r; ++j) b[unknown(i, j)] = 0.5 * (rhs(i, j) + rhs(j, i));
   const Column v = lu_.solve(b);
   Mat p(r, r);
-  for (int j = 0; j < r; ++j)
-    for (int i = 0; i < r; ++i) p(i, j) = 0.5 * (v[j * r + i] + v[i * r + j]);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j) p(i, j) = v[unknown(i, j)];
   return p;
 }
 
@@ -108,7 +119,7 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
       // Filter::update with by_f = x * inv_f.
       const double vy = yt - shift - ay[l][0];
       sums[l].syy += vy * vy * inv_f;
-      logf[l].add(t, fl);
+      logf[l].add(fl);
       const double a0 = ay[l][0];
       for (int i = 0; i < R; ++i)
         ay[l][i] = phi[l][i] * a0 + (i + 1 < R ? ay[l][i + 1] : 0.0) + k[l][i] * vy;

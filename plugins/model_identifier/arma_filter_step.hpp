@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <utility>
 
 #include "arma_filter.hpp"
 #include "dual.hpp"
@@ -21,16 +22,25 @@ using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, 
 // The companion transition T of `s`.
 Mat companion(const System& s);
 
-// Solves P = T P T' + Q for P (symmetrized) with Q given:
-// vec(P) = (I - T (x) T)^-1 vec(Q), one LU for every Q. On the stack, at
-// most 81 x 81: no allocation per likelihood evaluation.
+// Solves P = T P T' + Q for P with Q symmetric (every Q here is: R R' and
+// the right-hand sides of its derivatives). The unknowns are P's upper
+// triangle, r (r + 1) / 2 of them instead of vec(P)'s r^2, and each row of
+// the system has at most four entries besides its one, since the companion
+// T has two nonzeros per row: for ARMA(3,3) (r = 4) a 10 x 10 LU instead of
+// 16 x 16, a quarter of the work. One LU for every Q. On the stack, at
+// most 45 x 45: no allocation per likelihood evaluation.
 class LyapunovSolver {
  public:
   explicit LyapunovSolver(const System& s);
   Mat solve(const Mat& q) const;
 
  private:
-  static constexpr int kMaxUnknowns = kMaxState * kMaxState;
+  static constexpr int kMaxUnknowns = kMaxState * (kMaxState + 1) / 2;
+  // The unknown of P(i, j) = P(j, i): the upper triangle row by row.
+  int unknown(int i, int j) const {
+    if (i > j) std::swap(i, j);
+    return i * r_ - i * (i - 1) / 2 + (j - i);
+  }
   using Square =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
   using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
@@ -49,21 +59,16 @@ Mat stationary_covariance(const System& s);
 // companion-form density, with 64 within 1e-5.
 constexpr std::size_t kRiccatiSteps = 64;
 
-// Sum of log F_t: one log per step for the first steps, then one log per
-// block of products. F_t >= 1 (P_t >= R R', R_0 = 1), so a product of a
-// block never underflows; it is flushed before it could overflow.
+// Sum of log F_t: one log per block of 16 products. F_t >= 1 (P_t >=
+// R R', R_0 = 1), so a product never underflows; it is flushed once above
+// 1e150, before it could overflow (an F_t above 1e158 would need a
+// variance no stationary model of the transform's domain reaches).
 // Of doubles or of dual numbers (S).
 template <class S>
 struct LogSumOf {
-  static constexpr std::size_t kExactSteps = kRiccatiSteps;
   S sum = 0, product = 1;
   int pending = 0;
-  void add(std::size_t t, const S& f) {
-    using std::log;
-    if (t < kExactSteps) {
-      sum += log(f);
-      return;
-    }
+  void add(const S& f) {
     product *= f;
     if (++pending == 16 || value(product) > 1e150) flush();
   }
@@ -131,7 +136,7 @@ struct Filter {
               ByF by_f, double* raw, double* fvals) {
     const S vy = y[step] - shift - ay[0];
     sums.syy += by_f(vy * vy);
-    logf.add(step, f);
+    logf.add(f);
     if (raw) raw[step] = value(vy);
     if (fvals) fvals[step] = value(f);
     const S a0 = ay[0];
@@ -172,23 +177,27 @@ struct Filter {
     std::size_t t = next;
     bool steady = false;
     while (t < n && !steady && t < kRiccatiSteps) {
+      // One division per step, products with 1/F after it: a division
+      // costs several multiplications, and a step had r^2 + r + 3 of them.
       const S f = p[0][0] + noise;
+      const S inv_f = 1.0 / f;
       for (int i = 0; i < R; ++i) m[i] = p[i][0];
-      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) / f;
+      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) * inv_f;
       if (t == 0) {
         for (int i = 0; i < R; ++i) wv[i] = k[i] * f;
-        mm = -1.0 / f;
+        mm = -inv_f;
       } else {
         const S w0 = wv[0];
-        mm += mm * mm * w0 * w0 / f_prev;
+        mm += mm * mm * w0 * w0 * inv_f_prev;
         for (int i = 0; i < R; ++i)
           wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : S(0.0)) - k[i] * w0;
       }
       f_prev = f;
+      inv_f_prev = inv_f;
       update(
-          y, t, shift, ones, f, [&f](const S& x) { return x / f; }, raw, fvals);
+          y, t, shift, ones, f, [&inv_f](const S& x) { return x * inv_f; }, raw, fvals);
       for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
+        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] * inv_f;
       for (int j = 0; j < R; ++j)
         for (int i = 0; i < R; ++i)
           tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : S(0.0));
