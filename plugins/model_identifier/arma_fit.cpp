@@ -247,23 +247,31 @@ ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool fr
   return fit;
 }
 
-bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
-                 std::span<const double> ma, const std::string& label, bool only_if_better,
-                 const StopCheck& stop) {
-  CandidateSearch search(y, fit.p, fit.q, fit.constant, stop);
+ArmaSearch search_arma(std::span<const double> y, const ArmaFit& of, std::span<const double> ar,
+                       std::span<const double> ma, const StopCheck& stop) {
+  CandidateSearch search(y, of.p, of.q, of.constant, stop);
+  ArmaSearch out;
   std::vector<double> x0;
-  if (!search.unconstrained(ar, ma, x0)) return false;
-  const double current = -fit.llf / search.n();
-  ++fit.evaluations;
-  // only_if_better: a start no better than the optimum found is not
-  // searched from (it costs one evaluation); better by more than 1e-6 in
-  // llf: search.
-  if (only_if_better && !(search.value(x0) < current - 1e-6 / search.n())) return false;
+  if (!search.unconstrained(ar, ma, x0)) return out;
   const QuasiNewtonResult opt = search.search(x0);
+  out.ran = true;
+  out.evaluations = opt.evaluations;
+  out.value = opt.value;
+  out.n = search.n();
+  // Only an end above `of` can be taken: a fit only ever rises.
+  out.higher = opt.value < -of.llf / search.n();
+  if (out.higher) out.fit = search.result(opt);
+  return out;
+}
+
+bool take_search(ArmaFit& fit, ArmaSearch&& search, const char* label) {
+  if (!search.ran) return false;
+  // One evaluation more for the comparison with the optimum so far, as
+  // counted since the searches ran one after the other.
+  fit.evaluations += 1 + search.evaluations;
   ++fit.starts_tried;
-  fit.evaluations += opt.evaluations;
-  if (!(opt.value < current)) return false;
-  ArmaFit better = search.result(opt);
+  if (!search.higher || !(search.value < -fit.llf / search.n)) return false;
+  ArmaFit better = std::move(search.fit);
   better.evaluations = fit.evaluations;
   better.starts_tried = fit.starts_tried;
   better.start_won = label;

@@ -63,25 +63,37 @@ struct FitStopped : std::runtime_error {
 ArmaFit fit_arma(std::span<const double> y, int p, int q, bool constant, bool from_zeros = true,
                  const StopCheck& stop = {});
 
-// One more local search of `fit`'s candidate, from (ar, ma) (the orders of
-// fit); with only_if_better, run only when that start's likelihood beats
-// fit's optimum by more than 1e-6. Replaces fit (start_won = label) when it
-// ends higher, and then returns true.
-bool refine_arma(std::span<const double> y, ArmaFit& fit, std::span<const double> ar,
-                 std::span<const double> ma, const std::string& label, bool only_if_better,
-                 const StopCheck& stop = {});
+// One more local search of `of`'s candidate (its orders and trend) from
+// (ar, ma), kept apart from `of` so that several searches of one candidate
+// can run at once; take_search then keeps the best of them in a fixed
+// order, so the result does not depend on which finished first.
+struct ArmaSearch {
+  bool ran = false;     // false: (ar, ma) not stationary / invertible
+  int evaluations = 0;  // likelihood evaluations of the search
+  double value = 0;     // -llf / n where it ended
+  double n = 0;         // the samples
+  bool higher = false;  // ended above `of`'s optimum; then `fit` is that end
+  ArmaFit fit;
+};
+ArmaSearch search_arma(std::span<const double> y, const ArmaFit& of, std::span<const double> ar,
+                       std::span<const double> ma, const StopCheck& stop = {});
+
+// Counts `search` (its evaluations, one start) into fit, and replaces fit
+// by where it ended (start_won = label) when that is higher than fit now
+// is; then returns true.
+bool take_search(ArmaFit& fit, ArmaSearch&& search, const char* label);
 
 // fit.gradient_norm and fit.converged from the exact gradient at fit's
 // optimum (ArmaLikelihood::profile_gradient, p + q <= kTangents; else
 // unchanged) instead of the search's central differences: those cost less
 // per search step (arma_tangent_filter.hpp), the exact one is the verdict.
-// fit_arma and refine_arma leave it to the caller; fit_arma_grid takes it
+// fit_arma and search_arma leave it to the caller; fit_arma_grid takes it
 // on every candidate it returns.
 void take_exact_verdict(std::span<const double> y, ArmaFit& fit);
 
 // Every (p, q, trend) with p <= max_p, q <= max_q, trend in `trends`
 // (false = "n", true = "c"), ordered trend-major, then p, then q: fit_arma
-// from statsmodels' start for each, then warm starts (refine_arma) from the
+// from statsmodels' start for each, then warm starts (search_arma) from the
 // optima of the nested neighbours (p-1, q), (p, q-1) and of the other trend,
 // then (with `restarts`) restarts where an optimum is of a multi-modal shape
 // (perturbed_starts.hpp), their gains carried to the candidates that nest

@@ -1,6 +1,8 @@
 // fit_arma_grid (arma_fit.hpp): which searches each candidate of the grid
 // gets, and in what order.
 #include <algorithm>
+#include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,14 +14,140 @@
 namespace model_identifier {
 namespace {
 
+struct Start {
+  std::vector<double> ar, ma;
+  const char* label;
+};
+
 // (ar, ma) padded with zeros to orders (p, q): a start of a candidate that
 // nests theirs, at the same likelihood.
-void pad(const ArmaFit& from, int p, int q, std::vector<double>& ar, std::vector<double>& ma) {
-  ar = from.ar;
-  ma = from.ma;
-  ar.resize(static_cast<std::size_t>(p), 0.0);
-  ma.resize(static_cast<std::size_t>(q), 0.0);
+Start padded(const ArmaFit& from, int p, int q, const char* label) {
+  Start s{from.ar, from.ma, label};
+  s.ar.resize(static_cast<std::size_t>(p), 0.0);
+  s.ma.resize(static_cast<std::size_t>(q), 0.0);
+  return s;
 }
+
+std::vector<double> key(const Start& s) {
+  std::vector<double> k = s.ar;
+  k.insert(k.end(), s.ma.begin(), s.ma.end());
+  return k;
+}
+
+// The searches of the grid as the nodes of a task graph, in stages: a
+// stage of a candidate is a list of starts (at most kSlots, each searched
+// on a node of its own, so that one candidate's searches run at once on
+// both cores instead of one after the other), then a node that takes
+// their ends in the list's order. The list is computed, from what the
+// stage waits for, by each node that needs it.
+class StagedSearches {
+ public:
+  static constexpr std::size_t kSlots = 3;
+  using Starts = std::function<std::vector<Start>(std::size_t candidate)>;
+  using Taken = std::function<void(std::size_t candidate)>;
+
+  // The starts each candidate was searched from (`searched`, per
+  // candidate) are shared by the graphs that search the same fits.
+  using Searched = std::vector<std::vector<std::vector<double>>>;
+  StagedSearches(std::span<const double> y, std::vector<ArmaFit>& fits, Searched& searched,
+                 const StopCheck& stop)
+      : y_(y), fits_(fits), stop_(stop), searched_(searched) {}
+
+  // A stage for every candidate; `taken` runs after its ends are taken.
+  // Returns the stage's index.
+  std::size_t add_stage(Starts starts, Taken taken = {}) {
+    stages_.push_back({std::move(starts), std::move(taken),
+                       std::vector<std::array<ArmaSearch, kSlots>>(fits_.size())});
+    return stages_.size() - 1;
+  }
+
+  // Nodes: per stage and candidate, kSlots searches, then the take.
+  std::size_t node_count() const { return stages_.size() * fits_.size() * (kSlots + 1); }
+  std::size_t search_node(std::size_t stage, std::size_t i, std::size_t slot) const {
+    return (stage * fits_.size() + i) * (kSlots + 1) + slot;
+  }
+  std::size_t take_node(std::size_t stage, std::size_t i) const {
+    return search_node(stage, i, kSlots);
+  }
+
+  // The graph: stage `stage` of candidate i waits for the take nodes
+  // `waits_for(stage, i)`; its take waits for its searches.
+  void run(const std::function<std::vector<std::size_t>(std::size_t, std::size_t)>& waits_for,
+           const std::vector<int>& candidate_priority) {
+    std::vector<std::vector<std::size_t>> after(node_count());
+    std::vector<int> priority(node_count());
+    for (std::size_t stage = 0; stage < stages_.size(); ++stage) {
+      for (std::size_t i = 0; i < fits_.size(); ++i) {
+        const std::vector<std::size_t> before = waits_for(stage, i);
+        for (std::size_t slot = 0; slot < kSlots; ++slot) {
+          after[search_node(stage, i, slot)] = before;
+          after[take_node(stage, i)].push_back(search_node(stage, i, slot));
+        }
+        for (std::size_t slot = 0; slot <= kSlots; ++slot)
+          priority[search_node(stage, i, slot)] = candidate_priority[i];
+      }
+    }
+    run_task_graph(after, priority, [&](std::size_t node) {
+      const std::size_t slot = node % (kSlots + 1);
+      const std::size_t stage = node / (kSlots + 1) / fits_.size();
+      const std::size_t i = node / (kSlots + 1) % fits_.size();
+      if (slot < kSlots) {
+        search(stage, i, slot);
+      } else {
+        take(stage, i);
+      }
+    });
+  }
+
+ private:
+  struct Stage {
+    Starts starts;
+    Taken taken;
+    std::vector<std::array<ArmaSearch, kSlots>> ends;
+  };
+
+  // Whether start k of the list is one candidate i was not searched from
+  // before (a search is deterministic: from a start already tried it would
+  // end where that one did).
+  bool is_new(std::size_t i, const std::vector<Start>& starts, std::size_t k) const {
+    const std::vector<double> mine = key(starts[k]);
+    if (std::find(searched_[i].begin(), searched_[i].end(), mine) != searched_[i].end())
+      return false;
+    for (std::size_t j = 0; j < k; ++j)
+      if (key(starts[j]) == mine) return false;
+    return true;
+  }
+
+  void search(std::size_t stage, std::size_t i, std::size_t slot) {
+    const std::vector<Start> starts = stages_[stage].starts(i);
+    if (slot >= starts.size() || !is_new(i, starts, slot)) return;
+    stages_[stage].ends[i][slot] =
+        search_arma(y_, fits_[i], starts[slot].ar, starts[slot].ma, stop_);
+  }
+
+  void take(std::size_t stage, std::size_t i) {
+    Stage& s = stages_[stage];
+    const std::vector<Start> starts = s.starts(i);
+    std::vector<bool> fresh(starts.size());
+    for (std::size_t k = 0; k < starts.size(); ++k) fresh[k] = is_new(i, starts, k);
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      if (!fresh[k]) continue;
+      searched_[i].push_back(key(starts[k]));
+      // A list longer than the slots: the rest is searched here.
+      ArmaSearch end = k < kSlots ? std::move(s.ends[i][k])
+                                  : search_arma(y_, fits_[i], starts[k].ar, starts[k].ma, stop_);
+      take_search(fits_[i], std::move(end), starts[k].label);
+    }
+    s.ends[i] = {};
+    if (s.taken) s.taken(i);
+  }
+
+  std::span<const double> y_;
+  std::vector<ArmaFit>& fits_;
+  const StopCheck& stop_;
+  Searched& searched_;
+  std::vector<Stage> stages_;
+};
 
 }  // namespace
 
@@ -38,103 +166,96 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   for (std::size_t t = 0; t < trends.size(); ++t)
     for (int p = 0; p <= max_p; ++p)
       for (int q = 0; q <= max_q; ++q) tasks.push_back({t, p, q});
-  std::vector<ArmaFit> fits(tasks.size());
+  const std::size_t m = tasks.size();
+  std::vector<ArmaFit> fits(m);
   // The largest orders (the slowest fits) first, so that no worker is left
   // with one long fit at the end; each result has its own slot, so the
   // output does not depend on the number of workers.
-  std::vector<std::size_t> order(tasks.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<std::size_t> order(m);
+  for (std::size_t i = 0; i < m; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return tasks[a].p + tasks[a].q > tasks[b].p + tasks[b].q;
   });
-  parallel_for(order.size(), [&](std::size_t i) {
+  parallel_for(m, [&](std::size_t i) {
     const Task& t = tasks[order[i]];
     // No cold start from zeros: the warm start from ARMA(0,0) is that start
     // for p + q = 1, and the neighbours' optima are better ones above.
     fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false, stop);
   });
 
+  const bool other = trends.size() > 1;
+  auto other_trend = [&](std::size_t i) {
+    return slot(1 - tasks[i].trend_index, tasks[i].p, tasks[i].q);
+  };
+  // The nested neighbours (p-1, q) and (p, q-1) of candidate i.
+  std::vector<std::vector<std::size_t>> neighbours(m);
+  std::vector<int> priority(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const Task& t = tasks[i];
+    priority[i] = t.p + t.q;
+    if (t.p > 0) neighbours[i].push_back(slot(t.trend_index, t.p - 1, t.q));
+    if (t.q > 0) neighbours[i].push_back(slot(t.trend_index, t.p, t.q - 1));
+  }
+  StagedSearches::Searched searched(m);
+  StagedSearches searches(y, fits, searched, stop);
+
   // Warm starts: a candidate that nests a neighbour ((p-1, q) with
   // phi_p = 0, (p, q-1) with theta_q = 0) can always reach the neighbour's
   // likelihood, and from there often a higher maximum than from the cold
   // starts (statsmodels' own best fits of the fixture set come from such
   // starts); the same (phi, theta) is a start for the other trend. Each
-  // candidate starts from its neighbours' final optima.
-  const std::size_t other = trends.size() > 1 ? 1 : 0;
-  // The starts each candidate was searched from: a search is deterministic,
-  // so one from a start already tried (the other trend's optimum, when its
-  // warm starts did not move it, mostly) would end where that one did.
-  std::vector<std::vector<std::vector<double>>> searched(tasks.size());
-  auto search_from = [&](std::size_t i, std::vector<double> ar, std::span<const double> ma,
-                         const char* label) {
-    std::vector<double> start = ar;
-    start.insert(start.end(), ma.begin(), ma.end());
-    if (std::find(searched[i].begin(), searched[i].end(), start) != searched[i].end()) return;
-    searched[i].push_back(std::move(start));
-    refine_arma(y, fits[i], ar, ma, label, false, stop);
-  };
-  // What each warm start reads: the neighbours' optima as their own warm
-  // starts left them, the other trend's as its cold fit left it (the two
-  // trends of one order are searched at the same time) and, for the last
-  // start, as its warm starts left it.
+  // candidate starts from its neighbours' final optima (as their own warm
+  // starts left them), from the other trend's as its cold fit left it (the
+  // two trends of one order are searched at the same time) and, in a
+  // stage of its own, from the other trend's as its warm starts left it.
   const std::vector<ArmaFit> cold = fits;
   std::vector<ArmaFit> warmed = fits;
-  auto warm = [&](std::size_t i) {
-    const Task& t = tasks[i];
-    if (t.p > 0) {
-      const ArmaFit& from = warmed[slot(t.trend_index, t.p - 1, t.q)];
-      std::vector<double> ar = from.ar;
-      ar.push_back(0.0);
-      search_from(i, std::move(ar), from.ma, "warm from ARMA(p-1,q)");
-    }
-    if (t.q > 0) {
-      const ArmaFit& from = warmed[slot(t.trend_index, t.p, t.q - 1)];
-      std::vector<double> ma = from.ma;
-      ma.push_back(0.0);
-      search_from(i, from.ar, ma, "warm from ARMA(p,q-1)");
-    }
-    if (other) {
-      const ArmaFit& from = cold[slot(1 - t.trend_index, t.p, t.q)];
-      search_from(i, from.ar, from.ma, "warm from the other trend");
-    }
-    warmed[i] = fits[i];
-  };
-  auto once_more = [&](std::size_t i) {  // the other trend's final optimum
-    const Task& t = tasks[i];
-    const ArmaFit& from = warmed[slot(1 - t.trend_index, t.p, t.q)];
-    search_from(i, from.ar, from.ma, "warm from the other trend");
-  };
-  // The candidates as a task graph (node i: the warm starts of candidate i;
-  // node tasks.size() + i: its last start from the other trend), each
-  // started as soon as what it reads is final: the same starts as waves of
-  // p + q would make, without a wave's last candidate leaving a core idle.
-  const std::size_t m = tasks.size();
-  std::vector<std::vector<std::size_t>> after(2 * m);
-  std::vector<int> priority(2 * m);
-  std::vector<bool> skip(2 * m, false);
-  for (std::size_t i = 0; i < m; ++i) {
-    const Task& t = tasks[i];
-    priority[i] = priority[m + i] = t.p + t.q;
-    if (t.p + t.q == 0) {
-      skip[i] = skip[m + i] = true;
-      continue;
-    }
-    if (t.p > 0) after[i].push_back(slot(t.trend_index, t.p - 1, t.q));
-    if (t.q > 0) after[i].push_back(slot(t.trend_index, t.p, t.q - 1));
-    if (other) {
-      after[m + i] = {i, slot(1 - t.trend_index, t.p, t.q)};
-    } else {
-      skip[m + i] = true;
-    }
-  }
-  run_task_graph(after, priority, [&](std::size_t node) {
-    if (skip[node]) return;
-    if (node < m) {
-      warm(node);
-    } else {
-      once_more(node - m);
-    }
+  const std::size_t warm = searches.add_stage(
+      [&](std::size_t i) {
+        const Task& t = tasks[i];
+        std::vector<Start> starts;
+        if (t.p + t.q == 0) return starts;
+        if (t.p > 0) {
+          Start s{warmed[slot(t.trend_index, t.p - 1, t.q)].ar,
+                  warmed[slot(t.trend_index, t.p - 1, t.q)].ma, "warm from ARMA(p-1,q)"};
+          s.ar.push_back(0.0);
+          starts.push_back(std::move(s));
+        }
+        if (t.q > 0) {
+          Start s{warmed[slot(t.trend_index, t.p, t.q - 1)].ar,
+                  warmed[slot(t.trend_index, t.p, t.q - 1)].ma, "warm from ARMA(p,q-1)"};
+          s.ma.push_back(0.0);
+          starts.push_back(std::move(s));
+        }
+        if (other) {
+          const ArmaFit& from = cold[other_trend(i)];
+          starts.push_back({from.ar, from.ma, "warm from the other trend"});
+        }
+        return starts;
+      },
+      [&](std::size_t i) { warmed[i] = fits[i]; });
+  const std::size_t once_more = searches.add_stage([&](std::size_t i) {
+    std::vector<Start> starts;
+    if (!other || tasks[i].p + tasks[i].q == 0) return starts;
+    const ArmaFit& from = warmed[other_trend(i)];
+    starts.push_back({from.ar, from.ma, "warm from the other trend"});
+    return starts;
   });
+  // Each stage as soon as what it reads is final: the same starts as waves
+  // of p + q would make, without a wave's last candidate leaving a core
+  // idle.
+  searches.run(
+      [&](std::size_t stage, std::size_t i) {
+        std::vector<std::size_t> before;
+        if (stage == warm) {
+          for (std::size_t from : neighbours[i]) before.push_back(searches.take_node(warm, from));
+        } else if (stage == once_more) {
+          before = {searches.take_node(warm, i)};
+          if (other) before.push_back(searches.take_node(warm, other_trend(i)));
+        }
+        return before;
+      },
+      priority);
 
   // Restarts where an optimum has a shape known to hide another maximum
   // nearby (perturbed_starts.hpp: nearly cancelling roots, a root near the
@@ -149,29 +270,43 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     std::vector<double> settled(m);
     for (std::size_t i = 0; i < m; ++i) settled[i] = fits[i].llf;
     std::vector<char> moved(m, 0);
-    // The warm starts' neighbours, and for trend c the same order of trend n.
-    std::vector<std::vector<std::size_t>> nested(after.begin(), after.begin() + m);
+    std::vector<std::vector<std::size_t>> nested = neighbours;
     for (std::size_t i = 0; i < m; ++i) {
       const Task& t = tasks[i];
       if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
-        nested[i].push_back(slot(1 - t.trend_index, t.p, t.q));
+        nested[i].push_back(other_trend(i));
     }
-    run_task_graph(nested, std::vector<int>(priority.begin(), priority.begin() + m),
-                   [&](std::size_t i) {
-                     const Task& t = tasks[i];
-                     if (t.p + t.q == 0) return;
-                     std::vector<double> ar, ma;
-                     for (std::size_t from : nested[i]) {
-                       if (!moved[from]) continue;
-                       pad(fits[from], t.p, t.q, ar, ma);
-                       search_from(i, ar, ma, "warm from a nested candidate's restart");
-                     }
-                     if (!fits[i].at_unit_circle) {
-                       for (const ArmaStart& start : perturbed_starts(fits[i].ar, fits[i].ma))
-                         search_from(i, start.ar, start.ma, start.label);
-                     }
-                     moved[i] = fits[i].llf > settled[i];
-                   });
+    StagedSearches again(y, fits, searched, stop);
+    const std::size_t carry = again.add_stage([&](std::size_t i) {
+      const Task& t = tasks[i];
+      std::vector<Start> starts;
+      if (t.p + t.q == 0) return starts;
+      for (std::size_t from : nested[i]) {
+        if (moved[from])
+          starts.push_back(padded(fits[from], t.p, t.q, "warm from a nested candidate's restart"));
+      }
+      return starts;
+    });
+    const std::size_t restart = again.add_stage(
+        [&](std::size_t i) {
+          std::vector<Start> starts;
+          if (tasks[i].p + tasks[i].q == 0 || fits[i].at_unit_circle) return starts;
+          for (ArmaStart& s : perturbed_starts(fits[i].ar, fits[i].ma))
+            starts.push_back({std::move(s.ar), std::move(s.ma), s.label});
+          return starts;
+        },
+        [&](std::size_t i) { moved[i] = fits[i].llf > settled[i]; });
+    again.run(
+        [&](std::size_t stage, std::size_t i) {
+          std::vector<std::size_t> before;
+          if (stage == carry) {
+            for (std::size_t from : nested[i]) before.push_back(again.take_node(restart, from));
+          } else if (stage == restart) {
+            before = {again.take_node(carry, i)};
+          }
+          return before;
+        },
+        priority);
   }
   parallel_for(m, [&](std::size_t i) { take_exact_verdict(y, fits[i]); });
   return fits;
