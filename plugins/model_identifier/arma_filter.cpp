@@ -5,6 +5,8 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <utility>
 
 #include "arma_filter_avx2.hpp"
@@ -58,11 +60,20 @@ Mat LyapunovSolver::solve(const Mat& rhs) const {
   return p;
 }
 
-Mat stationary_covariance(const System& s) {
+Mat stationary_covariance(const System& s, const LyapunovSolver& solver) {
   Mat rr(s.r, s.r);
   for (int j = 0; j < s.r; ++j)
     for (int i = 0; i < s.r; ++i) rr(i, j) = s.sel[i] * s.sel[j];
-  return LyapunovSolver(s).solve(rr);
+  return solver.solve(rr);
+}
+
+Mat stationary_covariance(const System& s) { return stationary_covariance(s, LyapunovSolver(s)); }
+
+bool same_transition(const System& a, const System& b) {
+  // Bits, not values: -0.0 and 0.0 build the same system, but only equal
+  // bits promise the same LU.
+  return a.r == b.r &&
+         std::memcmp(a.phi, b.phi, sizeof(double) * static_cast<std::size_t>(a.r)) == 0;
 }
 
 }  // namespace detail
@@ -237,7 +248,14 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   const std::size_t n = y.size();
   std::size_t steady_from[kMaxLanes];
   const bool vectors = vector_kernels() && lanes > 1 && !raw && !fvals;
-  for (std::size_t l = 0; l < lanes; ++l) f[l].start(systems[l], n);
+  // P_0: one LU of the Lyapunov system per transition, shared by
+  // consecutive lanes with the same phi (a gradient's probes of the MA
+  // coordinates, which come one after the other); the same P_0 to the bit.
+  std::optional<detail::LyapunovSolver> solver;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    if (!solver || !detail::same_transition(systems[l], systems[l - 1])) solver.emplace(systems[l]);
+    f[l].start(systems[l], *solver, n);
+  }
   if (vectors) {
     Filter<R>* all[kMaxLanes];
     for (std::size_t l = 0; l < lanes; ++l) all[l] = &f[l];

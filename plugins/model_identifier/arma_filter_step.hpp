@@ -50,6 +50,11 @@ class LyapunovSolver {
 
 // Unconditional state covariance: P = T P T' + R R'.
 Mat stationary_covariance(const System& s);
+// The same with a solver already made for s's transition (which depends on
+// phi only: the probes of a gradient that move theta share it).
+Mat stationary_covariance(const System& s, const LyapunovSolver& solver);
+// Whether a and b have the same transition T, to the bit.
+bool same_transition(const System& a, const System& b);
 
 // Riccati steps before the Chandrasekhar recursions take over (models that
 // converge sooner, pure AR among them, never leave them). Fewer would be
@@ -152,9 +157,9 @@ struct Filter {
   }
 
   // The stationary P_0: the Riccati steps start here.
-  void start(const System& s, std::size_t n) {
+  void start(const System& s, const LyapunovSolver& solver, std::size_t n) {
     init(s);
-    const Mat p0 = stationary_covariance(s);
+    const Mat p0 = stationary_covariance(s, solver);
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
     phase = n > 0 ? Phase::kRiccati : Phase::kDone;
