@@ -45,8 +45,7 @@ namespace {
 template <int R>
 DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
                                    std::span<const double> y, double shift, bool ones) {
-  V phi[R], sel[R], ay[R], a1[R], k[R], wv[R], p[R][R], noise, mm, f_prev, inv_f_prev, syy, sy1,
-      s11, product;
+  V phi[R], sel[R], ay[R], a1[R], k[R], wv[R], p[R][R], noise, mm, f_prev, syy, sy1, s11, product;
   double log_sum[kLanes];
   int pending[kLanes];
   for (int e = 0; e < kLanes; ++e) {
@@ -56,11 +55,12 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
       k[i][e] = in.k[i], wv[i][e] = in.wv[i];
       for (int j = 0; j < R; ++j) p[i][j][e] = in.p[i][j];
     }
-    noise[e] = in.noise, mm[e] = in.mm, f_prev[e] = in.f_prev, inv_f_prev[e] = in.inv_f_prev;
+    noise[e] = in.noise, mm[e] = in.mm, f_prev[e] = in.f_prev;
     syy[e] = in.sums.syy, sy1[e] = in.sums.sy1, s11[e] = in.sums.s11, log_sum[e] = in.logf.sum;
     product[e] = in.logf.product, pending[e] = in.logf.pending;
   }
-  const V one = splat(1.0), zero = splat(0.0), tolerance = splat(1e-15), overflow = splat(1e150);
+  const V one = splat(1.0), zero = splat(0.0), minus_one = splat(-1.0), tolerance = splat(1e-15);
+  const V overflow = splat(1e150);
   const V shift_v = splat(shift);
   const int real = (1 << count) - 1;
   const std::size_t n = y.size();
@@ -68,24 +68,22 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
   int steady = 0;
   while (t < n && !steady && t < kRiccatiSteps) {
     const V fv = p[0][0] + noise;
-    const V inv_f = one / fv;
     V m[R];
     for (int i = 0; i < R; ++i) m[i] = p[i][0];
-    for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : zero)) * inv_f;
+    for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : zero)) / fv;
     if (t == 0) {
       for (int i = 0; i < R; ++i) wv[i] = k[i] * fv;
-      mm = -inv_f;
+      mm = minus_one / fv;
     } else {
       const V w0 = wv[0];
-      mm = mm + mm * mm * w0 * w0 * inv_f_prev;
+      mm = mm + mm * mm * w0 * w0 / f_prev;
       for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : zero) - k[i] * w0;
     }
     f_prev = fv;
-    inv_f_prev = inv_f;
-    // Filter::update with by_f = x * inv_f; LogSum::add as in the
-    // Chandrasekhar kernel.
+    // Filter::update with by_f = x / f; LogSum::add as in the Chandrasekhar
+    // kernel.
     const V vy = splat(y[t]) - shift_v - ay[0];
-    syy = syy + vy * vy * inv_f;
+    syy = syy + vy * vy / fv;
     product = product * fv;
     bool flush = mask_of(product > overflow) != 0;
     for (int e = 0; e < kLanes; ++e) flush |= ++pending[e] == 16;
@@ -101,14 +99,14 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : zero) + k[i] * vy;
     if (ones) {
       const V v1 = one - a1[0];
-      sy1 = sy1 + vy * v1 * inv_f;
-      s11 = s11 + v1 * v1 * inv_f;
+      sy1 = sy1 + vy * v1 / fv;
+      s11 = s11 + v1 * v1 / fv;
       const V b0 = a1[0];
       for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : zero) + k[i] * v1;
     }
     V w[R][R], tw[R][R];
     for (int j = 0; j < R; ++j)
-      for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] * inv_f;
+      for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / fv;
     for (int j = 0; j < R; ++j)
       for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : zero);
     V change = zero, scale = one;
@@ -129,7 +127,7 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
       out.ay[i] = ay[i][e], out.a1[i] = a1[i][e], out.k[i] = k[i][e], out.wv[i] = wv[i][e];
       for (int j = 0; j < R; ++j) out.p[i][j] = p[i][j][e];
     }
-    out.mm = mm[e], out.f_prev = f_prev[e], out.inv_f_prev = inv_f_prev[e];
+    out.mm = mm[e], out.f_prev = f_prev[e];
     out.sums.syy = syy[e], out.sums.sy1 = sy1[e], out.sums.s11 = s11[e];
     out.logf.sum = log_sum[e], out.logf.product = product[e], out.logf.pending = pending[e];
     out.next = t;

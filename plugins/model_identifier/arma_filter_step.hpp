@@ -175,34 +175,35 @@ struct Filter {
   }
 
   // The Riccati steps, P <- T (P - m m' / F) T' + R R', from `next` until P
-  // has converged, or kRiccatiSteps, or the end.
+  // has converged, or kRiccatiSteps, or the end. Divisions by F, not
+  // products with 1/F: without measurement noise F = P00, and P00 - P00
+  // P00 / F is then 0 as in exact arithmetic, where P00 P00 (1/F) leaves a
+  // residue of an ulp of P00; near a unit root (P00 ~ 1e8) that roughened
+  // the likelihood enough for central differences to stall (9 candidates
+  // of the nine benchmark series not converged instead of 4).
   void riccati(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
     S w[R][R], tw[R][R], m[R];
     const std::size_t n = y.size();
     std::size_t t = next;
     bool steady = false;
     while (t < n && !steady && t < kRiccatiSteps) {
-      // One division per step, products with 1/F after it: a division
-      // costs several multiplications, and a step had r^2 + r + 3 of them.
       const S f = p[0][0] + noise;
-      const S inv_f = 1.0 / f;
       for (int i = 0; i < R; ++i) m[i] = p[i][0];
-      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) * inv_f;
+      for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) / f;
       if (t == 0) {
         for (int i = 0; i < R; ++i) wv[i] = k[i] * f;
-        mm = -inv_f;
+        mm = -1.0 / f;
       } else {
         const S w0 = wv[0];
-        mm += mm * mm * w0 * w0 * inv_f_prev;
+        mm += mm * mm * w0 * w0 / f_prev;
         for (int i = 0; i < R; ++i)
           wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : S(0.0)) - k[i] * w0;
       }
       f_prev = f;
-      inv_f_prev = inv_f;
       update(
-          y, t, shift, ones, f, [&inv_f](const S& x) { return x * inv_f; }, raw, fvals);
+          y, t, shift, ones, f, [&f](const S& x) { return x / f; }, raw, fvals);
       for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] * inv_f;
+        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
       for (int j = 0; j < R; ++j)
         for (int i = 0; i < R; ++i)
           tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : S(0.0));
