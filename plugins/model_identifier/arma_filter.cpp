@@ -67,8 +67,6 @@ Mat stationary_covariance(const System& s, const LyapunovSolver& solver) {
   return solver.solve(rr);
 }
 
-Mat stationary_covariance(const System& s) { return stationary_covariance(s, LyapunovSolver(s)); }
-
 bool same_transition(const System& a, const System& b) {
   // Bits, not values: -0.0 and 0.0 build the same system, but only equal
   // bits promise the same LU.

@@ -36,6 +36,22 @@ DRIFTFLOW_AVX2_INLINE inline V abs_of(V x) {
 DRIFTFLOW_AVX2_INLINE inline V max_of(V a, V b) { return a < b ? b : a; }
 DRIFTFLOW_AVX2_INLINE inline int mask_of(Bits m) { return _mm256_movemask_pd((__m256d)m); }
 
+// LogSum::add for four lanes: F into each lane's product, a lane's block
+// of 16 products (or one about to overflow) flushed into its sum of logs.
+DRIFTFLOW_AVX2_INLINE inline void add_log_block(V& product, V f, int* pending, double* log_sum) {
+  product = product * f;
+  bool flush = mask_of(product > splat(1e150)) != 0;
+  for (int e = 0; e < kLanes; ++e) flush |= ++pending[e] == 16;
+  if (flush) {
+    for (int e = 0; e < kLanes; ++e) {
+      if (pending[e] == 16 || product[e] > 1e150) {
+        log_sum[e] += std::log(product[e]);
+        product[e] = 1, pending[e] = 0;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -60,7 +76,6 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     product[e] = in.logf.product, pending[e] = in.logf.pending;
   }
   const V one = splat(1.0), zero = splat(0.0), minus_one = splat(-1.0), tolerance = splat(1e-15);
-  const V overflow = splat(1e150);
   const V shift_v = splat(shift);
   const int real = (1 << count) - 1;
   const std::size_t n = y.size();
@@ -80,21 +95,10 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
       for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : zero) - k[i] * w0;
     }
     f_prev = fv;
-    // Filter::update with by_f = x / f; LogSum::add as in the Chandrasekhar
-    // kernel.
+    // Filter::update with by_f = x / f.
     const V vy = splat(y[t]) - shift_v - ay[0];
     syy = syy + vy * vy / fv;
-    product = product * fv;
-    bool flush = mask_of(product > overflow) != 0;
-    for (int e = 0; e < kLanes; ++e) flush |= ++pending[e] == 16;
-    if (flush) {
-      for (int e = 0; e < kLanes; ++e) {
-        if (pending[e] == 16 || product[e] > 1e150) {
-          log_sum[e] += std::log(product[e]);
-          product[e] = 1, pending[e] = 0;
-        }
-      }
-    }
+    add_log_block(product, fv, pending, log_sum);
     const V a0 = ay[0];
     for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : zero) + k[i] * vy;
     if (ones) {
@@ -159,7 +163,7 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
     product[g][e] = in.logf.product, log_sum[l] = in.logf.sum;
     pending[l] = in.logf.pending;
   }
-  const V one = splat(1.0), zero = splat(0.0), tolerance = splat(1e-15), overflow = splat(1e150);
+  const V one = splat(1.0), zero = splat(0.0), tolerance = splat(1e-15);
   const V shift_v = splat(shift);
   int real[G];
   for (int g = 0; g < G; ++g) {
@@ -188,22 +192,10 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
       }
       f_prev[g] = fl;
       inv_f_prev[g] = inv_f;
-      // Filter::update with by_f = x * inv_f; LogSum::add past its exact
-      // steps (a block of 16 products, or one about to overflow, is
-      // flushed into the sum of logs).
+      // Filter::update with by_f = x * inv_f.
       const V vy = yt - shift_v - ay[g][0];
       syy[g] = syy[g] + vy * vy * inv_f;
-      product[g] = product[g] * fl;
-      bool flush = mask_of(product[g] > overflow) != 0;
-      for (int e = 0; e < kLanes; ++e) flush |= ++pending[g * kLanes + e] == 16;
-      if (flush) {
-        for (int e = 0; e < kLanes; ++e) {
-          if (pending[g * kLanes + e] == 16 || product[g][e] > 1e150) {
-            log_sum[g * kLanes + e] += std::log(product[g][e]);
-            product[g][e] = 1, pending[g * kLanes + e] = 0;
-          }
-        }
-      }
+      add_log_block(product[g], fl, pending + g * kLanes, log_sum + g * kLanes);
       const V a0 = ay[g][0];
       for (int i = 0; i < R; ++i)
         ay[g][i] = phi[g][i] * a0 + (i + 1 < R ? ay[g][i + 1] : zero) + k[g][i] * vy;

@@ -48,10 +48,9 @@ class LyapunovSolver {
   Eigen::PartialPivLU<Square> lu_;
 };
 
-// Unconditional state covariance: P = T P T' + R R'.
-Mat stationary_covariance(const System& s);
-// The same with a solver already made for s's transition (which depends on
-// phi only: the probes of a gradient that move theta share it).
+// Unconditional state covariance, P = T P T' + R R', with a solver made
+// for s's transition (which depends on phi only: the probes of a gradient
+// that move theta share it).
 Mat stationary_covariance(const System& s, const LyapunovSolver& solver);
 // Whether a and b have the same transition T, to the bit.
 bool same_transition(const System& a, const System& b);

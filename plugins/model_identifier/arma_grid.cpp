@@ -216,16 +216,12 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
         std::vector<Start> starts;
         if (t.p + t.q == 0) return starts;
         if (t.p > 0) {
-          Start s{warmed[slot(t.trend_index, t.p - 1, t.q)].ar,
-                  warmed[slot(t.trend_index, t.p - 1, t.q)].ma, "warm from ARMA(p-1,q)"};
-          s.ar.push_back(0.0);
-          starts.push_back(std::move(s));
+          starts.push_back(
+              padded(warmed[slot(t.trend_index, t.p - 1, t.q)], t.p, t.q, "warm from ARMA(p-1,q)"));
         }
         if (t.q > 0) {
-          Start s{warmed[slot(t.trend_index, t.p, t.q - 1)].ar,
-                  warmed[slot(t.trend_index, t.p, t.q - 1)].ma, "warm from ARMA(p,q-1)"};
-          s.ma.push_back(0.0);
-          starts.push_back(std::move(s));
+          starts.push_back(
+              padded(warmed[slot(t.trend_index, t.p, t.q - 1)], t.p, t.q, "warm from ARMA(p,q-1)"));
         }
         if (other) {
           const ArmaFit& from = cold[other_trend(i)];

@@ -25,8 +25,8 @@ void stationary_covariance_tangents(const TangentSystem& s, Dual (&p0)[R][R]) {
   const Mat t = detail::companion(values);
   Mat dt = Mat::Zero(R, R), dr(R, 1), sel(R, 1);
   for (int i = 0; i < R; ++i) sel(i, 0) = values.sel[i];
-  // stationary_covariance's P_0, to the bit: the same solve of R R'.
-  const Mat p = solver.solve(sel * sel.transpose());
+  // The plain filter's P_0, to the bit.
+  const Mat p = stationary_covariance(values, solver);
   for (int i = 0; i < R; ++i)
     for (int j = 0; j < R; ++j) p0[i][j] = Dual(p(i, j));
   const Mat tp = t * p;
