@@ -80,8 +80,8 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
   const int real = (1 << count) - 1;
   const std::size_t n = y.size();
   std::size_t t = f[0]->next;
-  int steady = 0;
-  while (t < n && !steady && t < kRiccatiSteps) {
+  int steady = 0, settled = 0;
+  while (t < n && !steady && !settled && t < kRiccatiSteps) {
     const V fv = p[0][0] + noise;
     V m[R];
     for (int i = 0; i < R; ++i) m[i] = p[i][0];
@@ -124,6 +124,7 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     }
     ++t;
     steady = mask_of(change <= tolerance * scale) & real;
+    if (settle_point(t)) settled = mask_of(change <= splat(kSettled) * scale) & real;
   }
   for (std::size_t e = 0; e < count; ++e) {
     Filter<R>& out = *f[e];
@@ -135,7 +136,7 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     out.sums.syy = syy[e], out.sums.sy1 = sy1[e], out.sums.s11 = s11[e];
     out.logf.sum = log_sum[e], out.logf.product = product[e], out.logf.pending = pending[e];
     out.next = t;
-    out.end_riccati((steady >> e) & 1, n);
+    out.end_riccati((steady >> e) & 1, (settled >> e) & 1, n);
   }
 }
 

@@ -62,6 +62,13 @@ bool same_transition(const System& a, const System& b);
 // two Riccati steps an AR(3) with a triple root at 0.99 is 5e-3 off the
 // companion-form density, with 64 within 1e-5.
 constexpr std::size_t kRiccatiSteps = 64;
+// ... except where the transient is over sooner: at step 8, 16 or 32 a
+// filter whose last Riccati step changed P by at most kSettled of its
+// scale goes on with the recursions (the drift grows with the size of the
+// increments they start from). On fixed steps, so that the probes of one
+// gradient, which settle together, stay in one vector.
+constexpr double kSettled = 1e-5;
+constexpr bool settle_point(std::size_t step) { return step == 8 || step == 16 || step == 32; }
 
 // Sum of log F_t: one log per block of 16 products. F_t >= 1 (P_t >=
 // R R', R_0 = 1), so a product never underflows; it is flushed once above
@@ -184,8 +191,8 @@ struct Filter {
     S w[R][R], tw[R][R], m[R];
     const std::size_t n = y.size();
     std::size_t t = next;
-    bool steady = false;
-    while (t < n && !steady && t < kRiccatiSteps) {
+    bool steady = false, settled = false;
+    while (t < n && !steady && !settled && t < kRiccatiSteps) {
       const S f = p[0][0] + noise;
       for (int i = 0; i < R; ++i) m[i] = p[i][0];
       for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : S(0.0))) / f;
@@ -217,20 +224,21 @@ struct Filter {
       }
       ++t;
       steady = change <= 1e-15 * scale;
+      settled = settle_point(t) && change <= kSettled * scale;
     }
     next = t;
-    end_riccati(steady, n);
+    end_riccati(steady, settled, n);
   }
 
   // After the Riccati step before `next`: steady, or on to the Chandrasekhar
   // recursions at kRiccatiSteps, or still Riccati.
-  void end_riccati(bool steady, std::size_t n) {
+  void end_riccati(bool steady, bool settled, std::size_t n) {
     if (steady) {
       f_steady = p[0][0] + noise;
       for (int i = 0; i < R; ++i)
         k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : S(0.0))) / f_steady;
       phase = next < n ? Phase::kSteady : Phase::kDone;
-    } else if (next >= n || next >= kRiccatiSteps) {
+    } else if (next >= n || next >= kRiccatiSteps || settled) {
       // Not converged after kRiccatiSteps (an MA root near the unit circle,
       // where convergence is geometric at |root|^-2 and can outlast the
       // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)

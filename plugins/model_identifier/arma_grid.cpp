@@ -42,7 +42,7 @@ std::vector<double> key(const Start& s) {
 // stage waits for, by each node that needs it.
 class StagedSearches {
  public:
-  static constexpr std::size_t kSlots = 3;
+  static constexpr std::size_t kSlots = 4;  // the most starts a stage lists (restarts)
   using Starts = std::function<std::vector<Start>(std::size_t candidate)>;
   using Taken = std::function<void(std::size_t candidate)>;
 

@@ -96,7 +96,7 @@ std::vector<ArmaStart> perturbed_starts(std::span<const double> ar, std::span<co
       add(a, m, label);
     }
   }
-  // The root nearest the unit circle, pulled inside.
+  // The root nearest the unit circle, moved along its ray.
   std::vector<Complex>* near = nullptr;
   std::size_t near_i = 0;
   double largest = kNearUnitCircle;
@@ -105,10 +105,20 @@ std::vector<ArmaStart> perturbed_starts(std::span<const double> ar, std::span<co
       if (std::abs((*roots)[i]) >= largest)
         largest = std::abs((*roots)[i]), near = roots, near_i = i;
   if (near) {
-    std::vector<Complex> a = ar_roots, m = ma_roots;
-    std::vector<Complex>& which = near == &ar_roots ? a : m;
-    replace_root(which, near_i, which[near_i] * (0.9 / std::abs(which[near_i])));
-    add(a, m, "restart: root near the unit circle pulled inside");
+    // Both sides of the fold: pulled inside to 0.9, and pushed towards
+    // the circle to a tenth of its distance from it, where the supremum
+    // may lie on the circle itself with a dip before it (an MA(1) without
+    // a mean of a record at -50 has a local maximum at theta 0.9887 and
+    // rises on to theta -> 1, 0.22 units higher).
+    for (const auto& [modulus, label] :
+         {std::pair<double, const char*>{0.9, "restart: root near the unit circle pulled inside"},
+          std::pair<double, const char*>{1.0 - (1.0 - largest) / 10,
+                                         "restart: root near the unit circle pushed towards it"}}) {
+      std::vector<Complex> a = ar_roots, m = ma_roots;
+      std::vector<Complex>& which = near == &ar_roots ? a : m;
+      replace_root(which, near_i, which[near_i] * (modulus / std::abs(which[near_i])));
+      add(a, m, label);
+    }
   }
   return starts;
 }

@@ -10,8 +10,8 @@
 //   maxima).
 // For such an optimum the restarts are the same polynomials with the pair
 // moved to 0 (removed) and reflected to the opposite side, or with the
-// root pulled inside, to modulus 0.9. Deterministic, so a fit is
-// reproducible.
+// root pulled inside, to modulus 0.9, and pushed towards the circle, to a
+// tenth of its distance from it. Deterministic, so a fit is reproducible.
 #include <span>
 #include <vector>
 

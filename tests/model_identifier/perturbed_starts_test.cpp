@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,19 +78,35 @@ TEST(PerturbedStarts, RealRootNearAComplexOneMovesToARealPlace) {
   expect_coefficients(starts[1].ma, {1.4, 0.49}, "reflected ma ");
 }
 
-TEST(PerturbedStarts, RootNearTheUnitCircleIsPulledInside) {
-  // AR(1) at 0.995 with an MA root far from it: pulled to 0.9.
+TEST(PerturbedStarts, RootNearTheUnitCircleIsPulledInsideAndPushedTowardsIt) {
+  // AR(1) at 0.995 with an MA root far from it: pulled to 0.9, and pushed
+  // to a tenth of its distance from the circle, 1 - 0.005 / 10.
   const std::vector<ArmaStart> starts =
       perturbed_starts(std::vector<double>{0.995}, std::vector<double>{0.4});
-  ASSERT_EQ(starts.size(), 1u);
+  ASSERT_EQ(starts.size(), 2u);
   EXPECT_STREQ(starts[0].label, "restart: root near the unit circle pulled inside");
   expect_coefficients(starts[0].ar, {0.9}, "ar ");
   expect_coefficients(starts[0].ma, {0.4}, "ma ");
-  // An MA root at -0.99 (theta 0.99): pulled to -0.9.
+  EXPECT_STREQ(starts[1].label, "restart: root near the unit circle pushed towards it");
+  expect_coefficients(starts[1].ar, {0.9995}, "pushed ar ");
+  expect_coefficients(starts[1].ma, {0.4}, "pushed ma ");
+  // An MA root at -0.99 (theta 0.99): pulled to -0.9, pushed to -0.999.
   const std::vector<ArmaStart> ma_starts =
       perturbed_starts(std::vector<double>{0.2}, std::vector<double>{0.99});
-  ASSERT_EQ(ma_starts.size(), 1u);
+  ASSERT_EQ(ma_starts.size(), 2u);
   expect_coefficients(ma_starts[0].ma, {0.9}, "ma ");
+  expect_coefficients(ma_starts[1].ma, {0.999}, "pushed ma ");
+  expect_coefficients(ma_starts[1].ar, {0.2}, "pushed ar ");
+}
+
+TEST(PerturbedStarts, AComplexPairNearTheCircleIsPushedAsAPair) {
+  // AR(2) with inverse roots 0.99 e^(+-i pi/4): both pushed to modulus
+  // 0.999, so phi = (2 m cos(pi/4), -m^2) with m = 0.999.
+  const double m0 = 0.99, m1 = 0.999, c = std::cos(std::numbers::pi / 4);
+  const std::vector<ArmaStart> starts =
+      perturbed_starts(std::vector<double>{2 * m0 * c, -m0 * m0}, std::vector<double>{});
+  ASSERT_EQ(starts.size(), 2u);
+  expect_coefficients(starts[1].ar, {2 * m1 * c, -m1 * m1}, "pushed ar ");
 }
 
 TEST(PerturbedStarts, NoneForAnOrdinaryOptimum) {

@@ -54,6 +54,31 @@ TEST(SlowConvergenceLikelihood, NearNonInvertibleMaEqualsTheDenseGaussianDensity
   }
 }
 
+// Short records whose Riccati steps settle at step 8, 16 or 32 (a change
+// of P below 1e-5 of its scale) and go on with the Chandrasekhar
+// recursions from there, and others that do not settle before 64: every
+// one the dense Gaussian density.
+TEST(SlowConvergenceLikelihood, ShortRecordsEqualTheDenseDensityWhereverTheRiccatiStepsEnd) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> e(0.0, 1.0);
+  for (const std::size_t n : {40u, 100u, 300u}) {
+    std::vector<double> y(n);
+    for (double& v : y) v = -1.0 + e(rng);
+    for (const double theta : {0.1, -0.6, 0.8, -0.9, 0.97}) {  // convergence rate theta^2 per step
+      // Not nearer the unit circle: the dense density in double precision
+      // is then the less accurate of the two (the test below).
+      for (const double phi : {-0.7, 0.2, 0.9}) {
+        const ArmaLikelihood likelihood(y, 1, 1, true);
+        const double ours =
+            likelihood.loglike(std::vector<double>{phi}, std::vector<double>{theta}, -1.1, 0.8);
+        const double dense = dense_arma11_loglike(y, phi, theta, -1.1, 0.8);
+        EXPECT_NEAR(ours, dense, 1e-11 * std::abs(dense))
+            << "n " << n << " phi " << phi << " theta " << theta;
+      }
+    }
+  }
+}
+
 // An AR root next to the unit circle with no mean, on data far from zero
 // (a trend-n fit of an uncentered record near its supremum): the
 // stationary P_0 is of order 1e8, the Chandrasekhar recursions take over
