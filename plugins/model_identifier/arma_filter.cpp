@@ -273,10 +273,12 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
     out[0] = f[0].finish(n, steady_from[0], fvals);
     return;
   }
-  // The lanes in their transient all begin it at step kRiccatiSteps and
-  // step together until one is steady; then the others go on together.
-  // (Scalar lanes step four at a time, so those of one four can be ahead
-  // of another's: each round takes the lanes furthest behind.)
+  // The lanes in their transient begin it where their Riccati steps ended
+  // (at step 8, 16 or 32 where settled, else kRiccatiSteps; a gradient's
+  // probes together) and those at one step go on together until one is
+  // steady; then the others go on together. (Scalar lanes step four at a
+  // time, so those of one four can be ahead of another's: each round takes
+  // the lanes furthest behind.)
   for (;;) {
     std::size_t at = n;
     for (std::size_t l = 0; l < lanes; ++l)

@@ -57,7 +57,8 @@ DRIFTFLOW_AVX2_INLINE inline void add_log_block(V& product, V f, int* pending, d
 namespace {
 
 // Filter<R>::riccati for four lanes (lanes past `count` repeat lane 0),
-// until a real lane has converged or all are at kRiccatiSteps or the end.
+// until a real lane has converged or settled, or all are at kRiccatiSteps
+// or the end.
 template <int R>
 DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
                                    std::span<const double> y, double shift, bool ones) {

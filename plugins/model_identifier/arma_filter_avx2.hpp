@@ -18,8 +18,8 @@ namespace model_identifier::arma_filter::detail {
 bool have_avx2();
 
 // The Riccati steps of f[0..count) (count <= kMaxLanes, all at their
-// first step), four at a time, until each has converged or is at
-// kRiccatiSteps or the end.
+// first step), four at a time, until each has converged, has settled
+// (kSettled) or is at kRiccatiSteps or the end.
 template <int R>
 void riccati_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                   bool ones);

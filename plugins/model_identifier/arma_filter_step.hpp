@@ -181,7 +181,7 @@ struct Filter {
   }
 
   // The Riccati steps, P <- T (P - m m' / F) T' + R R', from `next` until P
-  // has converged, or kRiccatiSteps, or the end. Divisions by F, not
+  // has converged or settled (kSettled), or kRiccatiSteps, or the end. Divisions by F, not
   // products with 1/F: without measurement noise F = P00, and P00 - P00
   // P00 / F is then 0 as in exact arithmetic, where P00 P00 (1/F) leaves a
   // residue of an ulp of P00; near a unit root (P00 ~ 1e8) that roughened
@@ -231,7 +231,7 @@ struct Filter {
   }
 
   // After the Riccati step before `next`: steady, or on to the Chandrasekhar
-  // recursions at kRiccatiSteps, or still Riccati.
+  // recursions (settled, or at kRiccatiSteps), or still Riccati.
   void end_riccati(bool steady, bool settled, std::size_t n) {
     if (steady) {
       f_steady = p[0][0] + noise;
@@ -239,10 +239,10 @@ struct Filter {
         k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : S(0.0))) / f_steady;
       phase = next < n ? Phase::kSteady : Phase::kDone;
     } else if (next >= n || next >= kRiccatiSteps || settled) {
-      // Not converged after kRiccatiSteps (an MA root near the unit circle,
-      // where convergence is geometric at |root|^-2 and can outlast the
-      // record): the Chandrasekhar recursions carry F_t and K_t on in O(r)
-      // per step instead of the O(r^2) Riccati step.
+      // Settled, or not converged after kRiccatiSteps (an MA root near the
+      // unit circle, where convergence is geometric at |root|^-2 and can
+      // outlast the record): the Chandrasekhar recursions carry F_t and K_t
+      // on in O(r) per step instead of the O(r^2) Riccati step.
       inv_f_prev = 1.0 / f_prev;
       phase = next < n ? Phase::kChandrasekhar : Phase::kDone;
     }
