@@ -24,7 +24,14 @@ namespace fs = std::filesystem;
 constexpr std::size_t kSamples = 1'000'000;
 constexpr std::uint64_t kReplayBytes = 1 << 20;  // the stream is ~8 MB on the wire
 // Long enough for the identifier's final fit to outlast the capture's exit.
+// Under AddressSanitizer (-O1, instrumented) the fits take some 12 times
+// longer, and 10^5 samples made this one test 270 s of the sanitizer run:
+// a fifth of the record still outlasts the exit by seconds.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kEndSamples = 20'000;
+#else
 constexpr std::size_t kEndSamples = 100'000;
+#endif
 
 // The capture host: the record sent at `rate_hz` in batches of 500, bound
 // at $DRIFTFLOW_TEST_BIND (a port of the system's choosing, then that port

@@ -121,7 +121,10 @@ TEST(NetworkEndToEnd, OverflowIsReportedAsTheExactSampleRange) {
 // sample still arrives once, in order, with the sender's and the
 // receiver's counts of envelopes equal.
 TEST(NetworkEndToEnd, WaitingEnvelopesTravelJoinedAndEverySampleArrivesOnce) {
-  constexpr std::size_t kSamples = 200000;
+  // Under ThreadSanitizer each of the small batches costs some 400 times
+  // its normal time (143 s for the whole stream): a tenth of it, still
+  // 2,000 batches, shows the same joining.
+  constexpr std::size_t kSamples = stream_samples(200000);
   const ScratchDir dir("joined");
   ASSERT_TRUE(stream_to_end(dir, kSamples, "  param { key: \"batch_size\" value: \"10\" }\n",
                             "insecure: true"));
