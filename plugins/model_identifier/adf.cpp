@@ -46,8 +46,9 @@ void build_design(std::span<const double> x, AdfRegression regression, int lag, 
 }
 
 struct Nested {
-  Eigen::VectorXd qty;   // Q' y (all rows)
-  Eigen::VectorXd diag;  // diagonal of R
+  Eigen::VectorXd qty;           // Q' y (all rows)
+  Eigen::VectorXd diag;          // diagonal of R
+  Eigen::VectorXd column_norms;  // of the design's columns
 };
 
 // One Householder QR of the design gives every leading-column sub-regression:
@@ -59,6 +60,7 @@ Nested nested_qr(const Eigen::MatrixXd& design, const Eigen::VectorXd& y) {
   out.qty = y;
   out.qty.applyOnTheLeft(qr.householderQ().adjoint());  // no n x n Q is formed
   out.diag = qr.matrixQR().diagonal();
+  out.column_norms = design.colwise().norm().transpose();
   return out;
 }
 
@@ -66,10 +68,14 @@ double ssr_of(const Nested& nested, int k) {
   return nested.qty.tail(nested.qty.size() - k).squaredNorm();
 }
 
+// |R_jj| is what column j has outside the span of the columns before it;
+// against that column's own norm, not R's largest diagonal, so that the
+// test does not depend on the series' scale (the constant and trend
+// columns do not scale with it: against R's largest diagonal a record in
+// units of 1e-12 or 1e12 was called rank deficient).
 void require_full_rank(const Nested& nested, const char* what) {
-  const double scale = nested.diag.cwiseAbs().maxCoeff();
   for (Eigen::Index j = 0; j < nested.diag.size(); ++j) {
-    if (!(std::abs(nested.diag[j]) > 1e-12 * scale)) {
+    if (!(std::abs(nested.diag[j]) > 1e-12 * nested.column_norms[j])) {
       throw std::invalid_argument(std::string("adf_test: ") + what +
                                   " regression is rank deficient (constant or degenerate series)");
     }

@@ -85,6 +85,31 @@ TEST_P(Reference, AdfMatchesAdfuller) {
   }
 }
 
+// The ADF statistic does not depend on the record's unit (the level, its
+// differences and the residuals scale together; the constant and trend
+// absorb the rest), so statsmodels' values hold for the record in any unit:
+// in nano-units or giga-units the regression is no more rank deficient.
+TEST_P(Reference, AdfMatchesAdfullerInAnyUnit) {
+  for (const double unit : {1e-100, 1e-12, 1e12, 1e100}) {
+    std::vector<double> scaled = x_;
+    for (double& v : scaled) v *= unit;
+    for (const auto& r : (*ref_)["adf"]) {
+      AdfOptions options;
+      options.regression = regression_of(r["regression"]);
+      options.autolag = autolag_of(r["autolag"]);
+      options.maxlag = r["maxlag"];
+      SCOPED_TRACE("unit " + std::to_string(std::log10(unit)) + ", regression " +
+                   r["regression"].get<std::string>() + ", autolag " +
+                   r["autolag"].get<std::string>());
+      const AdfResult got = adf_test(scaled, options);
+      const double stat = r["statistic"];
+      EXPECT_NEAR(got.statistic, stat, 1e-6 * std::abs(stat));
+      EXPECT_EQ(got.usedlag, r["usedlag"].get<int>());
+      EXPECT_EQ(got.nobs, r["nobs"].get<int>());
+    }
+  }
+}
+
 TEST_P(Reference, AcfAndPacfMatch) {
   const auto want_acf = (*ref_)["acf"].get<std::vector<double>>();
   const auto got_acf = acf(x_, 40);
@@ -192,6 +217,26 @@ TEST_P(Reference, BestOrderMatchesArima) {
       EXPECT_NEAR(id.ljung_box.statistic, lb["statistic"].get<double>(),
                   2e-2 * std::max(1.0, lb["statistic"].get<double>()));
     }
+  }
+}
+
+// The whole identification of a record in another unit: statsmodels' best
+// order, and its AIC moved by the change of unit, 2 n ln(unit) (the
+// density of y / unit is unit^n times that of y).
+TEST(ReferenceInAnotherUnit, IdentifyFindsStatsmodelsOrderAtItsShiftedAic) {
+  const auto& ref = reference()["series"]["ar1_0p8"];
+  const auto& want = ref["best"];
+  for (const double unit : {1e-12, 1e12}) {
+    std::vector<double> x = *series_values("ar1_0p8");
+    for (double& v : x) v *= unit;
+    SCOPED_TRACE("unit " + std::to_string(std::log10(unit)));
+    const Identification id = identify(x, IdentifyOptions{});
+    const ArmaFit& best = id.candidates[id.best];
+    EXPECT_EQ(best.p, want["p"].get<int>());
+    EXPECT_EQ(best.q, want["q"].get<int>());
+    EXPECT_EQ(std::string(best.trend()), want["trend"].get<std::string>());
+    const double shift = 2.0 * static_cast<double>(x.size()) * std::log(unit);
+    EXPECT_NEAR(best.aic, want["aic"].get<double>() + shift, 0.05);
   }
 }
 
