@@ -76,6 +76,36 @@ TEST(Companion, MatchesDirectMatrixFilterAndScipyDare) {
   }
 }
 
+// The steady gain depends on q / r only, and the prior variance scales with
+// q and r (the DARE is homogeneous), so scipy's solution holds at any scale
+// of the variances: at 1e-200 or 1e200 the products of the recursion would
+// underflow or overflow unless it is solved at the variances' own scale.
+// AR(1), the closed form, too.
+TEST(Companion, SteadyGainIsScipysAtAnyScaleOfTheVariances) {
+  for (const Case& c : load()) {
+    for (const double scale : {1e-200, 1e-160, 1e160, 1e200}) {
+      SCOPED_TRACE(c.name + ", variances times " + std::to_string(std::log10(scale)));
+      FilterOptions o;
+      o.gain = Gain::kSteady;
+      const auto steady = make_filter({c.rows.at("phi"), c.q * scale, c.r * scale}, o);
+      const auto gain = steady->gain();
+      for (std::size_t i = 0; i < c.p; ++i)
+        EXPECT_NEAR(gain[i], c.rows.at("steady_gain")[i], 1e-12);
+      EXPECT_NEAR(steady->prior_variance() / scale, c.rows.at("steady_prior00")[0], 1e-12);
+    }
+  }
+  const double a = 0.9, q = 0.01, r = 0.1;
+  const double b = r * (1 - a * a) - q;
+  const double prior = (-b + std::sqrt(b * b + 4 * q * r)) / 2;
+  for (const double scale : {1e-200, 1e200}) {
+    FilterOptions o;
+    o.gain = Gain::kSteady;
+    const auto steady = make_filter({{a}, q * scale, r * scale}, o);
+    EXPECT_NEAR(steady->gain()[0], prior / (prior + r), 1e-14);
+    EXPECT_NEAR(steady->prior_variance() / scale, prior, 1e-14);
+  }
+}
+
 TEST(Companion, HigherOrderUsesTheBoundedDynamicPathAndAgreesWithOrderThree) {
   // An AR(5) whose last two coefficients are 0 is the AR(3): same outputs.
   const ArModel m3{{0.5, 0.2, -0.3}, 0.1, 0.05};
