@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "arma_fit.hpp"
-#include "parallel_for.hpp"
 #include "perturbed_starts.hpp"
 #include "task_graph.hpp"
 
@@ -34,30 +33,34 @@ std::vector<double> key(const Start& s) {
   return k;
 }
 
-// The searches of the grid as the nodes of a task graph, in stages: a
-// stage of a candidate is a list of starts (at most kSlots, each searched
-// on a node of its own, so that one candidate's searches run at once on
-// both cores instead of one after the other), then a node that takes
-// their ends in the list's order. The list is computed, from what the
-// stage waits for, by each node that needs it.
+// The fits of the grid as the nodes of a task graph, in stages: a stage
+// of a candidate is a list of starts (at most kSlots, each searched on a
+// node of its own, so that one candidate's searches run at once on both
+// cores instead of one after the other), then a node that takes their
+// ends in the list's order; or a job, one node. The list is computed,
+// from what the stage waits for, by each node that needs it.
 class StagedSearches {
  public:
   static constexpr std::size_t kSlots = 4;  // the most starts a stage lists (restarts)
   using Starts = std::function<std::vector<Start>(std::size_t candidate)>;
   using Taken = std::function<void(std::size_t candidate)>;
+  using Job = std::function<void(std::size_t candidate)>;
 
-  // The starts each candidate was searched from (`searched`, per
-  // candidate) are shared by the graphs that search the same fits.
-  using Searched = std::vector<std::vector<std::vector<double>>>;
-  StagedSearches(std::span<const double> y, std::vector<ArmaFit>& fits, Searched& searched,
-                 const StopCheck& stop)
-      : y_(y), fits_(fits), stop_(stop), searched_(searched) {}
+  StagedSearches(std::span<const double> y, std::vector<ArmaFit>& fits, const StopCheck& stop)
+      : y_(y), fits_(fits), stop_(stop), searched_(fits.size()) {}
 
   // A stage for every candidate; `taken` runs after its ends are taken.
   // Returns the stage's index.
   std::size_t add_stage(Starts starts, Taken taken = {}) {
-    stages_.push_back({std::move(starts), std::move(taken),
+    stages_.push_back({std::move(starts),
+                       std::move(taken),
+                       {},
                        std::vector<std::array<ArmaSearch, kSlots>>(fits_.size())});
+    return stages_.size() - 1;
+  }
+  // A stage that is one job per candidate.
+  std::size_t add_job(Job job) {
+    stages_.push_back({{}, {}, std::move(job), {}});
     return stages_.size() - 1;
   }
 
@@ -103,6 +106,7 @@ class StagedSearches {
   struct Stage {
     Starts starts;
     Taken taken;
+    Job job;
     std::vector<std::array<ArmaSearch, kSlots>> ends;
   };
 
@@ -119,6 +123,10 @@ class StagedSearches {
   }
 
   void search(std::size_t stage, std::size_t i, std::size_t slot) {
+    if (stages_[stage].job) {
+      if (slot == 0) stages_[stage].job(i);
+      return;
+    }
     const std::vector<Start> starts = stages_[stage].starts(i);
     if (slot >= starts.size() || !is_new(i, starts, slot)) return;
     stages_[stage].ends[i][slot] =
@@ -127,6 +135,7 @@ class StagedSearches {
 
   void take(std::size_t stage, std::size_t i) {
     Stage& s = stages_[stage];
+    if (s.job) return;
     const std::vector<Start> starts = s.starts(i);
     std::vector<bool> fresh(starts.size());
     for (std::size_t k = 0; k < starts.size(); ++k) fresh[k] = is_new(i, starts, k);
@@ -145,7 +154,8 @@ class StagedSearches {
   std::span<const double> y_;
   std::vector<ArmaFit>& fits_;
   const StopCheck& stop_;
-  Searched& searched_;
+  // The starts each candidate was searched from.
+  std::vector<std::vector<std::vector<double>>> searched_;
   std::vector<Stage> stages_;
 };
 
@@ -168,20 +178,6 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
       for (int q = 0; q <= max_q; ++q) tasks.push_back({t, p, q});
   const std::size_t m = tasks.size();
   std::vector<ArmaFit> fits(m);
-  // The largest orders (the slowest fits) first, so that no worker is left
-  // with one long fit at the end; each result has its own slot, so the
-  // output does not depend on the number of workers.
-  std::vector<std::size_t> order(m);
-  for (std::size_t i = 0; i < m; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return tasks[a].p + tasks[a].q > tasks[b].p + tasks[b].q;
-  });
-  parallel_for(m, [&](std::size_t i) {
-    const Task& t = tasks[order[i]];
-    // No cold start from zeros: the warm start from ARMA(0,0) is that start
-    // for p + q = 1, and the neighbours' optima are better ones above.
-    fits[order[i]] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false, stop);
-  });
 
   const bool other = trends.size() > 1;
   auto other_trend = [&](std::size_t i) {
@@ -196,8 +192,18 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
     if (t.p > 0) neighbours[i].push_back(slot(t.trend_index, t.p - 1, t.q));
     if (t.q > 0) neighbours[i].push_back(slot(t.trend_index, t.p, t.q - 1));
   }
-  StagedSearches::Searched searched(m);
-  StagedSearches searches(y, fits, searched, stop);
+  StagedSearches searches(y, fits, stop);
+
+  // Each candidate's search from statsmodels' start. No cold start from
+  // zeros: the warm start from ARMA(0,0) is that start for p + q = 1, and
+  // the neighbours' optima are better ones below. Each result has its own
+  // slot, so the output does not depend on the number of workers.
+  std::vector<ArmaFit> cold(m);
+  const std::size_t first = searches.add_job([&](std::size_t i) {
+    const Task& t = tasks[i];
+    fits[i] = fit_arma(y, t.p, t.q, trends[t.trend_index], /*from_zeros=*/false, stop);
+    cold[i] = fits[i];
+  });
 
   // Warm starts: a candidate that nests a neighbour ((p-1, q) with
   // phi_p = 0, (p, q-1) with theta_q = 0) can always reach the neighbour's
@@ -208,8 +214,7 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
   // starts left them), from the other trend's as its cold fit left it (the
   // two trends of one order are searched at the same time) and, in a
   // stage of its own, from the other trend's as its warm starts left it.
-  const std::vector<ArmaFit> cold = fits;
-  std::vector<ArmaFit> warmed = fits;
+  std::vector<ArmaFit> warmed(m);
   const std::size_t warm = searches.add_stage(
       [&](std::size_t i) {
         const Task& t = tasks[i];
@@ -230,50 +235,41 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
         return starts;
       },
       [&](std::size_t i) { warmed[i] = fits[i]; });
-  const std::size_t once_more = searches.add_stage([&](std::size_t i) {
-    std::vector<Start> starts;
-    if (!other || tasks[i].p + tasks[i].q == 0) return starts;
-    const ArmaFit& from = warmed[other_trend(i)];
-    starts.push_back({from.ar, from.ma, "warm from the other trend"});
-    return starts;
-  });
-  // Each stage as soon as what it reads is final: the same starts as waves
-  // of p + q would make, without a wave's last candidate leaving a core
-  // idle.
-  searches.run(
-      [&](std::size_t stage, std::size_t i) {
-        std::vector<std::size_t> before;
-        if (stage == warm) {
-          for (std::size_t from : neighbours[i]) before.push_back(searches.take_node(warm, from));
-        } else if (stage == once_more) {
-          before = {searches.take_node(warm, i)};
-          if (other) before.push_back(searches.take_node(warm, other_trend(i)));
-        }
-        return before;
+  // The grid's optimum of each candidate, before any restart.
+  std::vector<double> settled(m);
+  const std::size_t once_more = searches.add_stage(
+      [&](std::size_t i) {
+        std::vector<Start> starts;
+        if (!other || tasks[i].p + tasks[i].q == 0) return starts;
+        const ArmaFit& from = warmed[other_trend(i)];
+        starts.push_back({from.ar, from.ma, "warm from the other trend"});
+        return starts;
       },
-      priority);
+      [&](std::size_t i) { settled[i] = fits[i].llf; });
 
   // Restarts where an optimum has a shape known to hide another maximum
   // nearby (perturbed_starts.hpp: nearly cancelling roots, a root near the
   // unit circle), and what they gain carried on: a candidate whose nested
   // neighbour ((p-1, q), (p, q-1), and for trend c the same order without
-  // a mean) moved searches from the neighbour's new optimum first. A
-  // second graph over the settled grid, so that every search above is the
-  // same with or without the restarts, and an optimum only ever rises.
+  // a mean) moved searches from the neighbour's new optimum first. They
+  // read no other candidate's grid optimum, and no grid search reads what
+  // they find (the warm starts read the copies above), so each candidate's
+  // restarts start once its own grid searches are over, beside the grid's
+  // searches of the larger orders: every search is the same with or
+  // without the restarts, and an optimum only ever rises.
   // Not at the unit circle itself: a supremum on the edge is approached,
   // not a maximum another start could better.
+  std::vector<char> moved(m, 0);
+  std::vector<std::vector<std::size_t>> nested = neighbours;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Task& t = tasks[i];
+    if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
+      nested[i].push_back(other_trend(i));
+  }
+  constexpr std::size_t kNoStage = ~std::size_t{0};
+  std::size_t carry = kNoStage, restart = kNoStage;
   if (restarts) {
-    std::vector<double> settled(m);
-    for (std::size_t i = 0; i < m; ++i) settled[i] = fits[i].llf;
-    std::vector<char> moved(m, 0);
-    std::vector<std::vector<std::size_t>> nested = neighbours;
-    for (std::size_t i = 0; i < m; ++i) {
-      const Task& t = tasks[i];
-      if (other && trends[t.trend_index] && !trends[1 - t.trend_index])
-        nested[i].push_back(other_trend(i));
-    }
-    StagedSearches again(y, fits, searched, stop);
-    const std::size_t carry = again.add_stage([&](std::size_t i) {
+    carry = searches.add_stage([&](std::size_t i) {
       const Task& t = tasks[i];
       std::vector<Start> starts;
       if (t.p + t.q == 0) return starts;
@@ -283,7 +279,7 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
       }
       return starts;
     });
-    const std::size_t restart = again.add_stage(
+    restart = searches.add_stage(
         [&](std::size_t i) {
           std::vector<Start> starts;
           if (tasks[i].p + tasks[i].q == 0 || fits[i].at_unit_circle) return starts;
@@ -292,19 +288,42 @@ std::vector<ArmaFit> fit_arma_grid(std::span<const double> y, int max_p, int max
           return starts;
         },
         [&](std::size_t i) { moved[i] = fits[i].llf > settled[i]; });
-    again.run(
-        [&](std::size_t stage, std::size_t i) {
-          std::vector<std::size_t> before;
-          if (stage == carry) {
-            for (std::size_t from : nested[i]) before.push_back(again.take_node(restart, from));
-          } else if (stage == restart) {
-            before = {again.take_node(carry, i)};
-          }
-          return before;
-        },
-        priority);
   }
-  parallel_for(m, [&](std::size_t i) { take_exact_verdict(y, fits[i]); });
+  // The verdict on each final optimum (the exact gradient), once no search
+  // reads it any more: after the candidate's last stage, and after the
+  // carried restarts of the candidates that nest it.
+  const std::size_t verdict =
+      searches.add_job([&](std::size_t i) { take_exact_verdict(y, fits[i]); });
+  std::vector<std::vector<std::size_t>> nesting(m);
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t from : nested[i]) nesting[from].push_back(i);
+
+  // Each stage as soon as what it reads is final: the same starts as waves
+  // of p + q would make, without a wave's last candidate leaving a core
+  // idle.
+  searches.run(
+      [&](std::size_t stage, std::size_t i) {
+        std::vector<std::size_t> before;
+        if (stage == warm) {
+          before = {searches.take_node(first, i)};
+          if (other) before.push_back(searches.take_node(first, other_trend(i)));
+          for (std::size_t from : neighbours[i]) before.push_back(searches.take_node(warm, from));
+        } else if (stage == once_more) {
+          before = {searches.take_node(warm, i)};
+          if (other) before.push_back(searches.take_node(warm, other_trend(i)));
+        } else if (stage == carry) {
+          before = {searches.take_node(once_more, i)};
+          for (std::size_t from : nested[i]) before.push_back(searches.take_node(restart, from));
+        } else if (stage == restart) {
+          before = {searches.take_node(carry, i)};
+        } else if (stage == verdict) {
+          if (!restarts) return std::vector<std::size_t>{searches.take_node(once_more, i)};
+          before = {searches.take_node(restart, i)};
+          for (std::size_t by : nesting[i]) before.push_back(searches.take_node(carry, by));
+        }
+        return before;
+      },
+      priority);
   return fits;
 }
 

@@ -1,9 +1,11 @@
 #include "identify.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "ar_noise_model.hpp"
 #include "arma_likelihood.hpp"
@@ -71,27 +73,49 @@ Identification identify(std::span<const double> x_in, const IdentifyOptions& opt
   if (options.center)
     for (double& v : x) v -= out.mean;
 
-  for (AdfRegression regression :
-       {AdfRegression::kNone, AdfRegression::kConstant, AdfRegression::kConstantTrend}) {
-    AdfOptions adf;
-    adf.regression = regression;
-    adf.autolag = options.adf_autolag;
-    adf.maxlag = options.adf_maxlag;
-    out.adf.push_back(adf_test(x, adf));
-  }
-
+  // The unit-root tests and the correlogram on a thread of their own,
+  // beside the ARMA grid (which reads none of them): on 12,000 samples the
+  // three regressions take ~0.1 s of one core, which the grid's searches
+  // leave idle for about as long near their end. A failed test stops the
+  // grid and is what identify() throws, as if it had run first.
+  std::exception_ptr tests_failed;
+  std::atomic<bool> tests_stopped{false};
   const int lags = std::min(options.acf_lags, static_cast<int>(n / 2) - 1);
-  out.acf = acf(x, lags);
-  out.pacf = pacf(x, lags, options.pacf_method);
+  std::jthread tests([&] {
+    try {
+      for (AdfRegression regression :
+           {AdfRegression::kNone, AdfRegression::kConstant, AdfRegression::kConstantTrend}) {
+        AdfOptions adf;
+        adf.regression = regression;
+        adf.autolag = options.adf_autolag;
+        adf.maxlag = options.adf_maxlag;
+        out.adf.push_back(adf_test(x, adf));
+      }
+      out.acf = acf(x, lags);
+      out.pacf = pacf(x, lags, options.pacf_method);
+    } catch (...) {
+      tests_failed = std::current_exception();
+      tests_stopped = true;
+    }
+  });
   out.band = 1.96 / std::sqrt(static_cast<double>(n));
 
   std::vector<bool> trend_flags;
   if (options.fit_without_constant) trend_flags.push_back(false);
   if (options.fit_with_constant) trend_flags.push_back(true);
   const bool trends[2] = {trend_flags[0], trend_flags.back()};
-  out.candidates = fit_arma_grid(x, options.max_p, options.max_q,
-                                 std::span<const bool>(trends, trend_flags.size()),
-                                 options.restarts, options.stop);
+  const StopCheck stop = [&] { return tests_stopped || (options.stop && options.stop()); };
+  try {
+    out.candidates =
+        fit_arma_grid(x, options.max_p, options.max_q,
+                      std::span<const bool>(trends, trend_flags.size()), options.restarts, stop);
+  } catch (...) {
+    tests.join();
+    if (tests_failed) std::rethrow_exception(tests_failed);
+    throw;
+  }
+  tests.join();
+  if (tests_failed) std::rethrow_exception(tests_failed);
   out.best = best_fit(out.candidates, options.criterion);
 
   // Study's least-squares AR(1): regression of a_{i+1} on a_i, a centered.

@@ -44,6 +44,16 @@ TEST(BadInput, ConstantSeries) {
   expect_message([&] { acf(x, 5); }, "constant");
 }
 
+// The unit-root tests run beside the ARMA grid: when they fail, that is the
+// error identify() reports (not the grid stopped by it), as if they had run
+// first. A straight line's differences are constant: the regression is
+// degenerate.
+TEST(BadInput, ADegenerateUnitRootRegressionIsTheErrorIdentifyReports) {
+  std::vector<double> ramp(1000);
+  for (std::size_t i = 0; i < ramp.size(); ++i) ramp[i] = static_cast<double>(i);
+  expect_message([&] { identify(ramp, IdentifyOptions{}); }, "adf_test: lag-search regression");
+}
+
 TEST(BadInput, NanAndInfNameTheSample) {
   auto x = noise(500);
   x[123] = std::numeric_limits<double>::quiet_NaN();
