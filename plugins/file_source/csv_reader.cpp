@@ -8,14 +8,41 @@
 namespace driftflow::file_source {
 namespace {
 
-bool parse_number(const std::string& field, double& value) {
+// std::errc() when the whole field (blanks around it, a leading '+') is a
+// number; result_out_of_range when it is one beyond a double's range
+// (1e400), invalid_argument otherwise.
+std::errc read_number(const std::string& field, double& value) {
   const char* begin = field.data();
   const char* end = begin + field.size();
   while (begin < end && (*begin == ' ' || *begin == '\t')) ++begin;
   while (end > begin && (end[-1] == ' ' || end[-1] == '\t')) --end;
   if (begin < end && *begin == '+') ++begin;
+  if (begin == end) return std::errc::invalid_argument;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
-  return begin < end && ec == std::errc() && ptr == end;
+  return ptr == end ? ec : std::errc::invalid_argument;
+}
+
+bool parse_number(const std::string& field, double& value) {
+  return read_number(field, value) == std::errc();
+}
+
+// A field as an error message shows it: control bytes (a NUL ended the
+// message there) as \xNN, and at most 40 bytes of it (a line of millions
+// of digits was copied whole).
+std::string shown(const std::string& field) {
+  constexpr std::size_t kShown = 40;
+  std::string out;
+  for (std::size_t i = 0; i < field.size() && i < kShown; ++i) {
+    const auto c = static_cast<unsigned char>(field[i]);
+    if (c < 0x20 || c == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (field.size() > kShown) out += "... (" + std::to_string(field.size()) + " bytes)";
+  return out;
 }
 
 bool is_blank(const std::string& text) {
@@ -167,6 +194,8 @@ std::size_t CsvReader::read(std::size_t max_rows, std::vector<double>& values,
       started_ = true;
       if (options_.skip_lines == 0 && options_.auto_header && is_header(text_)) {
         split(text_, header_);  // a first line without any number names the columns
+        guessed_header_line_ = line_;
+        guessed_header_ = text_;
         resolve_columns(header_);
         continue;
       }
@@ -182,13 +211,15 @@ std::size_t CsvReader::read(std::size_t max_rows, std::vector<double>& values,
                   std::to_string(fields_.size());
         break;
       }
-      if (!parse_number(fields_[index], value)) {
-        problem =
-            "field " + std::to_string(index + 1) + " '" + fields_[index] + "' is not a number";
+      if (const std::errc ec = read_number(fields_[index], value); ec != std::errc()) {
+        problem = "field " + std::to_string(index + 1) + " '" + shown(fields_[index]) +
+                  (ec == std::errc::result_out_of_range ? "' is beyond the range of a double"
+                                                        : "' is not a number");
         break;
       }
       if (!std::isfinite(value)) {
-        problem = "field " + std::to_string(index + 1) + " is not finite (" + fields_[index] + ")";
+        problem =
+            "field " + std::to_string(index + 1) + " is not finite (" + shown(fields_[index]) + ")";
         break;
       }
       values.push_back(value);

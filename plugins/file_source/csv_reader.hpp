@@ -51,6 +51,9 @@ class CsvReader {
 
   std::size_t channels() const { return column_index_.size(); }
   std::size_t malformed_rows() const { return malformed_; }
+  // The line taken as the column names by auto_header (0: none), and its text.
+  std::size_t guessed_header_line() const { return guessed_header_line_; }
+  const std::string& guessed_header() const { return guessed_header_; }
   std::size_t line() const { return line_; }
   char delimiter() const { return delimiter_; }
 
@@ -78,6 +81,8 @@ class CsvReader {
   std::string header_text_;
   std::vector<std::string> header_;
   std::vector<std::string> fields_;  // reused per row
+  std::size_t guessed_header_line_ = 0;
+  std::string guessed_header_;
   std::string text_;
   bool started_ = false;
 };

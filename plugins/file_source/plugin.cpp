@@ -221,6 +221,14 @@ class FileSource : public Node {
     }
     std::ostringstream line;
     line << path_ << ": " << next_index_ << " samples";
+    // A first line without any number was read as the column names: said,
+    // since it may have been a malformed sample (skip_lines says otherwise).
+    if (csv_ && csv_->guessed_header_line() > 0) {
+      constexpr std::size_t kShown = 60;
+      const std::string& names = csv_->guessed_header();
+      line << ", line " << csv_->guessed_header_line() << " read as the column names ('"
+           << names.substr(0, kShown) << (names.size() > kShown ? "..." : "") << "')";
+    }
     if (csv_ && csv_->malformed_rows() > 0) {
       line << ", " << csv_->malformed_rows() << " malformed rows skipped (on_error: skip)";
     }
@@ -362,7 +370,10 @@ PluginInfo describe() {
       param("delimiter", ParamType::kString, "auto",
             "text: field separator; auto picks ; , tab or blanks from the first data line")
           .one_of({"auto", "comma", "semicolon", "tab", "space"}),
-      param("skip_lines", ParamType::kInt, "0", "text: header lines to skip").range(0, 1e6),
+      param("skip_lines", ParamType::kInt, "0",
+            "text: header lines to skip; with 0, a first line without any number is read as "
+            "the column names (the log says so)")
+          .range(0, 1e6),
       param("header_line", ParamType::kInt, "0",
             "text: 1-based line (among the skipped ones) that names the columns; 0: none")
           .range(0, 1e6),

@@ -73,6 +73,27 @@ TEST(CsvReader, MalformedRowIsAnErrorWithFileAndLine) {
   }
 }
 
+// A bad field as the message shows it: control bytes escaped (a NUL ended
+// the message), at most 40 bytes of it, and a number beyond a double's
+// range said to be that, not "not a number".
+TEST(CsvReader, ABadFieldIsShownEscapedShortAndForWhatIsWrongWithIt) {
+  auto message = [](const std::string& text) {
+    try {
+      read_all(text, CsvOptions{});
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(std::string("1\n2\0"
+                                "3\n",
+                                6)),
+            "t.csv:2: field 1 '2\\x003' is not a number");
+  EXPECT_EQ(message("1\n" + std::string(100000, '7') + "x\n"),
+            "t.csv:2: field 1 '" + std::string(40, '7') + "... (100001 bytes)' is not a number");
+  EXPECT_EQ(message("1\n1e400\n"), "t.csv:2: field 1 '1e400' is beyond the range of a double");
+}
+
 TEST(CsvReader, SkipModeCountsMalformedRows) {
   CsvOptions o;
   o.columns = {"2"};
@@ -133,6 +154,25 @@ node { name: "sink" plugin: "null_sink" input_stream: "a" })",
   EXPECT_NE(result.error.find("no samples (empty file or header only)"), std::string::npos);
 }
 
+// A first line without numbers read as the column names is said in the
+// log: it may have been a malformed sample ("N/A"), which skip_lines and
+// header_line can say otherwise.
+TEST(FileSource, AFirstLineReadAsTheColumnNamesIsSaid) {
+  const testing::ScratchDir dir("guessed");
+  testing::write_text(dir / "na.csv", "N/A\n1\n2\n");
+  testing::write_text(dir / "g.pbtxt", R"(
+node { name: "source" plugin: "file_source" output_stream: "a"
+       param { key: "path" value: ")" + (dir / "na.csv").string() +
+                                           R"(" } }
+node { name: "sink" plugin: "null_sink" input_stream: "a" })");
+  const auto result =
+      testing::run_cli({"run", (dir / "g.pbtxt").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_NE(result.out.find("na.csv: 2 samples, line 1 read as the column names ('N/A')"),
+            std::string::npos)
+      << result.out;
+}
+
 TEST(FileSource, NonUniformTimestampsAreRefusedWithTheLine) {
   const testing::ScratchDir dir("uneven");
   testing::write_text(dir / "t.csv", "0.00,1\n0.01,2\n0.02,3\n0.05,4\n");
@@ -165,6 +205,18 @@ TEST(CsvReader, AFirstLineWithoutNumbersIsTheHeader) {
   o.auto_header = false;
   EXPECT_THROW(read_all("index,time_s,accel\n0,0,1.5\n", o), std::runtime_error);
   o.auto_header = true;
+  {  // Which line was taken, and what it said, for the source's log.
+    std::istringstream in("index,time_s,accel\n0,0,1.5\n");
+    CsvReader reader(in, "t.csv", o);
+    std::vector<double> values;
+    reader.read(10, values);
+    EXPECT_EQ(reader.guessed_header_line(), 1u);
+    EXPECT_EQ(reader.guessed_header(), "index,time_s,accel");
+    std::istringstream numbers("0,0,1.5\n");
+    CsvReader plain(numbers, "t.csv", o);
+    plain.read(10, values);
+    EXPECT_EQ(plain.guessed_header_line(), 0u);
+  }
   try {
     read_all("0,0,1.5\nx,y,z\n", o);
     FAIL() << "only the first line may be a header";

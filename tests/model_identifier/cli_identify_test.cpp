@@ -43,6 +43,34 @@ TEST(CliIdentify, Ar2SeriesMatchesStatsmodels) {
   EXPECT_EQ(j["candidates"].size(), 32u);
 }
 
+// A record laid out as the shared recordings are (two header lines, ';'
+// between fields): --skip-lines and --delimiter reach its file_source;
+// several columns are refused (identify analyses one), never cut to the
+// first.
+TEST(CliIdentify, TextRecordOptionsAndOneColumnOnly) {
+  const auto& ref = reference()["series"]["ar2"];
+  const auto values = ref["values"].get<std::vector<double>>();
+  const driftflow::testing::ScratchDir dir("cli_layout");
+  std::ofstream csv(dir / "laid_out.csv");
+  csv << "recorded by a logger\nindex;ar2\n";
+  for (std::size_t i = 0; i < values.size(); ++i) csv << i << ';' << values[i] << '\n';
+  csv.close();
+  const std::string path = (dir / "laid_out.csv").string();
+  const auto r = driftflow::testing::run_cli(
+      {"identify", path, "--skip-lines", "2", "--delimiter", "semicolon", "--column", "2"},
+      {.merge_stderr = false});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["n"].get<std::size_t>(), values.size());
+  EXPECT_EQ(j["best"]["p"], ref["best"]["p"]);
+  EXPECT_EQ(j["best"]["q"], ref["best"]["q"]);
+
+  const auto two = driftflow::testing::run_cli({"identify", path, "--column", "1,2"});
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_NE(two.out.find("--column 1,2: identify analyses one column"), std::string::npos)
+      << two.out;
+}
+
 // --no-restarts (the node's restarts = false) runs the grid's searches
 // alone; the restarts only add searches after them, so every candidate's
 // maximum is at least as high with them. On the ARMA(1,1) series they lift

@@ -29,9 +29,22 @@ std::string record_params(const RecordOptions& record) {
     return "  param { key: " + quoted(key) + " value: " + quoted(value) + " }\n";
   };
   std::string out = param("path", record.path) + param("format", format);
-  out += format == "csv" ? param("columns", record.columns)
-                         : param("channels", std::to_string(record.channels));
+  if (format == "csv") {
+    out += param("columns", record.columns) + param("delimiter", record.delimiter) +
+           param("skip_lines", std::to_string(record.skip_lines));
+  } else {
+    out += param("channels", std::to_string(record.channels));
+  }
   return out;
+}
+
+void add_text_record_options(boost::program_options::options_description& description,
+                             RecordOptions& record) {
+  description.add_options()("delimiter", boost::program_options::value(&record.delimiter),
+                            "text: auto (default), comma, semicolon, tab, space")(
+      "skip-lines", boost::program_options::value(&record.skip_lines),
+      "text: header lines to skip (default 0; with 0, a first line without any number is "
+      "read as the column names, and the log says so)");
 }
 
 }  // namespace driftflow::cli

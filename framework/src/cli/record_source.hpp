@@ -2,6 +2,7 @@
 // What the verbs that analyse one recorded file (identify, allan) share:
 // the file_source node they put in front of their graph, with the record's
 // format from --format or the file's extension.
+#include <boost/program_options.hpp>
 #include <string>
 
 namespace driftflow::cli {
@@ -11,7 +12,13 @@ struct RecordOptions {
   std::string format;         // csv, f32, f64; empty: from the extension (.f32, .f64, else csv)
   std::string columns = "1";  // text: file_source columns
   int channels = 1;           // binary: interleaved channels
+  std::string delimiter = "auto";  // text: file_source delimiter
+  int skip_lines = 0;              // text: file_source skip_lines
 };
+
+// The text-record options --delimiter and --skip-lines, into `record`.
+void add_text_record_options(boost::program_options::options_description& description,
+                             RecordOptions& record);
 
 // The record's format: `format` when given, else from the extension.
 // Throws std::invalid_argument naming the option for a format that is none
@@ -19,7 +26,7 @@ struct RecordOptions {
 std::string record_format(const RecordOptions& record);
 
 // `param { ... }` lines of the file_source node for the record: path,
-// format and columns (text) or channels (binary).
+// format, and columns, delimiter and skip_lines (text) or channels (binary).
 std::string record_params(const RecordOptions& record);
 
 }  // namespace driftflow::cli

@@ -30,8 +30,6 @@ struct AllanArgs {
   std::string tau = "octave";
   std::string ci = "chi2";
   std::string label;
-  std::string delimiter = "auto";
-  int skip_lines = 0;
   std::string keep;  // --out: keep the result files there
 };
 
@@ -48,10 +46,6 @@ std::string graph_text(const AllanArgs& a) {
   const bool per_column_units = a.unit.find(',') != std::string::npos;
   param("unit", per_column_units ? "" : a.unit);
   param("label", a.label);
-  if (record_format(a.record) == "csv") {
-    param("delimiter", a.delimiter);
-    param("skip_lines", std::to_string(a.skip_lines));
-  }
   g << "}\nnode {\n  name: \"allan\"\n  plugin: \"allan_sink\"\n  input_stream: \"in:samples\"\n";
   param("tau", a.tau);
   param("ci", a.ci);
@@ -97,9 +91,8 @@ int allan_verb(const std::vector<std::string>& args) {
       "tau", po::value(&a.tau), "tau grid: octave (default), decade or all")(
       "ci", po::value(&a.ci), "confidence interval: chi2 (default) or simple")(
       "label", po::value(&a.label), "stream label in the JSON (default: the file name)")(
-      "delimiter", po::value(&a.delimiter), "auto (default), comma, semicolon, tab, space")(
-      "skip-lines", po::value(&a.skip_lines), "header lines to skip (default 0)")(
       "out", po::value(&a.keep), "also keep allan.json/.csv/.svg in this folder");
+  add_text_record_options(description, a.record);
   add_graph_options(description, options);
   po::positional_options_description positional;
   positional.add("file", 1);

@@ -39,13 +39,14 @@ int identify_verb(const std::vector<std::string>& args) {
       "no-restarts",
       "no perturbed restarts of the ARMA searches (up to twice as fast; some candidates' "
       "maxima lower)");
+  add_text_record_options(description, record);
   add_graph_options(description, options);
   po::positional_options_description positional;
   positional.add("file", 1);
   po::variables_map vm;
   if (auto code = parse_verb_args(
           args,
-          "driftflow identify FILE [--format csv|f32|f64] [--column K] "
+          "driftflow identify FILE [--format csv|f32|f64] [--column K] [--skip-lines N] "
           "[--max-p 3] [--max-q 3] [--criterion aic|bic] [--center] [--no-restarts]",
           description, positional, vm)) {
     return *code;
@@ -53,7 +54,16 @@ int identify_verb(const std::vector<std::string>& args) {
   // Of a binary record, --column picks one of its interleaved channels.
   std::string channel = "0";
   try {
-    if (record_format(record) != "csv") {
+    const bool binary = record_format(record) != "csv";
+    if (record.columns.find(',') != std::string::npos) {
+      throw std::invalid_argument("--column " + record.columns +
+                                  ": identify analyses one column; run it once per column");
+    }
+    for (const char* text_only : {"delimiter", "skip-lines"}) {
+      if (binary && vm.count(text_only))
+        throw std::invalid_argument(std::string("--") + text_only + " applies to text records");
+    }
+    if (binary) {
       int k = 0;
       const auto [end, ec] =
           std::from_chars(record.columns.data(), record.columns.data() + record.columns.size(), k);

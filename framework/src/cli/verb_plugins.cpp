@@ -1,4 +1,5 @@
 // driftflow plugins [NAME]: the registry, like gst-inspect.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -98,16 +99,21 @@ void print_plugin(const LoadedPlugin& plugin) {
   std::cout << "\nports:\n";
   for (const auto& port : info.ports) {
     std::cout << "  " << (port.direction == PortDirection::kInput ? "in  " : "out ") << std::left
-              << std::setw(14) << port.name << std::setw(12) << to_string(port.kind)
+              << std::setw(static_cast<int>(std::max<std::size_t>(13, port.name.size()) + 1))
+              << port.name << std::setw(12) << to_string(port.kind)
               << (port.optional ? "optional  " : "          ") << port.help << '\n';
     if (const auto units = unit_summary(port); !units.empty()) {
       std::cout << std::string(42, ' ') << "units: " << units << '\n';
     }
   }
   std::cout << "\nparameters:\n";
+  // The name column as wide as the longest name (gyro_bias_instability ran
+  // into its type at a fixed 18).
+  std::size_t name_width = 16;
+  for (const auto& spec : info.params) name_width = std::max(name_width, spec.name.size());
   for (const auto& spec : info.params) {
-    std::cout << "  " << std::left << std::setw(18) << spec.name << std::setw(13)
-              << to_string(spec.type) << "default: "
+    std::cout << "  " << std::left << std::setw(static_cast<int>(name_width + 2)) << spec.name
+              << std::setw(13) << to_string(spec.type) << "default: "
               << (spec.required
                       ? "(required)"
                       : (spec.default_value.empty() ? "(none)" : "\"" + spec.default_value + "\""));
