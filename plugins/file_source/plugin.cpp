@@ -242,9 +242,13 @@ class FileSource : public Node {
  private:
   void open_readers(const Params& p) {
     const std::string& format = p.get<std::string>("format");
+    // A folder opens as an empty stream (and read as "no samples").
+    std::error_code ignored;
+    if (std::filesystem::is_directory(path_, ignored))
+      throw std::runtime_error(path_ + ": is a folder, not a record");
     if (format == "csv") {
       text_.open(path_, std::ios::binary);
-      if (!text_) throw std::runtime_error(path_ + ": cannot open file");
+      if (!text_) throw std::runtime_error(path_ + ": cannot open file: " + std::strerror(errno));
       CsvOptions options;
       options.delimiter = delimiter_of(p.get<std::string>("delimiter"));
       options.skip_lines = static_cast<std::size_t>(p.get<std::int64_t>("skip_lines"));

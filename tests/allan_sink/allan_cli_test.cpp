@@ -80,6 +80,14 @@ TEST_F(AllanCli, VerbRejectsABadTauGridAndAMissingRate) {
   r = run({"allan", (dir_ / "missing.csv").string(), "--rate", "100"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.csv"), std::string::npos) << r.err;
+  // Errors name the option, not a line of the graph the verb builds.
+  r = run({"allan", csv.string(), "--rate", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("driftflow allan: --rate 0: expected a value in ["), std::string::npos)
+      << r.err;
+  r = run({"allan", csv.string(), "--rate", "100", "--unit", "m/s^2,m/s^2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--unit m/s^2,m/s^2: 2 units for 1 channel(s)"), std::string::npos) << r.err;
 }
 
 // Two interleaved channels of raw float32 (--format f32 --channels 2) give

@@ -170,8 +170,9 @@ TEST_F(ImuNoiseCli, RefusesUnitlessKalibrAndChannelListsOfTheWrongLength) {
   EXPECT_FALSE(fs::exists(dir_ / "k.yaml"));
 
   r = allan({"--unit=m/s^2,m/s^2,rad/s"});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("channel_units has 3 entries for 6 channels"), std::string::npos) << r.err;
+  EXPECT_EQ(r.exit_code, 2);  // a usage error, said of the option
+  EXPECT_NE(r.err.find("--unit m/s^2,m/s^2,rad/s: 3 units for 6 channel(s)"), std::string::npos)
+      << r.err;
 
   r = allan({kUnits, "--fit-terms", "N,X"});
   EXPECT_NE(r.exit_code, 0);

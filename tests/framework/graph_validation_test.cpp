@@ -140,6 +140,17 @@ node { name: "b" plugin: "test_fault" input_stream: "x" output_stream: "y" })");
   EXPECT_NE(e.find("graph has a cycle through nodes: a, b"), std::string::npos) << e;
 }
 
+TEST(GraphValidation, ARequiredParameterWithoutAValueIsRefusedWithItsLine) {
+  const auto e = error_of(R"(
+node { name: "src" plugin: "file_source" output_stream: "x"
+  param { key: "path" } }
+node { name: "sink" plugin: "null_sink" input_stream: "x" })");
+  EXPECT_NE(e.find("g.pbtxt:3:3: node 'src': required parameter 'path' of plugin file_source is "
+                   "given without a value"),
+            std::string::npos)
+      << e;
+}
+
 TEST(GraphValidation, DuplicateNodeName) {
   const auto e = error_of(R"(
 node { name: "a" plugin: "test_counter" output_stream: "x" }
@@ -169,6 +180,19 @@ TEST(GraphValidation, SetOverridesReplaceAndAreChecked) {
   }
   EXPECT_THROW(apply_override(parsed, "nobody.gain=1"), GraphError);
   EXPECT_THROW(apply_override(parsed, "malformed"), GraphError);
+}
+
+// A node name may have dots; a parameter name has none: --set splits at
+// the last dot before '=' (a.b.gain=1.5 is node a.b, parameter gain).
+TEST(GraphValidation, SetReachesANodeWhoseNameHasDots) {
+  auto parsed = parse_graph_text(
+      "node { name: \"src.left\" plugin: \"test_counter\" output_stream: \"a\" }\n"
+      "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"a\" }\n",
+      "g.pbtxt");
+  apply_override(parsed, "src.left.count=1.5");
+  ASSERT_EQ(parsed.config.node(0).param_size(), 1);
+  EXPECT_EQ(parsed.config.node(0).param(0).key(), "count");
+  EXPECT_EQ(parsed.config.node(0).param(0).value(), "1.5");
 }
 
 // One graph file, many hosts: a binding's fields from the command line.

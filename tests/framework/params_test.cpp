@@ -34,6 +34,14 @@ TEST(Params, ChecksRangesAndChoices) {
   EXPECT_EQ(check_param_value(mode, "c"), "expected one of a|b, got 'c'");
   auto taps = param("taps", ParamType::kDoubleList, "", "").range(-1, 1);
   EXPECT_EQ(check_param_value(taps, "0.5, 2"), "expected a value in [-1, 1], got 2");
+  // Bounds and values in full, so that the message says why: whole numbers
+  // as written, others as the shortest text that reads back the same.
+  auto batch = param("batch", ParamType::kInt, "1", "").range(1, 1048576);
+  EXPECT_EQ(check_param_value(batch, "1048577"), "expected a value in [1, 1048576], got 1048577");
+  auto rate = param("rate", ParamType::kDouble, "1", "").range(1e-9, 1e100);
+  EXPECT_EQ(check_param_value(rate, "0.0000000001"),
+            "expected a value in [1e-09, 1e+100], got 1e-10");
+  EXPECT_EQ(check_param_value(gain, "10.000001"), "expected a value in [0, 10], got 10.000001");
 }
 
 TEST(Params, DefaultsGivenValuesAndRequired) {

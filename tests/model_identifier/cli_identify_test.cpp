@@ -69,6 +69,12 @@ TEST(CliIdentify, TextRecordOptionsAndOneColumnOnly) {
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.out.find("--column 1,2: identify analyses one column"), std::string::npos)
       << two.out;
+  // An order out of the node's range is said of the option.
+  const auto order = driftflow::testing::run_cli({"identify", path, "--max-p", "-1"});
+  EXPECT_EQ(order.exit_code, 2);
+  EXPECT_NE(order.out.find("driftflow identify: --max-p -1: expected a value in [0, "),
+            std::string::npos)
+      << order.out;
 }
 
 // --no-restarts (the node's restarts = false) runs the grid's searches

@@ -63,8 +63,14 @@ TEST(BadRecordCli, MissingRecordIsNamedBeforeAnyThreadStarts) {
   const auto r = run_graph_text(dir, file_to_csv(dir / "absent.csv", "csv"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r, "failed: node 'source': cannot create node: " + (dir / "absent.csv").string() +
-                         ": cannot open file"))
+                         ": cannot open file: No such file or directory"))
       << r.out;
+  // A folder given as the record opens as an empty stream: named for what it is.
+  const auto folder = run_graph_text(dir, file_to_csv(dir, "csv"));
+  EXPECT_EQ(folder.exit_code, 1) << folder.out;
+  EXPECT_TRUE(has(folder, "failed: node 'source': cannot create node: " + dir.path().string() +
+                              ": is a folder, not a record"))
+      << folder.out;
 }
 
 TEST(BadRecordCli, ConstantRecordPassesUnchangedThroughFileSourceAndSink) {

@@ -38,6 +38,19 @@ std::string record_params(const RecordOptions& record) {
   return out;
 }
 
+std::string option_problem(const Registry& registry, const std::string& option,
+                           const std::string& plugin, const std::string& param,
+                           const std::string& value) {
+  const auto loaded = registry.find(plugin);
+  if (!loaded) return {};
+  for (const ParamSpec& spec : loaded->info().params) {
+    if (spec.name != param) continue;
+    const std::string why = check_param_value(spec, value);
+    return why.empty() ? why : option + " " + value + ": " + why;
+  }
+  return {};
+}
+
 void add_text_record_options(boost::program_options::options_description& description,
                              RecordOptions& record) {
   description.add_options()("delimiter", boost::program_options::value(&record.delimiter),

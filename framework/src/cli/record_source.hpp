@@ -5,6 +5,8 @@
 #include <boost/program_options.hpp>
 #include <string>
 
+#include "host/registry.hpp"
+
 namespace driftflow::cli {
 
 struct RecordOptions {
@@ -15,6 +17,15 @@ struct RecordOptions {
   std::string delimiter = "auto";  // text: file_source delimiter
   int skip_lines = 0;              // text: file_source skip_lines
 };
+
+// A verb's option that sets a parameter of a plugin of its graph, checked
+// against that parameter's type and range before the graph is built, so
+// that the error names the option (--max-p) instead of the line of a
+// graph the user never wrote. "" when the value is fine, or when the
+// plugin is not there (the graph then says so).
+std::string option_problem(const Registry& registry, const std::string& option,
+                           const std::string& plugin, const std::string& param,
+                           const std::string& value);
 
 // The text-record options --delimiter and --skip-lines, into `record`.
 void add_text_record_options(boost::program_options::options_description& description,

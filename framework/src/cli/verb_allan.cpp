@@ -4,6 +4,7 @@
 // implementation) and prints its allan.json.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -106,6 +107,7 @@ int allan_verb(const std::vector<std::string>& args) {
               << "'\nusage: " << usage << '\n';
     return kExitUsage;
   }
+  const Registry registry = make_registry(options);
   try {
     const bool binary = record_format(a.record) != "csv";
     for (const char* text_only : {"column", "columns", "delimiter", "skip-lines"}) {
@@ -114,6 +116,20 @@ int allan_verb(const std::vector<std::string>& args) {
                                     " applies to text records; a binary record's " +
                                     "channels are all analysed (--channels)");
       }
+    }
+    const std::string why =
+        option_problem(registry, "--rate", "file_source", "sample_rate_hz", shortest_text(a.rate));
+    if (!why.empty()) throw std::invalid_argument(why);
+    // One unit for all, or one per column.
+    const auto count = [](const std::string& list) {
+      return static_cast<std::size_t>(std::count(list.begin(), list.end(), ',')) + 1;
+    };
+    const std::size_t channels =
+        binary ? static_cast<std::size_t>(a.record.channels) : count(a.record.columns);
+    if (a.unit.find(',') != std::string::npos && count(a.unit) != channels) {
+      throw std::invalid_argument("--unit " + a.unit + ": " + std::to_string(count(a.unit)) +
+                                  " units for " + std::to_string(channels) +
+                                  " channel(s); give one, or one per column");
     }
   } catch (const std::invalid_argument& e) {
     std::cerr << "driftflow allan: " << e.what() << "\nusage: " << usage << '\n';
@@ -137,7 +153,6 @@ int allan_verb(const std::vector<std::string>& args) {
     }
   } cleanup{dir, !keep};
 
-  const Registry registry = make_registry(options);
   std::optional<ResolvedGraph> graph;
   try {
     graph = prepare_graph(parse_graph_text(graph_text(a), "driftflow allan"), registry, options);

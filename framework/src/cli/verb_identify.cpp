@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
 
 #include "cli/graph_session.hpp"
 #include "cli/record_source.hpp"
@@ -51,9 +52,16 @@ int identify_verb(const std::vector<std::string>& args) {
           description, positional, vm)) {
     return *code;
   }
+  const Registry registry = make_registry(options);
   // Of a binary record, --column picks one of its interleaved channels.
   std::string channel = "0";
   try {
+    for (const auto& [option, param, value] :
+         {std::tuple{"--max-p", "max_p", max_p}, std::tuple{"--max-q", "max_q", max_q}}) {
+      const std::string why =
+          option_problem(registry, option, "model_identifier", param, std::to_string(value));
+      if (!why.empty()) throw std::invalid_argument(why);
+    }
     const bool binary = record_format(record) != "csv";
     if (record.columns.find(',') != std::string::npos) {
       throw std::invalid_argument("--column " + record.columns +
@@ -101,7 +109,6 @@ int identify_verb(const std::vector<std::string>& args) {
         << "\" } }\n"
         << "node { name: \"sink\" plugin: \"null_sink\" input_stream: \"passed\"\n"
         << "  param { key: \"quiet\" value: \"true\" } }\n";
-  const Registry registry = make_registry(options);
   std::optional<ResolvedGraph> resolved;
   try {
     resolved = prepare_graph(parse_graph_text(graph.str(), "identify"), registry, options);

@@ -158,8 +158,10 @@ void apply_override(ParsedGraph& graph, const std::string& assignment) {
     for (const auto& node : graph.config.node()) node_named_network |= node.name() == "network";
     if (!node_named_network) return apply_network_override(graph, assignment);
   }
-  const auto dot = assignment.find('.');
+  // The last '.' before '=': a node name may have dots (a.b), a parameter
+  // name has none.
   const auto eq = assignment.find('=');
+  const auto dot = eq == std::string::npos ? assignment.rfind('.') : assignment.rfind('.', eq);
   if (dot == std::string::npos || eq == std::string::npos || dot > eq || dot == 0 ||
       eq == dot + 1) {
     throw GraphError("--set " + assignment + ": expected NODE.PARAM=VALUE");

@@ -146,6 +146,13 @@ void check_params(const graph::Node& config, const ParsedNode& parsed, const Plu
     if (spec.required && !out.count(spec.name)) {
       problems.add(parsed.where, node + "required parameter " + in_quotes(spec.name) +
                                      " of plugin " + info.name + " is not given");
+    } else if (spec.required && out.at(spec.name).empty()) {
+      // `param { key: "path" }` without a value: refused here, with its
+      // line, rather than by the node ("cannot open file ''").
+      const SourceLocation& at =
+          parsed.param_where.count(spec.name) ? parsed.param_where.at(spec.name) : parsed.where;
+      problems.add(at, node + "required parameter " + in_quotes(spec.name) + " of plugin " +
+                           info.name + " is given without a value");
     }
   }
   // The plugin's joint checks (a product of sizes, one bound that depends on
