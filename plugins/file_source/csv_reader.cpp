@@ -195,7 +195,7 @@ std::size_t CsvReader::read(std::size_t max_rows, std::vector<double>& values,
       if (options_.skip_lines == 0 && options_.auto_header && is_header(text_)) {
         split(text_, header_);  // a first line without any number names the columns
         guessed_header_line_ = line_;
-        guessed_header_ = text_;
+        guessed_header_ = shown(text_);
         resolve_columns(header_);
         continue;
       }

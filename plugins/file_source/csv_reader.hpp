@@ -51,7 +51,8 @@ class CsvReader {
 
   std::size_t channels() const { return column_index_.size(); }
   std::size_t malformed_rows() const { return malformed_; }
-  // The line taken as the column names by auto_header (0: none), and its text.
+  // The line taken as the column names by auto_header (0: none), and its
+  // text as a message shows it (control bytes escaped, at most 40 bytes).
   std::size_t guessed_header_line() const { return guessed_header_line_; }
   const std::string& guessed_header() const { return guessed_header_; }
   std::size_t line() const { return line_; }

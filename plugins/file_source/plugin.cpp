@@ -224,10 +224,8 @@ class FileSource : public Node {
     // A first line without any number was read as the column names: said,
     // since it may have been a malformed sample (skip_lines says otherwise).
     if (csv_ && csv_->guessed_header_line() > 0) {
-      constexpr std::size_t kShown = 60;
-      const std::string& names = csv_->guessed_header();
       line << ", line " << csv_->guessed_header_line() << " read as the column names ('"
-           << names.substr(0, kShown) << (names.size() > kShown ? "..." : "") << "')";
+           << csv_->guessed_header() << "')";
     }
     if (csv_ && csv_->malformed_rows() > 0) {
       line << ", " << csv_->malformed_rows() << " malformed rows skipped (on_error: skip)";

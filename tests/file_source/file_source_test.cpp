@@ -212,6 +212,10 @@ TEST(CsvReader, AFirstLineWithoutNumbersIsTheHeader) {
     reader.read(10, values);
     EXPECT_EQ(reader.guessed_header_line(), 1u);
     EXPECT_EQ(reader.guessed_header(), "index,time_s,accel");
+    std::istringstream nul(std::string("x\0y\n1\n", 6));
+    CsvReader escaped(nul, "t.csv", CsvOptions{});
+    escaped.read(10, values);
+    EXPECT_EQ(escaped.guessed_header(), "x\\x00y");
     std::istringstream numbers("0,0,1.5\n");
     CsvReader plain(numbers, "t.csv", o);
     plain.read(10, values);
