@@ -1,7 +1,8 @@
 #pragma once
 // What the verbs that analyse one recorded file (identify, allan) share:
 // the file_source node they put in front of their graph, with the record's
-// format from --format or the file's extension.
+// format from --format or the file's extension, the text-record options,
+// and the check of an option against the node parameter it sets.
 #include <boost/program_options.hpp>
 #include <string>
 
