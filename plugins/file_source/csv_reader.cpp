@@ -170,9 +170,11 @@ void CsvReader::resolve_columns(const std::vector<std::string>& header) {
       for (const auto& h : header) names += (names.empty() ? "" : ", ") + h;
       throw std::runtime_error(
           name_ + ": no column named '" + column + "'" +
-          (header.empty()
-               ? " (no header_line given)"
-               : " in header line " + std::to_string(options_.header_line) + " (" + names + ")"));
+          (header.empty() ? " (no header_line given)"
+                          : " in header line " +
+                                std::to_string(guessed_header_line_ > 0 ? guessed_header_line_
+                                                                        : options_.header_line) +
+                                " (" + names + ")"));
     }
     column_index_.push_back(static_cast<std::size_t>(it - header.begin()));
   }

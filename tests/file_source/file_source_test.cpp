@@ -216,6 +216,14 @@ TEST(CsvReader, AFirstLineWithoutNumbersIsTheHeader) {
     CsvReader escaped(nul, "t.csv", CsvOptions{});
     escaped.read(10, values);
     EXPECT_EQ(escaped.guessed_header(), "x\\x00y");
+    CsvOptions by_name;
+    by_name.columns = {"nosuch"};
+    try {
+      read_all("index,accel\n0,1.5\n", by_name);
+      FAIL() << "no such column";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "t.csv: no column named 'nosuch' in header line 1 (index, accel)");
+    }
     std::istringstream numbers("0,0,1.5\n");
     CsvReader plain(numbers, "t.csv", o);
     plain.read(10, values);
