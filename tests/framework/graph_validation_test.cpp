@@ -41,6 +41,15 @@ TEST(GraphValidation, SyntaxErrorHasFileLineColumn) {
     EXPECT_EQ(std::string(e.what()).rfind("g.pbtxt:4:8: syntax error:", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("plugn"), std::string::npos) << e.what();
   }
+  // At the end of the text protobuf has no token to name: the end is said.
+  try {
+    parse_graph_text("node { name: \"a\"\n", "g.pbtxt");
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("got: the end of the file (a '{' not closed?)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(GraphValidation, UnknownPluginListsCloseNames) {

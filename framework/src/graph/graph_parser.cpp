@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "graph/graph_model.hpp"
 
@@ -19,6 +20,12 @@ class CollectFirstError : public pb::io::ErrorCollector {
     if (!first_.empty()) return;
     first_ = file_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) +
              ": syntax error: " + message;
+    // Protobuf names the token it got; at the end of the text there is none.
+    constexpr std::string_view kGot = "got: ";
+    if (message.size() >= kGot.size() &&
+        message.compare(message.size() - kGot.size(), kGot.size(), kGot) == 0) {
+      first_ += "the end of the file (a '{' not closed?)";
+    }
   }
   const std::string& first() const { return first_; }
 
