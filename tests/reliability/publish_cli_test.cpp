@@ -185,6 +185,13 @@ TEST(PublishCli, ReportRefusesAFolderWhoseFilesAreNotThoseTheRunPublished) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r, "result files but no run.json, so nothing says they come from one run"))
       << r.out;
+  // A folder of no run at all: a wrong argument, as verify says of it.
+  const fs::path empty = out / "empty";
+  fs::create_directories(empty);
+  r = report(empty);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r, "no run.json: not the output folder of a driftflow run")) << r.out;
+  EXPECT_EQ(testing::run_cli({"verify", empty}).exit_code, 2);
 }
 
 // Two runs of different graphs into one folder: the second replaces the

@@ -182,7 +182,9 @@ int report_verb(const std::vector<std::string>& args) {
                                 "write them); run the graph again"
                               : "no run.json: not the output folder of a driftflow run")
               << '\n';
-    return kExitFailure;
+    // A folder of no run is a wrong argument (as for verify); results
+    // without their run.json, a run that did not finish publishing.
+    return has_results ? kExitFailure : kExitUsage;
   }
   const auto mismatches = results::manifest_mismatches(root, *manifest);
   if (!mismatches.empty()) {
