@@ -121,9 +121,13 @@ std::size_t BinaryReader::read(std::span<double> out) {
   if (non_finite) {
     for (std::size_t i = 0; i < got * channels_; ++i) {
       if (!std::isfinite(out[i])) {
-        throw std::runtime_error(path_ + ": sample " +
-                                 std::to_string(read_samples_ + i / channels_) + " channel " +
-                                 std::to_string(i % channels_ + 1) + " is not finite");
+        // Samples count from 0 (the stream's indices), channels from 1 (as
+        // --channels and --column do), and the byte is where to look.
+        const std::size_t sample = read_samples_ + i / channels_;
+        throw std::runtime_error(
+            path_ + ": sample " + std::to_string(sample) + " (from 0), channel " +
+            std::to_string(i % channels_ + 1) + " of " + std::to_string(channels_) + " (byte " +
+            std::to_string(sample * sample_bytes() + (i % channels_) * width_) + ") is not finite");
       }
     }
   }

@@ -39,7 +39,7 @@ TEST(BadRecordCli, NanAndInfInAnF32FileAreRefusedWithTheSample) {
   const auto r = run_graph_text(dir, file_to_csv(dir / "bad.f32", "f32"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r, "failed: node 'source': " + (dir / "bad.f32").string() +
-                         ": sample 2 channel 1 is not finite"))
+                         ": sample 2 (from 0), channel 1 of 1 (byte 8) is not finite"))
       << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv"));
 }
