@@ -221,8 +221,8 @@ TEST_P(Reference, BestOrderMatchesArima) {
 }
 
 // The whole identification of a record in another unit: statsmodels' best
-// order, and its AIC moved by the change of unit, 2 n ln(unit) (the
-// density of y / unit is unit^n times that of y).
+// order, and its AIC moved by the change of unit, 2 n ln(unit) (the record
+// times u has density u^-n times the record's at the same model).
 TEST(ReferenceInAnotherUnit, IdentifyFindsStatsmodelsOrderAtItsShiftedAic) {
   const auto& ref = reference()["series"]["ar1_0p8"];
   const auto& want = ref["best"];
