@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <driftflow/text.hpp>
 #include <stdexcept>
 
 namespace driftflow::file_source {
@@ -26,24 +27,9 @@ bool parse_number(const std::string& field, double& value) {
   return read_number(field, value) == std::errc();
 }
 
-// A field as an error message shows it: control bytes (a NUL ended the
-// message there) as \xNN, and at most 40 bytes of it (a line of millions
-// of digits was copied whole).
-std::string shown(const std::string& field) {
-  constexpr std::size_t kShown = 40;
-  std::string out;
-  for (std::size_t i = 0; i < field.size() && i < kShown; ++i) {
-    const auto c = static_cast<unsigned char>(field[i]);
-    if (c < 0x20 || c == 0x7f) {
-      constexpr char kHex[] = "0123456789abcdef";
-      out += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (field.size() > kShown) out += "... (" + std::to_string(field.size()) + " bytes)";
-  return out;
-}
+// A field as an error message shows it: control bytes escaped, at most
+// 40 bytes.
+std::string shown(const std::string& field) { return printable(field, Escaped::kControl, 40); }
 
 bool is_blank(const std::string& text) {
   return std::all_of(text.begin(), text.end(), [](char c) { return c == ' ' || c == '\t'; });

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "driftflow/text.hpp"
+
 namespace driftflow {
 namespace {
 
@@ -16,13 +18,11 @@ std::string trimmed(const std::string& text) { return boost::algorithm::trim_cop
 // of 1048577 both printed to six digits (1.04858e+06) did not say why the
 // value was refused.
 std::string format_bound(double v) {
-  char text[32];
   // Whole numbers in full (1000000, not 1e+06), as int parameters are written.
-  const bool whole = v == std::trunc(v) && std::abs(v) < 1e15;
-  const auto [end, ec] = whole
-                             ? std::to_chars(text, text + sizeof text, v, std::chars_format::fixed)
-                             : std::to_chars(text, text + sizeof text, v);
-  return ec == std::errc() ? std::string(text, end) : std::to_string(v);
+  if (v != std::trunc(v) || !(std::abs(v) < 1e15)) return shortest_text(v);
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v, std::chars_format::fixed).ptr;
+  return std::string(text, end);
 }
 
 std::string check_range(const ParamSpec& spec, double v) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "driftflow/params.hpp"
+#include "driftflow/text.hpp"
 #include "graph/graph_model.hpp"
 #include "graph/stream_units.hpp"
 #include "host/close_matches.hpp"
@@ -24,22 +25,6 @@ struct Problems {
 
 std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
-// A name as it can be shown: bytes outside printable ASCII as \xNN.
-std::string shown(const std::string& name) {
-  std::string out;
-  for (const unsigned char c : name) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xf];
-    }
-  }
-  return out;
-}
-
 // Node, stream and graph names become file names (csv_sink's default
 // <node>.csv, the output folder out/<graph>) and parts of network and inproc
 // endpoints: a '/' or ".." would write outside the output folder, a NUL
@@ -52,7 +37,7 @@ std::optional<std::string> name_problem(const std::string& what, const std::stri
   if (allowed && name.size() <= kMaxName && name.front() != '.' && name.front() != '-') {
     return std::nullopt;
   }
-  return what + " name '" + shown(name) +
+  return what + " name '" + printable(name, Escaped::kNonAscii) +
          "' is not allowed: a name is letters, digits, '_', '-' and '.' (not first), at most " +
          std::to_string(kMaxName) + " characters (it names files and network endpoints)";
 }
