@@ -33,6 +33,26 @@
 
 namespace {
 
+// The curves, the plot and the noise terms sit beside the JSON report under
+// its stem, so one parameter names all four files.
+struct ReportSiblings {
+  explicit ReportSiblings(const std::filesystem::path& json)
+      : curves(std::filesystem::path(json).replace_extension(".csv")),
+        plot(std::filesystem::path(json).replace_extension(".svg")),
+        noise_table(
+            std::filesystem::path(json).replace_filename(json.stem().string() + "_noise.csv")) {}
+  std::filesystem::path curves, plot, noise_table;
+};
+
+std::vector<driftflow::FileWritten> files_written(const driftflow::Params& p) {
+  const std::filesystem::path json(p.get<std::string>("report_file"));
+  if (json.empty()) return {};
+  const ReportSiblings beside(json);
+  return {{beside.curves.string(), "the curves beside report_file"},
+          {beside.plot.string(), "the plot beside report_file"},
+          {beside.noise_table.string(), "the noise terms beside report_file"}};
+}
+
 // Any scaled quantity has an Allan deviation (an acceleration, an angular
 // rate, a fractional frequency, a voltage; without a unit the terms are in
 // the stream's own): only raw counts are refused, their scale unknown.
@@ -188,23 +208,17 @@ class AllanSink : public driftflow::Node {
       }
     }
 
-    // The table and the plot sit beside the JSON under the same stem, so one
-    // parameter names all three files.
     const auto json_path = ctx.output_dir() / json_file_;
-    auto sibling = [&](const char* extension) {
-      return std::filesystem::path(json_path).replace_extension(extension);
-    };
+    const ReportSiblings beside(json_path);
     auto report = allan::report_json(results, g_, title_);
     add_references(report);
     driftflow::write_file_atomically(json_path, report.dump(2) + "\n");
-    driftflow::write_file_atomically(sibling(".csv"), allan::report_csv(results));
-    driftflow::write_file_atomically(sibling(".svg"),
+    driftflow::write_file_atomically(beside.curves, allan::report_csv(results));
+    driftflow::write_file_atomically(beside.plot,
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
-    const auto table_path =
-        std::filesystem::path(json_path).replace_filename(json_path.stem().string() + "_noise.csv");
-    driftflow::write_file_atomically(table_path, allan::noise_table_csv(results, g_));
-    std::string written = json_path.string() + ", " + sibling(".csv").string() + ", " +
-                          sibling(".svg").string() + ", " + table_path.string();
+    driftflow::write_file_atomically(beside.noise_table, allan::noise_table_csv(results, g_));
+    std::string written = json_path.string() + ", " + beside.curves.string() + ", " +
+                          beside.plot.string() + ", " + beside.noise_table.string();
     if (!kalibr_file_.empty()) {
       const auto kalibr_path = ctx.output_dir() / kalibr_file_;
       try {
@@ -403,6 +417,7 @@ driftflow::PluginInfo describe() {
       "per channel, term and unit); with kalibr_file also Kalibr's imu.yaml. See docs/allan.md.";
   // The constructor cross-checks the tau grid and its list, the fit terms, ...
   info.check_params = driftflow::check_by_constructing<AllanSink>;
+  info.files_written = files_written;
   return info;
 }
 

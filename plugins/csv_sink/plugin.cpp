@@ -321,6 +321,12 @@ class CsvSink : public Node {
   std::vector<UnitConversion> conversions_;  // per channel; empty: as received
 };
 
+// The default file, named after the node: no other node may write it.
+std::vector<driftflow::FileWritten> files_written(const Params& p) {
+  if (!p.get<std::string>("report_file").empty()) return {};
+  return {{p.node_name() + ".csv", "its default report_file, <node name>.csv"}};
+}
+
 PluginInfo describe() {
   PluginInfo info;
   info.name = "csv_sink";
@@ -341,6 +347,7 @@ PluginInfo describe() {
   info.description =
       "  The file is written as <report_file>.tmp and renamed at end of stream; if the graph\n"
       "  fails first, what was written is kept as <report_file>.partial.";
+  info.files_written = files_written;
   return info;
 }
 

@@ -125,6 +125,11 @@ class NullSink : public driftflow::Node {
   null_sink::LatencyRecorder recorder_;
 };
 
+std::vector<driftflow::FileWritten> files_written(const driftflow::Params& p) {
+  if (!p.get<bool>("latency")) return {};
+  return {{p.node_name() + "_latency.json", "latency: true, its <node name>_latency.json"}};
+}
+
 driftflow::PluginInfo describe() {
   using namespace driftflow;
   PluginInfo info;
@@ -142,6 +147,7 @@ driftflow::PluginInfo describe() {
             "with latency: do not measure batches that arrive within this many seconds of the "
             "first (connection set-up and start-up backlog)")
           .range(0, 1e6)};  // in nanoseconds it must fit the clock's 64 bits
+  info.files_written = files_written;
   return info;
 }
 

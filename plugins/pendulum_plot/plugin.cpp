@@ -144,7 +144,8 @@ PluginInfo describe() {
       param("report_file", ParamType::kString, "pendulum.svg", "SVG file in the output folder")
           .writes_file(),
       param("errors_file", ParamType::kString, "pendulum_errors.json",
-            "with 'truth': RMS errors of raw, model and filtered against it"),
+            "with 'truth': RMS errors of raw, model and filtered against it")
+          .writes_file(),
       param("title", ParamType::kString, "Damped pendulum: measurement, model, filtered",
             "title of the upper panel"),
   };

@@ -13,9 +13,11 @@
 // output's unit comes from), so validation refuses a unit mismatch.
 // Version 6: checkpoints: Node::save(StateWriter&, Context&) and
 // restore(StateReader&, Context&) (driftflow/state.hpp).
+// Version 7: a plugin may list the files it writes that no parameter names
+// as given (PluginInfo::files_written), so validation checks them too.
 #include <cstdint>
 
-#define DRIFTFLOW_ABI_VERSION 6u
+#define DRIFTFLOW_ABI_VERSION 7u
 
 namespace driftflow {
 inline constexpr std::uint32_t kAbiVersion = DRIFTFLOW_ABI_VERSION;

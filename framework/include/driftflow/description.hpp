@@ -146,6 +146,13 @@ inline ParamSpec param(std::string name, ParamType type, std::string default_val
   return spec;
 }
 
+// A file a node writes besides its writes_file() parameters' values
+// (PluginInfo::files_written).
+struct FileWritten {
+  std::string path;
+  std::string because;  // "the curves beside report_file", "latency: true"
+};
+
 struct PluginInfo {
   std::string name;
   std::string version;
@@ -159,6 +166,14 @@ struct PluginInfo {
   // "" when the set can work, else what cannot, naming the parameters.
   // Validation calls it, so `validate` refuses what creating the node would.
   std::string (*check_params)(const Params& params) = nullptr;
+  // The files a node writes that its writes_file() parameters do not name
+  // as given: a default made of the node's name (csv_sink's <node>.csv for
+  // an empty report_file), files beside a named one (allan_sink's .csv,
+  // .svg and _noise.csv), a file named after the node (null_sink's
+  // <node>_latency.json). Each path is relative to the output folder (or
+  // absolute), with what makes the node write it. Validation checks them
+  // with the parameters' files, so that no two nodes write one file.
+  std::vector<FileWritten> (*files_written)(const Params& params) = nullptr;
   // The unit of an output declared OutputUnit::kFromPlugin, from the
   // parameters and the units of the inputs (by input index; empty where
   // not known before the run): one unit per channel of a simulated IMU,
