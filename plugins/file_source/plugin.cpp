@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -62,7 +63,35 @@ char delimiter_of(const std::string& name) {
 // is far above what any batch needs to reach full speed.
 constexpr std::int64_t kMaxBatchValues = std::int64_t{1} << 24;
 
+// A text record's columns: 1-based numbers or header names, none empty.
+// Checked here so that `validate` refuses what reading the file would.
+std::string columns_problem(const std::string& text) {
+  const std::string said = "parameter 'columns' (" + text + "): ";
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', start);
+    const std::string item = text.substr(start, end == std::string::npos ? end : end - start);
+    const auto first = item.find_first_not_of(' ');
+    if (first == std::string::npos) {
+      return said + "an empty entry; give 1-based column numbers or header names, like \"1,2,3\"";
+    }
+    const std::string trimmed = item.substr(first, item.find_last_not_of(' ') - first + 1);
+    double number = 0;
+    const auto [stop, ec] =
+        std::from_chars(trimmed.data(), trimmed.data() + trimmed.size(), number);
+    if (ec == std::errc() && stop == trimmed.data() + trimmed.size() &&
+        (number < 1 || number != std::floor(number))) {
+      return said + "'" + trimmed + "' is not a 1-based column number (the first column is 1)";
+    }
+    if (end == std::string::npos) return {};
+    start = end + 1;
+  }
+}
+
 std::string check_params(const Params& p) {
+  if (p.get<std::string>("format") == "csv") {
+    if (std::string why = columns_problem(p.get<std::string>("columns")); !why.empty()) return why;
+  }
   const std::int64_t batch = p.get<std::int64_t>("batch_size");
   const std::int64_t channels =
       p.get<std::string>("format") == "csv" ? 1 : p.get<std::int64_t>("channels");

@@ -3,6 +3,7 @@
 // real T-stick record against numpy (skipped where ../shared/data is absent).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -68,6 +69,49 @@ TEST_F(AllanCli, VerbPrintsTheSinksJsonForOneStream) {
   EXPECT_TRUE(fs::is_empty(dir_ / "tmp")) << "the verb left its result folder behind";
 }
 
+// The verbs' private result folders are made fresh (mkdtemp): a folder or
+// a symbolic link already in TMPDIR under a name like theirs is neither
+// written into nor removed. Before, the name was driftflow-allan-<pid>:
+// a link there was followed, and a folder there was deleted at the end.
+TEST_F(AllanCli, VerbsLeaveWhatTmpdirHeldAlone) {
+  const auto csv = write_column("white.csv", allan_test::white(2000, 1e-3, 7, 0.0));
+  const fs::path tmp = dir_ / "tmp", elsewhere = dir_ / "elsewhere";
+  fs::create_directories(tmp / "driftflow-allan-XXXXXX");
+  driftflow::testing::write_text(tmp / "driftflow-allan-XXXXXX" / "keep.txt", "mine\n");
+  fs::create_directories(elsewhere);
+  fs::create_directory_symlink(elsewhere, tmp / "driftflow-identify-XXXXXX");
+  const auto allan = run({"allan", csv.string(), "--rate", "100"});
+  EXPECT_EQ(allan.exit_code, 0) << allan.err;
+  // "published 4 result files in TMP/driftflow-allan-ABCDEF (run STAMP-PID, ...": a
+  // name of its own, not one anyone can tell from the process id.
+  const std::string in = " result files in " + tmp.string() + "/driftflow-allan-";
+  const auto at = allan.err.find(in), run_at = allan.err.find(" (run ", at);
+  ASSERT_NE(run_at, std::string::npos) << allan.err;
+  const std::string suffix = allan.err.substr(at + in.size(), run_at - at - in.size());
+  const std::string run_id = allan.err.substr(run_at + 6, allan.err.find(',', run_at) - run_at - 6);
+  EXPECT_EQ(suffix.size(), 6u) << suffix;
+  EXPECT_NE(suffix, run_id.substr(run_id.rfind('-') + 1)) << "named after the process id";
+  const auto identify = run({"identify", csv.string(), "--max-p", "1", "--max-q", "0"});
+  EXPECT_EQ(identify.exit_code, 0) << identify.err;
+  std::vector<std::string> held;
+  for (const auto& entry : fs::directory_iterator(tmp)) held.push_back(entry.path().filename());
+  std::sort(held.begin(), held.end());
+  EXPECT_EQ(held, (std::vector<std::string>{"driftflow-allan-XXXXXX", "driftflow-identify-XXXXXX"}))
+      << "the verbs left a result folder behind, or removed one of these";
+  EXPECT_EQ(read_text(tmp / "driftflow-allan-XXXXXX" / "keep.txt"), "mine\n");
+  EXPECT_TRUE(fs::is_empty(elsewhere)) << "nothing written through the link";
+}
+
+TEST_F(AllanCli, AnUnwritableTmpdirIsNamed) {
+  const auto csv = write_column("white.csv", allan_test::white(2000, 1e-3, 7, 0.0));
+  const auto r = driftflow::testing::run_cli(
+      {"allan", csv.string(), "--rate", "100"},
+      {.env = {"TMPDIR=" + (dir_ / "no-such-folder").string()}, .merge_stderr = false});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("driftflow allan: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("temporary"), std::string::npos) << r.err;
+}
+
 TEST_F(AllanCli, VerbRejectsABadTauGridAndAMissingRate) {
   const auto csv = write_column("x.csv", allan_test::white(100, 1.0, 1));
   auto r = run({"allan", csv.string(), "--rate", "100", "--tau", "weekly"});
@@ -88,6 +132,20 @@ TEST_F(AllanCli, VerbRejectsABadTauGridAndAMissingRate) {
   r = run({"allan", csv.string(), "--rate", "100", "--unit", "m/s^2,m/s^2"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--unit m/s^2,m/s^2: 2 units for 1 channel(s)"), std::string::npos) << r.err;
+  // Before: "driftflow allan:20:3: node 'allan': parameter 'ci' ...", or exit
+  // 1 after the run for the names and the columns.
+  for (const auto& [args, said] :
+       {std::pair<std::vector<std::string>, std::string>{
+            {"--ci", "bogus"}, "--ci bogus: expected one of chi2|simple, got 'bogus'"},
+        {{"--names", "a,b"}, "--names a,b: 2 names for 1 channel(s); give one per column"},
+        {{"--column", "1,,2"}, "--column 1,,2: parameter 'columns' (1,,2): an empty entry"},
+        {{"--kalibr-inflation", "0"}, "--kalibr-inflation 0: expected a value in [1e-06, "}}) {
+    std::vector<std::string> command{"allan", csv.string(), "--rate", "100"};
+    command.insert(command.end(), args.begin(), args.end());
+    r = run(command);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("driftflow allan: " + said), std::string::npos) << r.err;
+  }
 }
 
 // Two interleaved channels of raw float32 (--format f32 --channels 2) give

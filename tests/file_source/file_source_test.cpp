@@ -173,6 +173,34 @@ node { name: "sink" plugin: "null_sink" input_stream: "a" })");
       << result.out;
 }
 
+// Columns that no record can have are refused by `validate`, with the
+// node's line (before: validate said ok; the run failed with exit 1, or an
+// empty list or entry silently read column 1 or the columns around it).
+TEST(FileSource, ColumnsNoRecordHasAreRefusedAtValidation) {
+  const testing::ScratchDir dir("columns");
+  testing::write_text(dir / "in.csv", "a,b\n1,2\n");
+  for (const auto& [columns, said] :
+       {std::pair<std::string, std::string>{"0", "'0' is not a 1-based column number"},
+        {"-1", "'-1' is not a 1-based column number"},
+        {"1.5", "'1.5' is not a 1-based column number"},
+        {"", "an empty entry"},
+        {"1,,2", "an empty entry"}}) {
+    testing::write_text(dir / "g.pbtxt", R"(
+node { name: "source" plugin: "file_source" output_stream: "a"
+       param { key: "path" value: ")" + (dir / "in.csv").string() +
+                                             R"(" }
+       param { key: "columns" value: ")" + columns +
+                                             R"(" } }
+node { name: "sink" plugin: "null_sink" input_stream: "a" })");
+    const auto result = testing::run_cli({"validate", (dir / "g.pbtxt").string()});
+    EXPECT_EQ(result.exit_code, 2) << columns << ": " << result.out;
+    EXPECT_NE(result.out.find("g.pbtxt:2:1: node 'source': parameter 'columns' (" + columns +
+                              "): " + said),
+              std::string::npos)
+        << result.out;
+  }
+}
+
 TEST(FileSource, NonUniformTimestampsAreRefusedWithTheLine) {
   const testing::ScratchDir dir("uneven");
   testing::write_text(dir / "t.csv", "0.00,1\n0.01,2\n0.02,3\n0.05,4\n");

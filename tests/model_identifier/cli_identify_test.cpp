@@ -75,6 +75,28 @@ TEST(CliIdentify, TextRecordOptionsAndOneColumnOnly) {
   EXPECT_NE(order.out.find("driftflow identify: --max-p -1: expected a value in [0, "),
             std::string::npos)
       << order.out;
+  // So are the other options the verb passes to its graph's nodes (before:
+  // "identify:15:3: node 'identifier': parameter 'criterion' ...", a line of
+  // a graph the user never wrote, or exit 1 once the source read the file).
+  for (const auto& [args, said] :
+       {std::pair<std::vector<std::string>, std::string>{
+            {"--criterion", "hqic"}, "--criterion hqic: expected one of aic|bic, got 'hqic'"},
+        {{"--column", "0"},
+         "--column 0: parameter 'columns' (0): '0' is not a 1-based column number"},
+        {{"--delimiter", "pipe"}, "--delimiter pipe: expected one of auto|"},
+        {{"--skip-lines", "-1"}, "--skip-lines -1: expected a value in [0, "}}) {
+    std::vector<std::string> command{"identify", path};
+    command.insert(command.end(), args.begin(), args.end());
+    const auto bad = driftflow::testing::run_cli(command);
+    EXPECT_EQ(bad.exit_code, 2) << bad.out;
+    EXPECT_NE(bad.out.find("driftflow identify: " + said), std::string::npos) << bad.out;
+  }
+  const auto binary =
+      driftflow::testing::run_cli({"identify", (dir / "r.f32").string(), "--channels", "0"});
+  EXPECT_EQ(binary.exit_code, 2) << binary.out;
+  EXPECT_NE(binary.out.find("driftflow identify: --channels 0: expected a value in [1, "),
+            std::string::npos)
+      << binary.out;
 }
 
 // --no-restarts (the node's restarts = false) runs the grid's searches

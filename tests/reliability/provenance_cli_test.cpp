@@ -7,7 +7,9 @@
 // inputs replaced where it needs a device, a key or a large record;
 // `driftflow verify` notices an input or a result that changed.
 #include <fstream>
+#include <functional>
 #include <random>
+#include <utility>
 
 #include "reliability_cli.hpp"
 
@@ -261,6 +263,39 @@ TEST(ProvenanceVerify, VerifyNoticesAnInputOrAResultThatChanged) {
   EXPECT_TRUE(has(v, "CHANGED  input  " + (dir / "x.csv").string() + ": missing")) << v.out;
   EXPECT_TRUE(has(v, "CHANGED  result " + (out / "r.csv").string() + ": ")) << v.out;
   EXPECT_TRUE(has(v, "driftflow verify: 2 files no longer as run ")) << v.out;
+}
+
+// A run.json whose provenance was edited into other types: report and
+// verify name the field (before: the JSON library's own text, such as
+// "[json.exception.type_error.306] cannot use value() with string").
+TEST(ProvenanceVerify, AProvenanceFieldOfTheWrongTypeIsNamed) {
+  if (!plugin_built("file_source") || !plugin_built("csv_sink")) GTEST_SKIP();
+  const testing::ScratchDir dir("rel_provenance_types");
+  testing::write_text(dir / "x.csv", "1\n2\n3\n");
+  const auto r = run_graph_text(dir, file_to_csv(dir / "x.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto out = dir / "out";
+  const auto published = testing::read_json(out / "run.json");
+  const std::pair<std::string, std::function<void(nlohmann::json&)>> edits[] = {
+      {"inputs", [](nlohmann::json& j) { j["inputs"] = "x"; }},
+      {"inputs[0].path", [](nlohmann::json& j) { j["inputs"][0]["path"] = 7; }},
+      {"graph", [](nlohmann::json& j) { j["graph"] = 3; }},
+      {"graph.bytes", [](nlohmann::json& j) { j["graph"]["bytes"] = "many"; }},
+      {"driftflow.version", [](nlohmann::json& j) { j["driftflow"]["version"] = 1; }},
+  };
+  for (const auto& [field, edit] : edits) {
+    nlohmann::json edited = published;
+    edit(edited);
+    testing::write_text(out / "run.json", edited.dump(1));
+    for (const char* verb : {"report", "verify"}) {
+      const auto v = testing::run_cli({verb, out.string()});
+      EXPECT_EQ(v.exit_code, 1) << verb << " " << field << ": " << v.out;
+      EXPECT_TRUE(
+          has(v, (out / "run.json").string() + ": field '" + field + "' has the wrong type"))
+          << verb << " " << field << ": " << v.out;
+      EXPECT_FALSE(has(v, "json.exception")) << v.out;
+    }
+  }
 }
 
 }  // namespace

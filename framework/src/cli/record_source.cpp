@@ -1,8 +1,11 @@
 #include "cli/record_source.hpp"
 
 #include <filesystem>
+#include <map>
 #include <stdexcept>
+#include <tuple>
 
+#include "driftflow/params.hpp"
 #include "session/quoted.hpp"
 
 namespace driftflow::cli {
@@ -49,6 +52,38 @@ std::string option_problem(const Registry& registry, const std::string& option,
     return why.empty() ? why : option + " " + value + ": " + why;
   }
   return {};
+}
+
+std::string record_problem(const Registry& registry, const RecordOptions& record) {
+  const std::string format = record_format(record);
+  const bool text = format == "csv";
+  const std::string channels = std::to_string(record.channels);
+  const std::string skip_lines = std::to_string(record.skip_lines);
+  for (const auto& [option, param, value] :
+       {std::tuple<const char*, const char*, const std::string&>{"--channels", "channels",
+                                                                 channels},
+        {"--delimiter", "delimiter", record.delimiter},
+        {"--skip-lines", "skip_lines", skip_lines}}) {
+    if (text == (std::string(param) == "channels")) continue;
+    if (std::string why = option_problem(registry, option, "file_source", param, value);
+        !why.empty()) {
+      return why;
+    }
+  }
+  // The source's joint checks (the columns of a text record, a batch of
+  // channels too large), on the values these options give it.
+  const auto loaded = registry.find("file_source");
+  if (!loaded || loaded->info().check_params == nullptr) return {};
+  std::map<std::string, std::string> values{{"path", record.path}, {"format", format}};
+  values[text ? "columns" : "channels"] = text ? record.columns : channels;
+  std::string why;
+  try {
+    why = loaded->info().check_params(Params("source", loaded->info().params, values));
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  if (why.empty()) return why;
+  return (text ? "--column " + record.columns : "--channels " + channels) + ": " + why;
 }
 
 void add_text_record_options(boost::program_options::options_description& description,

@@ -28,6 +28,12 @@ std::string option_problem(const Registry& registry, const std::string& option,
                            const std::string& plugin, const std::string& param,
                            const std::string& value);
 
+// The record options checked against file_source's parameters (each, and
+// its joint checks: a text record's columns), said of the option:
+// "--column 0: parameter 'columns' (0): '0' is not a 1-based column
+// number ...". "" when they are fine. Throws as record_format does.
+std::string record_problem(const Registry& registry, const RecordOptions& record);
+
 // The text-record options --delimiter and --skip-lines, into `record`.
 void add_text_record_options(boost::program_options::options_description& description,
                              RecordOptions& record);

@@ -2,17 +2,18 @@
 // recorded columns, as JSON on stdout, optionally Kalibr's imu.yaml. Runs
 // the graph file_source -> allan_sink with the engine (no second
 // implementation) and prints its allan.json.
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "cli/graph_session.hpp"
 #include "cli/record_source.hpp"
+#include "cli/scratch_dir.hpp"
 #include "cli/verb.hpp"
 #include "driftflow/text.hpp"
 #include "session/quoted.hpp"
@@ -117,9 +118,18 @@ int allan_verb(const std::vector<std::string>& args) {
                                     "channels are all analysed (--channels)");
       }
     }
-    const std::string why =
-        option_problem(registry, "--rate", "file_source", "sample_rate_hz", shortest_text(a.rate));
-    if (!why.empty()) throw std::invalid_argument(why);
+    const std::string rate = shortest_text(a.rate);
+    const std::string inflation = shortest_text(a.kalibr_inflation);
+    for (const auto& [option, plugin, param, value] :
+         {std::tuple<const char*, const char*, const char*, const std::string&>{
+              "--rate", "file_source", "sample_rate_hz", rate},
+          {"--ci", "allan_sink", "ci", a.ci},
+          {"--kalibr-inflation", "allan_sink", "kalibr_inflation", inflation}}) {
+      const std::string why = option_problem(registry, option, plugin, param, value);
+      if (!why.empty()) throw std::invalid_argument(why);
+    }
+    if (const std::string why = record_problem(registry, a.record); !why.empty())
+      throw std::invalid_argument(why);
     // One unit for all, or one per column.
     const auto count = [](const std::string& list) {
       return static_cast<std::size_t>(std::count(list.begin(), list.end(), ',')) + 1;
@@ -131,6 +141,11 @@ int allan_verb(const std::vector<std::string>& args) {
                                   " units for " + std::to_string(channels) +
                                   " channel(s); give one, or one per column");
     }
+    if (!a.names.empty() && count(a.names) != channels) {
+      throw std::invalid_argument("--names " + a.names + ": " + std::to_string(count(a.names)) +
+                                  " names for " + std::to_string(channels) +
+                                  " channel(s); give one per column");
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "driftflow allan: " << e.what() << "\nusage: " << usage << '\n';
     return kExitUsage;
@@ -140,18 +155,17 @@ int allan_verb(const std::vector<std::string>& args) {
   // Results go to a private folder unless --out keeps them.
   namespace fs = std::filesystem;
   const bool keep = !a.keep.empty();
-  const fs::path dir =
-      keep ? fs::path(a.keep)
-           : fs::temp_directory_path() / ("driftflow-allan-" + std::to_string(::getpid()));
-  options.out_dir = dir.string();
-  struct Cleanup {
-    fs::path dir;
-    bool active;
-    ~Cleanup() {
-      std::error_code ignored;
-      if (active) fs::remove_all(dir, ignored);
+  std::optional<ScratchDir> scratch;
+  if (!keep) {
+    try {
+      scratch.emplace("driftflow-allan");
+    } catch (const std::runtime_error& e) {
+      std::cerr << "driftflow allan: " << e.what() << '\n';
+      return kExitFailure;
     }
-  } cleanup{dir, !keep};
+  }
+  const fs::path dir = keep ? fs::path(a.keep) : scratch->path();
+  options.out_dir = dir.string();
 
   std::optional<ResolvedGraph> graph;
   try {

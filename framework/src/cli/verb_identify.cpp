@@ -1,17 +1,18 @@
 // driftflow identify FILE: the model identifier on one column of a file, as a
 // small graph (file_source -> model_identifier -> null_sink) run like any
 // other; identify.json is printed to stdout. No second code path.
-#include <unistd.h>
 
 #include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
 #include "cli/graph_session.hpp"
 #include "cli/record_source.hpp"
+#include "cli/scratch_dir.hpp"
 #include "cli/verb.hpp"
 #include "session/quoted.hpp"
 
@@ -56,13 +57,23 @@ int identify_verb(const std::vector<std::string>& args) {
   // Of a binary record, --column picks one of its interleaved channels.
   std::string channel = "0";
   try {
+    const std::string max_p_text = std::to_string(max_p), max_q_text = std::to_string(max_q);
     for (const auto& [option, param, value] :
-         {std::tuple{"--max-p", "max_p", max_p}, std::tuple{"--max-q", "max_q", max_q}}) {
-      const std::string why =
-          option_problem(registry, option, "model_identifier", param, std::to_string(value));
+         {std::tuple<const char*, const char*, const std::string&>{"--max-p", "max_p", max_p_text},
+          {"--max-q", "max_q", max_q_text},
+          {"--criterion", "criterion", criterion}}) {
+      const std::string why = option_problem(registry, option, "model_identifier", param, value);
       if (!why.empty()) throw std::invalid_argument(why);
     }
     const bool binary = record_format(record) != "csv";
+    if (!binary) {
+      if (const std::string why = record_problem(registry, record); !why.empty())
+        throw std::invalid_argument(why);
+    } else if (const std::string why = option_problem(registry, "--channels", "file_source",
+                                                      "channels", std::to_string(record.channels));
+               !why.empty()) {
+      throw std::invalid_argument(why);
+    }
     if (record.columns.find(',') != std::string::npos) {
       throw std::invalid_argument("--column " + record.columns +
                                   ": identify analyses one column; run it once per column");
@@ -88,9 +99,14 @@ int identify_verb(const std::vector<std::string>& args) {
     std::cerr << "driftflow identify: " << e.what() << '\n';
     return kExitUsage;
   }
-  const std::filesystem::path out_dir =
-      std::filesystem::temp_directory_path() /
-      ("driftflow-identify-" + std::to_string(static_cast<long long>(::getpid())));
+  std::optional<ScratchDir> scratch;
+  try {
+    scratch.emplace("driftflow-identify");
+  } catch (const std::runtime_error& e) {
+    std::cerr << "driftflow identify: " << e.what() << '\n';
+    return kExitFailure;
+  }
+  const std::filesystem::path out_dir = scratch->path();
   options.out_dir = out_dir.string();
   std::ostringstream graph;
   graph << "name: \"identify\"\n"
@@ -121,8 +137,6 @@ int identify_verb(const std::vector<std::string>& args) {
     std::ifstream in(out_dir / "identify.json");
     std::cout << in.rdbuf();
   }
-  std::error_code ignored;
-  std::filesystem::remove_all(out_dir, ignored);
   return code;
 }
 

@@ -14,6 +14,39 @@ namespace {
 constexpr const char* kCoreFields[] = {"run_id",    "graph_name",  "status",
                                        "exit_code", "started_utc", "ended_utc",
                                        "files",     "partial",     "error"};
+
+// What report and verify read of the provenance: a file's identity
+// ({path, bytes, sha256} or {path, error}) for the graph and each input,
+// the build's strings. A run.json edited by hand is refused here, naming
+// the field, instead of failing inside the JSON library.
+void check_provenance(const json& p, const std::string& where) {
+  auto wrong = [&](const std::string& field) {
+    return std::runtime_error(where + ": field '" + field + "' has the wrong type");
+  };
+  auto check_identity = [&](const json& f, const std::string& field) {
+    if (!f.is_object()) throw wrong(field);
+    for (const char* key : {"path", "sha256", "error"}) {
+      if (f.contains(key) && !f.at(key).is_string()) throw wrong(field + "." + key);
+    }
+    if (f.contains("bytes") && !f.at("bytes").is_number_unsigned()) throw wrong(field + ".bytes");
+  };
+  if (p.contains("graph")) check_identity(p.at("graph"), "graph");
+  if (p.contains("inputs")) {
+    if (!p.at("inputs").is_array()) throw wrong("inputs");
+    for (std::size_t i = 0; i < p.at("inputs").size(); ++i) {
+      check_identity(p.at("inputs")[i], "inputs[" + std::to_string(i) + "]");
+    }
+  }
+  if (p.contains("host") && !p.at("host").is_string()) throw wrong("host");
+  if (p.contains("driftflow")) {
+    const json& d = p.at("driftflow");
+    if (!d.is_object()) throw wrong("driftflow");
+    for (const char* key : {"version", "source_revision", "compiler", "build_type"}) {
+      if (d.contains(key) && !d.at(key).is_string()) throw wrong("driftflow." + std::string(key));
+    }
+  }
+}
+
 }  // namespace
 
 json to_json(const RunManifest& m) {
@@ -72,6 +105,7 @@ RunManifest manifest_from_json(const json& j, const std::string& where) {
   }
   m.provenance = j;
   for (const char* key : kCoreFields) m.provenance.erase(key);
+  check_provenance(m.provenance, where);
   return m;
 }
 
