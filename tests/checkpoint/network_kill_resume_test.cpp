@@ -5,6 +5,7 @@
 // checkpoint needs, and the resumed graph is sent the rest again. The
 // stream is eight times the sender's replay buffer, so only that
 // retention makes the results whole.
+#include <signal.h>
 #include <stdlib.h>
 
 #include <chrono>
@@ -177,6 +178,82 @@ node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_f
   const auto rows = testing::read_sink_samples(dir / "killed" / "raw.csv");
   ASSERT_EQ(rows.size(), kCsvSamples);
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
+}
+
+// SIGTERM (a host shutting down) or Ctrl-C to a checkpointing receiver
+// before its senders' end of stream: what it received is less than the
+// stream, so nothing is published and --resume finishes it, as for a file
+// replay (docs/checkpoint.md). Before, the part received was published as
+// a complete run, and --resume was refused ("finished and published").
+TEST(NetworkKillResume, AReceiverStoppedBySigtermIsKeptForResumeAndFinishes) {
+#if defined(__SANITIZE_THREAD__)
+  constexpr std::size_t kCsvSamples = 60'000;
+  constexpr int kRate = 20'000;
+#else
+  constexpr std::size_t kCsvSamples = 400'000;
+  constexpr int kRate = 100'000;
+#endif
+  testing::ScratchDir scratch("net_term");
+  const fs::path dir = scratch.path();
+  Captures captures(dir, kCsvSamples, kRate);
+  testing::write_text(dir / "processing.pbtxt", processing_graph(R"(
+node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
+)"));
+  auto run = [&](const char* out, const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"run", (dir / "processing.pbtxt").string(), "--out",
+                                  (dir / out).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  captures.start("plain");
+  const auto plain = testing::run_cli(run("plain", {}));
+  ASSERT_EQ(plain.exit_code, 0) << plain.out;
+  captures.finish("plain");
+
+  captures.start("stopped");
+  const std::vector<std::string> checkpointed{"--checkpoint", (dir / "state").string(),
+                                              "--checkpoint-every", "100ms"};
+  testing::Child child = testing::spawn_cli(run("stopped", checkpointed), dir / "first.log");
+  const auto until = std::chrono::steady_clock::now() + testing::kWaitDeadline;
+  while (committed_id(dir / "state") == 0 && testing::running(child) &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GT(committed_id(dir / "state"), 0u) << testing::read_text(dir / "first.log");
+  ::kill(child.pid, SIGTERM);
+  EXPECT_EQ(testing::wait_exit(child), 143) << testing::read_text(dir / "first.log");
+  const std::string first = testing::read_text(dir / "first.log");
+  ASSERT_NE(first.find("nothing published: continue it with --resume"), std::string::npos) << first;
+  EXPECT_FALSE(fs::exists(dir / "stopped" / "run.json")) << "nothing published";
+
+  auto resume = checkpointed;
+  resume.push_back("--resume");
+  const auto resumed = testing::run_cli(run("stopped", resume));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  captures.finish("stopped");
+  expect_same_results(dir / "plain", dir / "stopped", {"network.json"});
+  EXPECT_EQ(testing::read_sink_samples(dir / "stopped" / "raw.csv").size(), kCsvSamples);
+
+  // Without checkpoints the part received is published, as partial.
+  captures.start("unsaved");
+  testing::Child unsaved = testing::spawn_cli(run("unsaved", {}), dir / "unsaved.log");
+  ASSERT_FALSE(testing::wait_for(unsaved.log, "starting from", &unsaved).empty())
+      << testing::read_text(unsaved.log);
+  ::kill(unsaved.pid, SIGINT);
+  EXPECT_EQ(testing::wait_exit(unsaved), 130) << testing::read_text(unsaved.log);
+  const auto manifest = testing::read_json(dir / "unsaved" / "run.json");
+  EXPECT_EQ(manifest["status"], "partial") << manifest.dump(1);
+  ASSERT_EQ(manifest["partial"].size(), 1u) << manifest.dump(1);
+  EXPECT_EQ(
+      manifest["partial"][0].get<std::string>().find("stream 'raw': stopped by a signal after "),
+      0u)
+      << manifest.dump(1);
+  EXPECT_NE(manifest["partial"][0].get<std::string>().find(
+                "samples, before the end of stream of producer(s) '"),
+            std::string::npos)
+      << manifest.dump(1);
+  EXPECT_NE(manifest["partial"][0].get<std::string>().find("/capture/raw'"), std::string::npos)
+      << manifest.dump(1);  // the producer: HOST/graph/stream
 }
 
 // A local source that ends long before the network stream: no checkpoint

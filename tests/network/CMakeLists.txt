@@ -2,7 +2,7 @@
 # a hand-made ZeroMQ peer) on 127.0.0.1 with ephemeral ports.
 driftflow_add_test(test_network SOURCES network_e2e_test.cpp network_peer_test.cpp
   network_fan_test.cpp network_float32_test.cpp link_helpers.cpp environment_expansion_test.cpp
-  key_files_test.cpp network_session_test.cpp network_unit_test.cpp
+  key_files_test.cpp network_session_test.cpp network_unit_test.cpp repeat_limiter_test.cpp
   LIBS driftflow::host nlohmann_json::nlohmann_json)
 add_dependencies(test_network driftflow_cli file_source csv_sink null_sink)
 if(TARGET allan_sink)

@@ -48,6 +48,22 @@ TEST(KeyFiles, ASecretKeyFileGivenAsTrustedIsRefused) {
   EXPECT_NO_THROW(read_public_key_file(pub));
 }
 
+// The other way round: a .pub file given as the secret key is said to be
+// one, whatever its mode (before: "open to other users ... chmod 600" for a
+// file that is public on purpose, then "no secret-key line").
+TEST(KeyFiles, APublicKeyFileGivenAsTheSecretOneIsRefused) {
+  const testing::ScratchDir dir("key_files_public");
+  const auto [secret, pub] = write_key_pair(dir / "host");
+  for (const auto mode : {fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read,
+                          fs::perms::owner_read | fs::perms::owner_write}) {
+    fs::permissions(pub, mode);
+    EXPECT_EQ(refusal([&] { read_secret_key_file(pub); }),
+              pub.string() +
+                  " holds only a public key: a secret_key_file is this host's own .key file "
+                  "(driftflow keygen writes both); its .pub goes to the peers");
+  }
+}
+
 TEST(KeyFiles, KeygenNeedsAFileName) {
   const testing::ScratchDir dir("key_files_keygen");
   for (const std::string& name : {std::string(), dir.string() + "/", dir.string()}) {

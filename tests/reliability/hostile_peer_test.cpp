@@ -6,6 +6,7 @@
 // Version and key refusals: tests/network/network_peer_test.cpp.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <zmq.hpp>
 
@@ -214,6 +215,72 @@ TEST(HostilePeer, TruncatedEnvelopeStopsTheGraphAndKeepsWhatCameBefore) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv"));
   const auto rows = read_sink_samples(dir / "out" / "failed-run" / "r.csv.partial");
   EXPECT_EQ(rows.size(), 100u) << "the first, good message is kept";
+}
+
+// A stream is finite where it enters the graph: a NaN or an infinity
+// received is refused at the input it arrived on, naming the sample (before:
+// published, or blamed on the first node downstream that emitted it).
+TEST(HostilePeer, ANonFiniteSampleReceivedIsRefusedWhereItEntered) {
+  for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    const ScratchDir dir("hostile_nonfinite");
+    FakeSender sender;
+    Child rx = start_receiver(dir, sender.endpoint(), "csv_sink");
+    ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
+    sender.data(0, 0, 100, batch_envelope(0, 100));
+    driftflow::msg::Envelope e;
+    e.ParseFromString(batch_envelope(100, 100));
+    e.mutable_batch()->set_values(7, bad);
+    sender.data(1, 100, 100, e.SerializeAsString());
+    EXPECT_EQ(wait_exit(rx), 1) << read_text(rx.log);
+    const std::string log = read_text(rx.log);
+    const std::string value = std::isnan(bad) ? "NaN" : bad > 0 ? "+inf" : "-inf";
+    EXPECT_NE(log.find("failed: node 'sink': input 'in' (stream 'raw'): " + value +
+                       " received at sample 107: a stream carries finite values only"),
+              std::string::npos)
+        << log;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "r.csv")) << "nothing published";
+  }
+}
+
+// Samples numbered wrongly by a sender: a header that does not say what its
+// batch holds, and samples sent twice, stop the graph naming the message;
+// a hole the sender did not mark as a gap is counted and said as one.
+// Before, each was written as it came, with "0 gaps (0 samples lost)".
+TEST(HostilePeer, SamplesNumberedWronglyAreRefusedOrCountedAsAGap) {
+  // Ten good samples, then message 1 with `header_first` in its header and
+  // `batch` as its payload: refused with `said`.
+  auto refused = [](const char* name, std::uint64_t header_first, const std::string& batch,
+                    const std::string& said) {
+    const ScratchDir dir(name);
+    FakeSender sender;
+    Child rx = start_receiver(dir, sender.endpoint(), "csv_sink");
+    ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
+    sender.data(0, 0, 10, batch_envelope(0, 10));
+    sender.data(1, header_first, 10, batch);
+    EXPECT_EQ(wait_exit(rx), 1) << read_text(rx.log);
+    EXPECT_NE(read_text(rx.log).find(said), std::string::npos) << read_text(rx.log);
+  };
+  refused("hostile_header_lies", 10, batch_envelope(10, 3),
+          "data message 1 of producer 'hostile-peer' says samples [10, 20) in its header, but its "
+          "batch holds [10, 13)");
+  refused("hostile_overlap", 5, batch_envelope(5, 10),
+          "sequence 1 of producer 'hostile-peer' starts at sample 5, but sample 10 comes next: "
+          "samples 5..9 would be taken twice");
+  const ScratchDir dir("hostile_jump");
+  FakeSender sender;
+  Child rx = start_receiver(dir, sender.endpoint(), "csv_sink");
+  ASSERT_TRUE(sender.handshake()) << read_text(rx.log);
+  sender.data(0, 0, 10, batch_envelope(0, 10));
+  sender.data(1, 5000, 10, batch_envelope(5000, 10));
+  sender.data(2, 5010, 0, end_envelope(20), true);
+  ASSERT_EQ(wait_exit(rx), 0) << read_text(rx.log);
+  const auto received = read_json(dir / "out" / "network.json")["network"][0];
+  EXPECT_EQ(received["gaps"], 1) << received.dump(1);
+  EXPECT_EQ(received["lost_samples"], 4990) << received.dump(1);
+  EXPECT_NE(read_text(rx.log).find("starts at sample 5000, but sample 10 comes next, and the "
+                                   "sender marked no gap"),
+            std::string::npos)
+      << read_text(rx.log);
 }
 
 TEST(HostilePeer, EnvelopeClaimingMoreBytesThanItHasIsRefusedWithoutAllocating) {

@@ -1,9 +1,11 @@
 #include "engine/network_input.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include "driftflow/state_buffer.hpp"
+#include "engine/finite_scan.hpp"
 #include "engine/input_queues.hpp"
 #include "engine/node_runner.hpp"
 #include "runtime/envelope_codec.hpp"
@@ -87,11 +89,31 @@ std::vector<std::byte> NetworkInput::restore_state(std::span<const std::byte> by
   return position;
 }
 
+// A stream is finite where it enters a graph (NodeRunner blames a node
+// whose output is not): a received NaN or infinity came from a sender that
+// is not a driftflow graph, or one that is damaged, and is refused here,
+// where it entered, as file_source refuses one in a record.
+void NetworkInput::refuse_non_finite(std::span<const double> values, const BatchView& wire) const {
+  const std::size_t at = first_non_finite(values);
+  const double v = values[at];
+  const std::size_t channels = wire.channels;
+  refuse(std::string(std::isnan(v) ? "NaN"
+                     : v > 0       ? "+inf"
+                                   : "-inf") +
+         " received at sample " + std::to_string(wire.first_index + at / channels) +
+         (channels > 1
+              ? " channel " + std::to_string(at % channels + 1) + " of " + std::to_string(channels)
+              : std::string()) +
+         ": a stream carries finite values only (the sending graph checks its own; this one "
+         "came from a sender that is not a driftflow graph, or a damaged one)");
+}
+
 void NetworkInput::handle(const zmq::message_t& message, bool& ended) {
   if (const auto view = view_batch_envelope(message)) {
     const BatchView& wire = *view;
     OutputBatch batch = pool_->allocate(wire.samples(), wire.channels);
     wire.copy_values(batch.values().data());
+    if (!all_finite(batch.values())) refuse_non_finite(batch.values(), wire);
     batch.set_sample_rate_hz(wire.sample_rate_hz);
     batch.set_unit(std::string(wire.unit));
     batch.set_label(std::string(wire.label));

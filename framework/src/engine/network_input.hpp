@@ -19,6 +19,8 @@
 
 namespace driftflow {
 
+struct BatchView;
+
 class NetworkInput {
  public:
   NetworkInput(std::string stream, zmq::socket_t socket, RunShared& shared);
@@ -37,6 +39,7 @@ class NetworkInput {
 
  private:
   [[noreturn]] void refuse(const std::string& what) const;
+  [[noreturn]] void refuse_non_finite(std::span<const double> values, const BatchView& wire) const;
   void handle(const zmq::message_t& message, bool& ended);
   void take_checkpoint(const zmq::message_t& id_frame);
   std::string stream_;

@@ -251,6 +251,7 @@ bool NetworkReceiver::admit(Producer& p, const wire::WireHeader& h, std::uint64_
   record_gap(p, from, to,
              ", sequences " + std::to_string(expected) + ".." + std::to_string(seq - 1) +
                  ": they left the sender's replay buffer before this receiver had them");
+  p.next_sample = to;  // the gap is accounted for: the next sample is where it ends
   return true;
 }
 
@@ -273,7 +274,11 @@ void NetworkReceiver::record_gap(const Producer& p, std::uint64_t from, std::uin
 void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t first_sample,
                               std::uint64_t samples) {
   if (samples > 0) {
-    if (p.check_position) check_saved_position(p, seq, first_sample);
+    if (p.check_position) {
+      check_saved_position(p, seq, first_sample);
+    } else if (p.took_data && first_sample != p.next_sample) {
+      check_continuity(p, seq, first_sample);
+    }
     p.took_data = true;
   }
   p.has_position = true;
@@ -281,6 +286,22 @@ void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t firs
   if (samples > 0) p.next_sample = first_sample + samples;
   ++p.unacked;
   state_dirty_ = true;
+}
+
+// The next sequence of a producer does not start at the sample that comes
+// next (a marked gap has moved that sample to where the gap ends): samples
+// taken twice are refused, a hole the sender did not mark is counted and
+// said as a gap, never passed on as if nothing were missing.
+void NetworkReceiver::check_continuity(Producer& p, std::uint64_t seq, std::uint64_t first_sample) {
+  const std::string at = "sequence " + std::to_string(seq) + " of producer '" + p.id +
+                         "' starts at sample " + std::to_string(first_sample) + ", but sample " +
+                         std::to_string(p.next_sample) + " comes next";
+  if (first_sample < p.next_sample) {
+    throw std::runtime_error(at + ": samples " + std::to_string(first_sample) + ".." +
+                             std::to_string(p.next_sample - 1) +
+                             " would be taken twice (the sender numbers its samples wrongly)");
+  }
+  record_gap(p, p.next_sample, first_sample, ": " + at + ", and the sender marked no gap");
 }
 
 void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
@@ -298,6 +319,18 @@ void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   if (!admit(p, h, seq, true, resume)) {
     if (resume && std::chrono::steady_clock::now() - p.last_resume > kResumeRetry) send_resume(p);
     return;
+  }
+  // The header's account (what positions, acknowledgements and gaps are
+  // kept by) must be the batch's own, or the log and network.json would
+  // count samples that were never there.
+  if (const auto summary = summarize_envelope(in.payload);
+      summary && summary->body == msg::Envelope::kBatch &&
+      (summary->first_index != h.first_sample() || summary->samples != h.samples())) {
+    throw std::runtime_error(
+        "data message " + std::to_string(seq) + " of producer '" + p.id + "' says samples [" +
+        std::to_string(h.first_sample()) + ", " + std::to_string(h.first_sample() + h.samples()) +
+        ") in its header, but its batch holds [" + std::to_string(summary->first_index) + ", " +
+        std::to_string(summary->first_index + summary->samples) + ")");
   }
   advance(p, seq, h.first_sample(), h.samples());
   if (h.end()) {
@@ -399,6 +432,26 @@ void NetworkReceiver::loop() {
     if (shared_.stopping()) {
       if (end_forwarded_) return;  // everything was received and forwarded
       log("stopped by signal: ending the local stream; the position is kept");
+      // What this run received is less than the stream its senders send:
+      // partial, not complete (and, under checkpoints, kept for --resume,
+      // which the senders' replay buffers serve from the saved position).
+      if (ended_ < config_.producers) {
+        std::string open;
+        for (const auto& [id, p] : producers_) {
+          if (!p.ended) open += (open.empty() ? "'" : ", '") + id + "'";
+        }
+        const auto known_open = static_cast<std::uint32_t>(
+            std::count_if(producers_.begin(), producers_.end(),
+                          [](const auto& entry) { return !entry.second.ended; }));
+        const std::uint32_t seen = ended_ + known_open;
+        const std::uint32_t unseen = config_.producers > seen ? config_.producers - seen : 0;
+        if (unseen > 0) {
+          open += (open.empty() ? "" : " and ") + std::to_string(unseen) + " that never connected";
+        }
+        shared_.mark_partial("stream '" + config_.stream + "': stopped by a signal after " +
+                             std::to_string(stats_.samples) +
+                             " samples, before the end of stream of producer(s) " + open);
+      }
       acknowledge(true);
       forward_end();
       end_forwarded_ = true;
@@ -413,7 +466,11 @@ void NetworkReceiver::loop() {
         hello_pending_ = true;
       } else {
         for (auto& [id, p] : producers_) p.attached = false;
-        log("connection to " + config_.endpoint + " lost; reconnecting");
+        if (const auto line =
+                repeated_.pass("connection to " + config_.endpoint + " lost; reconnecting",
+                               std::chrono::steady_clock::now())) {
+          log(*line);
+        }
       }
     }
     if (hello_pending_ &&

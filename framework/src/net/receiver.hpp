@@ -18,6 +18,7 @@
 #include <zmq.hpp>
 
 #include "net/protocol.hpp"
+#include "net/repeat_limiter.hpp"
 #include "net/socket.hpp"
 #include "runtime/run_state.hpp"
 #include "runtime/stream_checkpoints.hpp"
@@ -82,6 +83,7 @@ class NetworkReceiver {
   bool attached_elsewhere(const Producer& p, const std::string& route,
                           std::uint64_t instance) const;
   void check_saved_position(Producer& p, std::uint64_t seq, std::uint64_t first_sample);
+  void check_continuity(Producer& p, std::uint64_t seq, std::uint64_t first_sample);
   void record_gap(const Producer& p, std::uint64_t from, std::uint64_t to,
                   const std::string& cause);
   void on_data(Producer& p, PeerSocket::Incoming& in);
@@ -134,6 +136,7 @@ class NetworkReceiver {
   std::optional<std::chrono::steady_clock::time_point> closing_deadline_;
   bool state_dirty_ = false;
   LinkStats stats_;
+  RepeatLimiter repeated_;  // reconnects of a peer that keeps failing
 
   struct Marker {
     std::uint64_t id = 0;

@@ -87,6 +87,22 @@ std::pair<std::filesystem::path, std::filesystem::path> write_key_pair(
 }
 
 KeyPair read_secret_key_file(const std::filesystem::path& path) {
+  // A public key file given for the secret one: said as that, before its
+  // mode (a .pub file is open to others on purpose).
+  {
+    std::ifstream in(path);
+    bool public_line = false, secret_line = false;
+    for (std::string line; std::getline(in, line);) {
+      public_line = public_line || line.find("public-key") != std::string::npos;
+      secret_line = secret_line || line.find("secret-key") != std::string::npos;
+    }
+    if (in.eof() && public_line && !secret_line) {
+      throw std::runtime_error(path.string() +
+                               " holds only a public key: a secret_key_file is this host's own "
+                               ".key file (driftflow keygen writes both); its .pub goes to the "
+                               "peers");
+    }
+  }
   // As ssh does with a private key: one that others can read or write is
   // no longer secret (or may have been replaced), so it is not used.
   struct stat info {};

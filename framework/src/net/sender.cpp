@@ -80,7 +80,12 @@ void NetworkSender::run() {
   } catch (const std::exception& e) {
     shared_.fail("(network) " + config_.stream, e.what());
   }
-  log("sent: " + summary(stats_));
+  // What the graph handed on is counted whether or not a receiver took it:
+  // a stream that reached no one says so first.
+  const bool reached_no_one = stats_.messages > 0 && stats_.wire_bytes == 0;
+  log(std::string(reached_no_one ? "sent: nothing, no receiver took the stream; queued "
+                                 : "sent: ") +
+      summary(stats_));
 }
 
 void NetworkSender::describe_replay_buffer(wire::WireHeader& header) const {
@@ -362,7 +367,13 @@ void NetworkSender::on_events() {
         s.left = s.complete;
         all_complete = all_complete && s.complete;
       }
-      if (!all_complete) log("connection to " + config_.endpoint + " lost; reconnecting");
+      if (!all_complete) {
+        if (const auto line =
+                repeated_.pass("connection to " + config_.endpoint + " lost; reconnecting",
+                               std::chrono::steady_clock::now())) {
+          log(*line);
+        }
+      }
     }
   }
   if (hello_pending_) {

@@ -15,6 +15,7 @@
 
 #include "driftflow/messages.pb.h"
 #include "net/protocol.hpp"
+#include "net/repeat_limiter.hpp"
 #include "net/socket.hpp"
 #include "runtime/run_state.hpp"
 #include "runtime/stream_checkpoints.hpp"
@@ -133,6 +134,7 @@ class NetworkSender {
   std::optional<std::chrono::steady_clock::time_point> bye_deadline_;
   wire::WireHeader header_;
   LinkStats stats_;
+  RepeatLimiter repeated_;  // reconnects of a peer that keeps failing
   struct Marker {
     std::uint64_t id = 0;
     std::uint64_t sequence = 0;  // every message before it belongs to the checkpoint

@@ -147,12 +147,16 @@ std::vector<PeerSocket::Event> PeerSocket::events() {
       case ZMQ_EVENT_HANDSHAKE_FAILED_AUTH:
       case ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL:
       case ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL:
-        log_("network stream '" + config_.stream + "': handshake with a peer on " +
-             address.to_string() + " failed (" +
-             (id == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH ? "authentication refused"
-              : config_.secure()                    ? "peer without CURVE or wrong server key"
-                                                    : "peer uses CURVE, this stream is insecure") +
-             ")");
+        if (const auto line = repeated_.pass(
+                "network stream '" + config_.stream + "': handshake with a peer on " +
+                    address.to_string() + " failed (" +
+                    (id == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH ? "authentication refused"
+                     : config_.secure() ? "peer without CURVE or wrong server key"
+                                        : "peer uses CURVE, this stream is insecure") +
+                    ")",
+                std::chrono::steady_clock::now())) {
+          log_(*line);
+        }
         break;
       default:
         break;

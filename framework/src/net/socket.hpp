@@ -11,6 +11,7 @@
 #include <zmq.hpp>
 
 #include "net/protocol.hpp"
+#include "net/repeat_limiter.hpp"
 #include "net/security.hpp"
 
 namespace driftflow::net {
@@ -52,6 +53,7 @@ class PeerSocket {
  private:
   const StreamConfig& config_;
   std::function<void(const std::string&)> log_;
+  RepeatLimiter repeated_;  // handshake failures of a peer that keeps retrying
   zmq::socket_t socket_;
   zmq::socket_t monitor_;
   std::string endpoint_;
