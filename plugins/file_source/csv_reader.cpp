@@ -1,10 +1,12 @@
 #include "csv_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <driftflow/text.hpp>
 #include <stdexcept>
+#include <string_view>
 
 namespace driftflow::file_source {
 namespace {
@@ -37,12 +39,31 @@ bool is_blank(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// A field made only of what numbers are written with ("1.5.3", "1e", "-",
+// "0x10") is a malformed sample, not a column name: a first line holding
+// one is data, and its error names the line.
+bool looks_like_a_number(const std::string& field) {
+  const auto first = field.find_first_not_of(" \t");
+  if (first == std::string::npos) return false;
+  const auto last = field.find_last_not_of(" \t");
+  const std::string_view text(field.data() + first, last - first + 1);
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const std::string_view allowed = hex ? "0123456789abcdefABCDEFxX" : "0123456789.eE+-";
+  const bool starts_as_number = std::isdigit(static_cast<unsigned char>(text[0])) ||
+                                text[0] == '.' || text[0] == '+' || text[0] == '-';
+  return starts_as_number && text.find_first_not_of(allowed) == std::string_view::npos;
+}
+
+}  // namespace
+
 bool CsvReader::is_header(const std::string& text) const {
   std::vector<std::string> fields;
   split(text, fields);
   double ignored = 0;
   return !fields.empty() && std::none_of(fields.begin(), fields.end(), [&](const std::string& f) {
-    return parse_number(f, ignored);
+    return parse_number(f, ignored) || looks_like_a_number(f);
   });
 }
 

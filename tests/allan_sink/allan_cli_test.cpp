@@ -102,6 +102,24 @@ TEST_F(AllanCli, VerbsLeaveWhatTmpdirHeldAlone) {
   EXPECT_TRUE(fs::is_empty(elsewhere)) << "nothing written through the link";
 }
 
+// `report` on the folder `allan --out` keeps: the verb's graph has no
+// file, and a record without a unit of acceleration has no mg (before:
+// "driftflow allan (, sha256 -...)" and "nan").
+TEST_F(AllanCli, ReportOnTheVerbsFolderSaysWhatItHasNot) {
+  const auto csv = write_column("white.csv", allan_test::white(2000, 1e-3, 7, 0.0));
+  const auto kept =
+      run({"allan", csv.string(), "--rate", "100", "--out", (dir_ / "kept").string()});
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  const auto report = run({"report", (dir_ / "kept").string()});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.out.find("graph file       driftflow allan (graph given by the program, not a file)"), std::string::npos)
+      << report.out;
+  EXPECT_NE(report.out.find("input            " + csv.string() + " ("), std::string::npos)
+      << report.out;
+  EXPECT_EQ(report.out.find("nan"), std::string::npos) << report.out;
+  EXPECT_EQ(report.out.find("sha256 -"), std::string::npos) << report.out;
+}
+
 TEST_F(AllanCli, AnUnwritableTmpdirIsNamed) {
   const auto csv = write_column("white.csv", allan_test::white(2000, 1e-3, 7, 0.0));
   const auto r = driftflow::testing::run_cli(

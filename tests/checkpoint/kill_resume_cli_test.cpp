@@ -208,7 +208,7 @@ TEST(KillResume, AGraphsCheckpointBlockTakesCheckpointsAndResumeAloneGoesOn) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(
       bad.out.find("bad.pbtxt:" + std::to_string(std::count(chain.begin(), chain.end(), '\n') + 1) +
-                   ":1: checkpoint every '10parsecs': give a time > 0"),
+                   ":1: checkpoint every '10parsecs': give a time from 1ms to a year"),
       std::string::npos)
       << bad.out;
   const auto none = testing::run_cli(run("plain.pbtxt", "none", {"--resume"}));

@@ -63,7 +63,7 @@ TEST_F(Refusal, ResumeAndIntervalNeedACheckpointFolder) {
   expect_refused(run({"--checkpoint-every", "1s"}), 2, "--checkpoint-every needs --checkpoint DIR");
   for (const char* bad : {"0", "-1s", "abc", "10parsecs", "0.1ms", "nan"}) {
     expect_refused(run({"--checkpoint", state().string(), "--checkpoint-every", bad}), 2,
-                   "give a time > 0 such as 10s");
+                   "give a time from 1ms to a year, such as 10s");
   }
 }
 

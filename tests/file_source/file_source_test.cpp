@@ -252,6 +252,16 @@ TEST(CsvReader, AFirstLineWithoutNumbersIsTheHeader) {
     } catch (const std::runtime_error& e) {
       EXPECT_STREQ(e.what(), "t.csv: no column named 'nosuch' in header line 1 (index, accel)");
     }
+    // A first line of malformed numbers is data with an error, not names
+    // (before: "1.5.3" was taken as the column names, the sample lost).
+    for (const std::string bad : {"1.5.3", "1e", "0x10", "--1"}) {
+      try {
+        read_all(bad + "\n1\n", CsvOptions{});
+        ADD_FAILURE() << bad << " was read as the column names";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("t.csv:1: field 1 ", 0), 0u) << e.what();
+      }
+    }
     std::istringstream numbers("0,0,1.5\n");
     CsvReader plain(numbers, "t.csv", o);
     plain.read(10, values);

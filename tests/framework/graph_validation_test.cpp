@@ -147,6 +147,28 @@ TEST(GraphValidation, Cycle) {
 node { name: "a" plugin: "test_fault" input_stream: "y" output_stream: "x" }
 node { name: "b" plugin: "test_fault" input_stream: "x" output_stream: "y" })");
   EXPECT_NE(e.find("graph has a cycle through nodes: a, b"), std::string::npos) << e;
+  // A node downstream of the cycle is not on it (before: listed too).
+  const auto downstream = error_of(R"(
+node { name: "a" plugin: "test_fault" input_stream: "y" output_stream: "x" }
+node { name: "b" plugin: "test_fault" input_stream: "x" output_stream: "y" }
+node { name: "c" plugin: "test_fault" input_stream: "x" output_stream: "z" }
+node { name: "k" plugin: "null_sink" input_stream: "z" })");
+  EXPECT_NE(downstream.find("graph has a cycle through nodes: a, b"), std::string::npos)
+      << downstream;
+  EXPECT_EQ(downstream.find("graph has a cycle through nodes: a, b,"), std::string::npos)
+      << downstream;
+}
+
+// A folder given as the graph file is said to be one (before: "graph has
+// no nodes").
+TEST(GraphValidation, AFolderAsTheGraphFileIsSaidToBeOne) {
+  const testing::ScratchDir dir("graph_folder");
+  try {
+    parse_graph_file(dir.path().string());
+    FAIL() << "a folder was parsed as a graph";
+  } catch (const GraphError& e) {
+    EXPECT_STREQ(e.what(), (dir.path().string() + ": is a folder, not a graph file").c_str());
+  }
 }
 
 TEST(GraphValidation, ARequiredParameterWithoutAValueIsRefusedWithItsLine) {

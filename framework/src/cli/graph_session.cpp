@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -77,7 +78,7 @@ std::variant<int, ResolvedGraph> load_graph_verb(const std::vector<std::string>&
       }
       if (!options.checkpoint_dir.empty() && !parse_duration(options.checkpoint_every)) {
         std::cerr << "driftflow: --checkpoint-every '" << options.checkpoint_every
-                  << "': give a time > 0 such as 10s, 500ms or 2min\n";
+                  << "': give a time from 1ms to a year, such as 10s, 500ms or 2min\n";
         return kExitUsage;
       }
     }
@@ -112,6 +113,15 @@ std::optional<int> parse_verb_args(const std::vector<std::string>& args, const s
 
 Registry make_registry(const GraphOptions& options) {
   std::vector<std::filesystem::path> dirs(options.plugin_paths.begin(), options.plugin_paths.end());
+  // A mistyped folder would otherwise be passed over without a word (bad
+  // libraries inside a good one are warned about by the registry).
+  for (const auto& dir : dirs) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) {
+      std::cerr << "driftflow: warning: --plugin-path " << dir.string()
+                << " is not a folder; no plugins are loaded from it\n";
+    }
+  }
   return Registry(std::move(dirs));
 }
 
@@ -177,7 +187,7 @@ void apply_checkpoint_block(const ParsedGraph& parsed, bool every_given, GraphOp
   if (!block.every().empty()) {
     if (!parse_duration(block.every())) {
       throw GraphError(where + "every '" + block.every() +
-                       "': give a time > 0 such as 10s, 500ms or 2min");
+                       "': give a time from 1ms to a year, such as 10s, 500ms or 2min");
     }
     if (!every_given) options.checkpoint_every = block.every();
   }

@@ -109,8 +109,11 @@ void print_allan(const json& a) {
     const json reference = s.value("study_reference", json::object());
     if (reference.value("unit", std::string()) == "mg")
       study_mg[label] = number(reference, "value");
-    std::printf("  %-10s %12.4g %10.4f %9.3g %14.4g %s\n", label.c_str(), number(bias, "adev"),
-                number(bias, "mg"), number(bias, "tau"), number(vrw, "value"),
+    // No mg without a unit of acceleration: "-", not nan.
+    char mg_text[32] = "-";
+    if (std::isfinite(mg[label])) std::snprintf(mg_text, sizeof mg_text, "%.4f", mg[label]);
+    std::printf("  %-10s %12.4g %10s %9.3g %14.4g %s\n", label.c_str(), number(bias, "adev"),
+                mg_text, number(bias, "tau"), number(vrw, "value"),
                 vrw.value("unit", std::string()).c_str());
   }
   if (mg.count("raw") && mg.count("filtered") && mg["filtered"] > 0) {
@@ -138,11 +141,22 @@ void print_run(const results::RunManifest& m) {
                 d.value("build_type", std::string()).c_str(),
                 p.value("host", std::string()).c_str());
   }
+  // A file read (size and hash), one the run could not read, a device, or
+  // none at all (the graph a verb such as allan builds in memory).
   auto identity = [](const char* label, const json& f) {
-    std::printf("%-16s %s (%s, sha256 %.16s...)\n", label, f.value("path", std::string()).c_str(),
-                f.contains("bytes") ? (std::to_string(f.value("bytes", 0ull)) + " bytes").c_str()
-                                    : f.value("error", std::string()).c_str(),
-                f.value("sha256", std::string("-")).c_str());
+    const std::string path = f.value("path", std::string());
+    if (f.contains("bytes")) {
+      std::printf("%-16s %s (%llu bytes, sha256 %.16s...)\n", label, path.c_str(),
+                  static_cast<unsigned long long>(f.value("bytes", 0ull)),
+                  f.value("sha256", std::string("-")).c_str());
+    } else if (f.contains("error")) {
+      std::printf("%-16s %s (not read: %s)\n", label, path.c_str(),
+                  f.value("error", std::string()).c_str());
+    } else if (f.contains("kind")) {
+      std::printf("%-16s %s (%s)\n", label, path.c_str(), f.value("kind", std::string()).c_str());
+    } else {
+      std::printf("%-16s %s (no file)\n", label, path.c_str());
+    }
   };
   if (p.contains("graph")) identity("graph file", p["graph"]);
   for (const auto& input : p.value("inputs", json::array())) identity("input", input);

@@ -2,6 +2,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -100,6 +101,10 @@ ParsedGraph parse_graph_text(const std::string& text, const std::string& display
 }
 
 ParsedGraph parse_graph_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw GraphError(path + ": is a folder, not a graph file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw GraphError(path + ": cannot open graph file");
   std::ostringstream text;

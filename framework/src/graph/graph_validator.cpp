@@ -236,9 +236,32 @@ void order_nodes(ResolvedGraph& graph, Problems& problems) {
     }
   }
   if (graph.topological_order.size() != count) {
+    // Left over are the cycles and what lies downstream of them; peeling
+    // the nodes no left-over node reads from leaves those on a cycle.
+    std::vector<bool> left(count);
+    std::vector<std::size_t> outdegree(count, 0);
+    for (std::size_t n = 0; n < count; ++n) left[n] = indegree[n] > 0;
+    for (std::size_t n = 0; n < count; ++n) {
+      if (!left[n]) continue;
+      for (std::size_t next : successors[n]) outdegree[n] += left[next] ? 1 : 0;
+    }
+    std::vector<std::size_t> sinks;
+    for (std::size_t n = 0; n < count; ++n) {
+      if (left[n] && outdegree[n] == 0) sinks.push_back(n);
+    }
+    while (!sinks.empty()) {
+      const std::size_t n = sinks.back();
+      sinks.pop_back();
+      left[n] = false;
+      for (std::size_t before = 0; before < count; ++before) {
+        if (left[before] && successors[before].count(n) && --outdegree[before] == 0) {
+          sinks.push_back(before);
+        }
+      }
+    }
     std::string members;
     for (std::size_t n = 0; n < count; ++n) {
-      if (indegree[n] > 0) members += (members.empty() ? "" : ", ") + graph.nodes[n].name;
+      if (left[n]) members += (members.empty() ? "" : ", ") + graph.nodes[n].name;
     }
     problems.add(SourceLocation{graph.file, 0, 0}, "graph has a cycle through nodes: " + members);
   }
