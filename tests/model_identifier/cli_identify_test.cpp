@@ -65,6 +65,20 @@ TEST(CliIdentify, TextRecordOptionsAndOneColumnOnly) {
   EXPECT_EQ(j["best"]["p"], ref["best"]["p"]);
   EXPECT_EQ(j["best"]["q"], ref["best"]["q"]);
 
+  // A column by its name in one of the skipped lines (--header-line).
+  const auto named = driftflow::testing::run_cli(
+      {"identify", path, "--skip-lines", "2", "--header-line", "2", "--column", "ar2"},
+      {.merge_stderr = false});
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(nlohmann::json::parse(named.out)["best"], j["best"]);
+  const auto beyond = driftflow::testing::run_cli(
+      {"identify", path, "--skip-lines", "1", "--header-line", "2", "--column", "ar2"});
+  EXPECT_EQ(beyond.exit_code, 2) << beyond.out;
+  EXPECT_NE(beyond.out.find("driftflow identify: --header-line 2: the column names are one of "
+                            "the lines skipped; give --skip-lines 2 or more"),
+            std::string::npos)
+      << beyond.out;
+
   const auto two = driftflow::testing::run_cli({"identify", path, "--column", "1,2"});
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.out.find("--column 1,2: identify analyses one column"), std::string::npos)

@@ -34,7 +34,8 @@ std::string record_params(const RecordOptions& record) {
   std::string out = param("path", record.path) + param("format", format);
   if (format == "csv") {
     out += param("columns", record.columns) + param("delimiter", record.delimiter) +
-           param("skip_lines", std::to_string(record.skip_lines));
+           param("skip_lines", std::to_string(record.skip_lines)) +
+           param("header_line", std::to_string(record.header_line));
   } else {
     out += param("channels", std::to_string(record.channels));
   }
@@ -59,16 +60,23 @@ std::string record_problem(const Registry& registry, const RecordOptions& record
   const bool text = format == "csv";
   const std::string channels = std::to_string(record.channels);
   const std::string skip_lines = std::to_string(record.skip_lines);
+  const std::string header_line = std::to_string(record.header_line);
   for (const auto& [option, param, value] :
        {std::tuple<const char*, const char*, const std::string&>{"--channels", "channels",
                                                                  channels},
         {"--delimiter", "delimiter", record.delimiter},
-        {"--skip-lines", "skip_lines", skip_lines}}) {
+        {"--skip-lines", "skip_lines", skip_lines},
+        {"--header-line", "header_line", header_line}}) {
     if (text == (std::string(param) == "channels")) continue;
     if (std::string why = option_problem(registry, option, "file_source", param, value);
         !why.empty()) {
       return why;
     }
+  }
+  if (text && record.header_line > record.skip_lines) {
+    return "--header-line " + header_line +
+           ": the column names are one of the lines skipped; give " + "--skip-lines " +
+           header_line + " or more";
   }
   // The source's joint checks (the columns of a text record, a batch of
   // channels too large), on the values these options give it.
@@ -92,7 +100,10 @@ void add_text_record_options(boost::program_options::options_description& descri
                             "text: auto (default), comma, semicolon, tab, space")(
       "skip-lines", boost::program_options::value(&record.skip_lines),
       "text: header lines to skip (default 0; with 0, a first line without any number is "
-      "read as the column names, and the log says so)");
+      "read as the column names, and the log says so)")(
+      "header-line", boost::program_options::value(&record.header_line),
+      "text: which of the skipped lines (from 1) names the columns, so that --column can "
+      "take a name (default 0: none)");
 }
 
 }  // namespace driftflow::cli

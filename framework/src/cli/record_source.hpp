@@ -17,6 +17,7 @@ struct RecordOptions {
   int channels = 1;           // binary: interleaved channels
   std::string delimiter = "auto";  // text: file_source delimiter
   int skip_lines = 0;              // text: file_source skip_lines
+  int header_line = 0;             // text: file_source header_line (0: none)
 };
 
 // A verb's option that sets a parameter of a plugin of its graph, checked
@@ -34,7 +35,8 @@ std::string option_problem(const Registry& registry, const std::string& option,
 // number ...". "" when they are fine. Throws as record_format does.
 std::string record_problem(const Registry& registry, const RecordOptions& record);
 
-// The text-record options --delimiter and --skip-lines, into `record`.
+// The text-record options --delimiter, --skip-lines and --header-line,
+// into `record`.
 void add_text_record_options(boost::program_options::options_description& description,
                              RecordOptions& record);
 

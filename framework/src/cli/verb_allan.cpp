@@ -111,7 +111,7 @@ int allan_verb(const std::vector<std::string>& args) {
   const Registry registry = make_registry(options);
   try {
     const bool binary = record_format(a.record) != "csv";
-    for (const char* text_only : {"column", "columns", "delimiter", "skip-lines"}) {
+    for (const char* text_only : {"column", "columns", "delimiter", "skip-lines", "header-line"}) {
       if (binary && vm.count(text_only)) {
         throw std::invalid_argument(std::string("--") + text_only +
                                     " applies to text records; a binary record's " +

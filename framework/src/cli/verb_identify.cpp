@@ -78,7 +78,7 @@ int identify_verb(const std::vector<std::string>& args) {
       throw std::invalid_argument("--column " + record.columns +
                                   ": identify analyses one column; run it once per column");
     }
-    for (const char* text_only : {"delimiter", "skip-lines"}) {
+    for (const char* text_only : {"delimiter", "skip-lines", "header-line"}) {
       if (binary && vm.count(text_only))
         throw std::invalid_argument(std::string("--") + text_only + " applies to text records");
     }
