@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "cli/graph_session.hpp"
 #include "cli/record_source.hpp"
