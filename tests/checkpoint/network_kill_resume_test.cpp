@@ -152,24 +152,31 @@ TEST(NetworkKillResume, ProcessingGraphKilledThreeTimesEqualsAnUninterruptedCapt
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].index, i);
 }
 
+// A processing chain of one sink (raw.csv) and its stream's length, for the
+// tests that follow.
+const char* const kCsvChain = R"(
+node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
+)";
+#if defined(__SANITIZE_THREAD__)
+// Its graphs run some 50 times slower: a short stream, slowly paced.
+constexpr std::size_t kCsvSamples = 60'000;
+#else
+constexpr std::size_t kCsvSamples = 400'000;
+#endif
+
 // The receiving graph at its smallest (the stream written as it arrives),
 // so that ThreadSanitizer, which builds only the file plugins, sees the
 // receiver, the checkpoint coordinator and the graph's threads meet.
 TEST(NetworkKillResume, AStreamWrittenAsItArrivesKilledTwiceEqualsAnUninterruptedCapture) {
 #if defined(__SANITIZE_THREAD__)
-  // Its graphs run some 50 times slower: a short stream, slowly paced.
-  constexpr std::size_t kCsvSamples = 60'000;
   constexpr int kRate = 20'000;
 #else
-  constexpr std::size_t kCsvSamples = 400'000;
   constexpr int kRate = 250'000;
 #endif
   testing::ScratchDir scratch("net_csv");
   const fs::path dir = scratch.path();
   Captures captures(dir, kCsvSamples, kRate);
-  testing::write_text(dir / "processing.pbtxt", processing_graph(R"(
-node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
-)"));
+  testing::write_text(dir / "processing.pbtxt", processing_graph(kCsvChain));
   KillPlan plan{2, "100ms", 200ms};
   plan.before = [&](const std::string& scenario) { captures.start(scenario); };
   plan.after = [&](const std::string& scenario) { captures.finish(scenario); };
@@ -186,19 +193,17 @@ node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_f
 // replay (docs/checkpoint.md). Before, the part received was published as
 // a complete run, and --resume was refused ("finished and published").
 TEST(NetworkKillResume, AReceiverStoppedBySigtermIsKeptForResumeAndFinishes) {
+  // Slower than the test above: the stream lasts seconds, so the signal
+  // comes long before its end.
 #if defined(__SANITIZE_THREAD__)
-  constexpr std::size_t kCsvSamples = 60'000;
   constexpr int kRate = 20'000;
 #else
-  constexpr std::size_t kCsvSamples = 400'000;
   constexpr int kRate = 100'000;
 #endif
   testing::ScratchDir scratch("net_term");
   const fs::path dir = scratch.path();
   Captures captures(dir, kCsvSamples, kRate);
-  testing::write_text(dir / "processing.pbtxt", processing_graph(R"(
-node { name: "csv" plugin: "csv_sink" input_stream: "raw" param { key: "report_file" value: "raw.csv" } }
-)"));
+  testing::write_text(dir / "processing.pbtxt", processing_graph(kCsvChain));
   auto run = [&](const char* out, const std::vector<std::string>& extra) {
     std::vector<std::string> args{"run", (dir / "processing.pbtxt").string(), "--out",
                                   (dir / out).string()};

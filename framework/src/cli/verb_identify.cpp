@@ -66,14 +66,8 @@ int identify_verb(const std::vector<std::string>& args) {
       if (!why.empty()) throw std::invalid_argument(why);
     }
     const bool binary = record_format(record) != "csv";
-    if (!binary) {
-      if (const std::string why = record_problem(registry, record); !why.empty())
-        throw std::invalid_argument(why);
-    } else if (const std::string why = option_problem(registry, "--channels", "file_source",
-                                                      "channels", std::to_string(record.channels));
-               !why.empty()) {
+    if (const std::string why = record_problem(registry, record); !why.empty())
       throw std::invalid_argument(why);
-    }
     if (record.columns.find(',') != std::string::npos) {
       throw std::invalid_argument("--column " + record.columns +
                                   ": identify analyses one column; run it once per column");

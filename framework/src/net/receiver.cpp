@@ -1,6 +1,5 @@
 #include "net/receiver.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <memory>
 
@@ -288,22 +287,6 @@ void NetworkReceiver::advance(Producer& p, std::uint64_t seq, std::uint64_t firs
   state_dirty_ = true;
 }
 
-// The next sequence of a producer does not start at the sample that comes
-// next (a marked gap has moved that sample to where the gap ends): samples
-// taken twice are refused, a hole the sender did not mark is counted and
-// said as a gap, never passed on as if nothing were missing.
-void NetworkReceiver::check_continuity(Producer& p, std::uint64_t seq, std::uint64_t first_sample) {
-  const std::string at = "sequence " + std::to_string(seq) + " of producer '" + p.id +
-                         "' starts at sample " + std::to_string(first_sample) + ", but sample " +
-                         std::to_string(p.next_sample) + " comes next";
-  if (first_sample < p.next_sample) {
-    throw std::runtime_error(at + ": samples " + std::to_string(first_sample) + ".." +
-                             std::to_string(p.next_sample - 1) +
-                             " would be taken twice (the sender numbers its samples wrongly)");
-  }
-  record_gap(p, p.next_sample, first_sample, ": " + at + ", and the sender marked no gap");
-}
-
 void NetworkReceiver::on_data(Producer& p, PeerSocket::Incoming& in) {
   const auto& h = in.header;
   ++stats_.wire_messages;
@@ -437,16 +420,15 @@ void NetworkReceiver::loop() {
       // which the senders' replay buffers serve from the saved position).
       if (ended_ < config_.producers) {
         std::string open;
+        std::uint32_t seen = ended_;
         for (const auto& [id, p] : producers_) {
-          if (!p.ended) open += (open.empty() ? "'" : ", '") + id + "'";
+          if (p.ended) continue;
+          open += (open.empty() ? "'" : ", '") + id + "'";
+          ++seen;
         }
-        const auto known_open = static_cast<std::uint32_t>(
-            std::count_if(producers_.begin(), producers_.end(),
-                          [](const auto& entry) { return !entry.second.ended; }));
-        const std::uint32_t seen = ended_ + known_open;
-        const std::uint32_t unseen = config_.producers > seen ? config_.producers - seen : 0;
-        if (unseen > 0) {
-          open += (open.empty() ? "" : " and ") + std::to_string(unseen) + " that never connected";
+        if (config_.producers > seen) {
+          open += (open.empty() ? "" : " and ") + std::to_string(config_.producers - seen) +
+                  " that never connected";
         }
         shared_.mark_partial("stream '" + config_.stream + "': stopped by a signal after " +
                              std::to_string(stats_.samples) +

@@ -1,7 +1,7 @@
 // The receiver's state file: where each producer's stream stands, saved
 // before every acknowledgement and read back at start, so a restarted
 // receiver resumes where it stopped; and the check that what arrives after
-// resuming starts there.
+// resuming starts there, or, once data flows, at the sample that comes next.
 #include <algorithm>
 #include <charconv>
 #include <fstream>
@@ -97,6 +97,22 @@ void NetworkReceiver::check_saved_position(Producer& p, std::uint64_t seq,
       std::string(from_file ? ": the saved position says" : ": after the sender came back,") +
           " sample " + std::to_string(p.next_sample) + " comes next, the sender's sequence " +
           std::to_string(seq) + " starts at " + std::to_string(first_sample));
+}
+
+// The next sequence of a producer does not start at the sample that comes
+// next (a marked gap has moved that sample to where the gap ends): samples
+// taken twice are refused, a hole the sender did not mark is counted and
+// said as a gap, never passed on as if nothing were missing.
+void NetworkReceiver::check_continuity(Producer& p, std::uint64_t seq, std::uint64_t first_sample) {
+  const std::string at = "sequence " + std::to_string(seq) + " of producer '" + p.id +
+                         "' starts at sample " + std::to_string(first_sample) + ", but sample " +
+                         std::to_string(p.next_sample) + " comes next";
+  if (first_sample < p.next_sample) {
+    throw std::runtime_error(at + ": samples " + std::to_string(first_sample) + ".." +
+                             std::to_string(p.next_sample - 1) +
+                             " would be taken twice (the sender numbers its samples wrongly)");
+  }
+  record_gap(p, p.next_sample, first_sample, ": " + at + ", and the sender marked no gap");
 }
 
 }  // namespace driftflow::net
