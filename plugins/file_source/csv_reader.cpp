@@ -183,6 +183,16 @@ void CsvReader::resolve_columns(const std::vector<std::string>& header) {
                                                                         : options_.header_line) +
                                 " (" + names + ")"));
     }
+    // A name the header holds twice (the shared IMU records name X, Y, Z
+    // once per sensor) would silently pick the first: refused, with the
+    // numbers to give instead.
+    if (const auto again = std::find(it + 1, header.end(), column); again != header.end()) {
+      throw std::runtime_error(
+          name_ + ": column name '" + column + "' is in header line " +
+          std::to_string(guessed_header_line_ > 0 ? guessed_header_line_ : options_.header_line) +
+          " more than once (columns " + std::to_string(it - header.begin() + 1) + " and " +
+          std::to_string(again - header.begin() + 1) + "); give the column's number");
+    }
     column_index_.push_back(static_cast<std::size_t>(it - header.begin()));
   }
 }

@@ -50,6 +50,27 @@ TEST(CsvReader, SkipsHeadersAndSelectsColumnsByIndexOrName) {
   }
 }
 
+// A name the header holds twice is refused rather than read from its
+// first column (the shared IMU records' second line names X, Y and Z once
+// for each sensor).
+TEST(CsvReader, ANameTheHeaderHoldsTwiceIsRefusedWithBothColumnNumbers) {
+  CsvOptions o;
+  o.skip_lines = 2;
+  o.header_line = 2;
+  o.columns = {"Z"};
+  try {
+    read_all("Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n", o);
+    FAIL() << "read from one of the two Z columns";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.csv: column name 'Z' is in header line 2 more than once (columns 3 and 5); "
+                 "give the column's number");
+  }
+  o.columns = {"5"};
+  EXPECT_EQ(read_all("Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n", o),
+            (std::vector<double>{4}));
+}
+
 TEST(CsvReader, MalformedRowIsAnErrorWithFileAndLine) {
   CsvOptions o;
   o.columns = {"2"};
