@@ -170,6 +170,53 @@ TEST(UnitValidationCli, GraphsWhoseUnitsAgreeValidate) {
   }
 }
 
+// A unit outside the table is let through (a voltage, a time column's
+// seconds); one that differs from a unit of the table only by its case or
+// a missing square is said, with the unit it most likely meant: `G` for
+// `g` would otherwise give an Allan report without its mg columns.
+TEST(UnitValidationCli, AUnitOutsideTheTableValidatesWithAWarningThatNamesIt) {
+  if (!plugin_built("allan_sink")) GTEST_SKIP() << "allan_sink not built in this tree";
+  const testing::ScratchDir dir("rel_units_unknown");
+  testing::write_text(dir / "r.csv", "1\n2\n3\n");
+  const std::string file = (dir / "g.pbtxt").string();
+  struct Expected {
+    const char* unit;
+    std::string warning;  // "" for none
+  };
+  const std::string said = " is not one driftflow knows (docs/units.md), so nothing converts it; ";
+  const std::vector<Expected> cases = {
+      {"G", file + ":2:1: raw.unit: unit 'G'" + said + "did you mean 'g'?"},
+      {"m/s", file + ":2:1: raw.unit: unit 'm/s'" + said + "did you mean 'm/s^2'?"},
+      {"V", ""},
+      {"mg", ""},
+  };
+  for (const auto& c : cases) {
+    testing::write_text(dir / "g.pbtxt",
+                        with_record("name: \"u\"\n" + source("raw", c.unit) +
+                                        "node { name: \"allan\" plugin: \"allan_sink\" "
+                                        "input_stream: \"in:raw\" }\n",
+                                    dir / "r.csv"));
+    const auto validated = cli_with_test_plugins({"validate", file});
+    EXPECT_EQ(validated.exit_code, 0) << c.unit << ": " << validated.out;
+    if (c.warning.empty()) {
+      EXPECT_FALSE(has(validated, "warning")) << c.unit << ": " << validated.out;
+    } else {
+      EXPECT_TRUE(has(validated, "driftflow: warning: " + c.warning))
+          << c.unit << ": " << validated.out;
+    }
+  }
+  // A network binding's declared unit is said the same way, at its line.
+  testing::write_text(dir / "g.pbtxt",
+                      "name: \"u\"\nnode { name: \"sink\" plugin: \"null_sink\" "
+                      "input_stream: \"raw\" }\nnetwork { stream: \"raw\" endpoint: "
+                      "\"tcp://127.0.0.1:5\" insecure: true unit: \"MG\" }\n");
+  const auto received = cli_with_test_plugins({"validate", file});
+  EXPECT_EQ(received.exit_code, 0) << received.out;
+  EXPECT_TRUE(has(received, "driftflow: warning: " + file + ":3:1: network.raw.unit: unit 'MG'" +
+                                said + "did you mean 'mg'?"))
+      << received.out;
+}
+
 std::vector<double> values_of(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   std::string line;

@@ -165,6 +165,7 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
       for (const auto& line : conflicts) text += (text.empty() ? "" : "\n") + line;
       throw GraphError(text);
     }
+    for (const auto& line : graph.warnings) std::cerr << "driftflow: warning: " << line << '\n';
     return graph;
   } catch (const GraphError& e) {
     std::cerr << e.what() << '\n';

@@ -90,6 +90,9 @@ struct ResolvedGraph {
   std::map<std::string, ResolvedStream> streams;
   std::vector<std::size_t> topological_order;
   graph::Graph config;
+  // What validation found that does not stop the run, "file:line:col: ..."
+  // (a unit outside docs/units.md's table): the command line prints them.
+  std::vector<std::string> warnings;
 };
 
 // The port of that name and direction the plugin declares; nullptr when none.

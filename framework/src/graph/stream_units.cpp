@@ -1,6 +1,8 @@
 #include "graph/stream_units.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <optional>
 
 #include "driftflow/params.hpp"
 #include "driftflow/units.hpp"
@@ -45,6 +47,36 @@ class UnitResolver {
     problems_.push_back(where.prefix() + text);
   }
 
+  // A unit the table does not know is carried as text: nothing converts
+  // it, and a port that takes only some classes refuses it. That is meant
+  // for units of other quantities (`V`, a time column's `s`), but one that
+  // differs from a unit of the table only by its case or a missing square
+  // (`G`, `MG`, `m/s`) is a misspelling that would pass silently and give,
+  // say, an Allan report without its mg columns: said, not refused.
+  void note_unknown_units(const SourceLocation& where, const std::string& parameter,
+                          const std::string& text) {
+    for (const std::string& unit : split_units(text)) {
+      if (parse_unit(unit).unit_class != UnitClass::kUnknown) continue;
+      const auto known = nearest_known_unit(unit);
+      if (!known) continue;
+      graph_.warnings.push_back(where.prefix() + parameter + ": unit " + in_quotes(unit) +
+                                " is not one driftflow knows (docs/units.md), so nothing "
+                                "converts it; did you mean " +
+                                in_quotes(*known) + "?");
+    }
+  }
+
+  // The table's unit a misspelling most likely meant: the same letters in
+  // lower case (`G`, `MG`, `Deg/s`), or a rate squared (`m/s`).
+  static std::optional<std::string> nearest_known_unit(const std::string& unit) {
+    std::string lower = unit;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const std::string& guess : {lower, lower + "^2"}) {
+      if (parse_unit(guess).unit_class != UnitClass::kUnknown) return guess;
+    }
+    return std::nullopt;
+  }
+
   SourceLocation binding_where(int binding) const {
     const auto index = static_cast<std::size_t>(binding);
     return index < network_where_.size() ? network_where_[index]
@@ -70,6 +102,7 @@ class UnitResolver {
       if (binding.unit().empty()) continue;
       s.unit = binding.unit();
       s.unit_hint = "set network." + name + ".unit";
+      note_unknown_units(binding_where(*s.network_binding), "network." + name + ".unit", *s.unit);
     }
   }
 
@@ -156,6 +189,7 @@ class UnitResolver {
         case OutputUnit::kFromParam: {
           s.unit = params.get<std::string>(port->unit_source);
           const std::string set = node.name + "." + port->unit_source;
+          note_unknown_units(node.where, set, *s.unit);
           s.unit_hint =
               has_param(info, "scale") ? "set " + node.name + ".scale and " + set : "set " + set;
           break;
