@@ -1,8 +1,10 @@
 // A driftflow process against a hand-made ZeroMQ peer written here from
-// the protocol description (docs/network.md): version refusal at connect
-// time, and CURVE keeping strangers out.
+// the protocol description (docs/network.md), or against none: version
+// refusal at connect time, CURVE keeping strangers out, and a sender's
+// wait for its receivers' acknowledgement.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <memory>
 #include <thread>
 #include <zmq.hpp>
@@ -114,6 +116,30 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
 // its first acknowledgement of the end is "lost" (never sent), so the
 // sender keeps waiting; the repeated one gets BYE, again for every repeat;
 // once the receiver has gone the sender exits 0 without a stop signal.
+// A sending graph stopped (SIGTERM) while no receiver holds its stream has
+// not delivered it: its run is published as partial, saying so (before:
+// "complete", the undelivered samples only counted in the log).
+TEST(NetworkPeer, ASenderStoppedBeforeAnyReceiverAcknowledgedPublishesItsRunAsPartial) {
+  const ScratchDir dir("unacknowledged");
+  Child sender = start_capture(dir, 300, "  param { key: \"batch_size\" value: \"100\" }\n",
+                               "insecure: true drain_timeout_ms: 200");
+  ASSERT_FALSE(bound_endpoint(sender).empty()) << read_text(sender.log);
+  ASSERT_TRUE(running(sender)) << "a sender waits for its receiver\n" << read_text(sender.log);
+  ::kill(sender.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(sender), 128 + SIGTERM) << read_text(sender.log);
+  const auto run = read_json(dir / "cap_out" / "run.json");
+  EXPECT_EQ(run["status"], "partial") << run.dump(1);
+  // Beside the source's own line when the signal came before its end.
+  const std::string said = "stream 'raw': stopped without the acknowledgement of 1 receiver(s); ";
+  bool found = false;
+  for (const auto& line : run["partial"]) {
+    const std::string text = line.get<std::string>();
+    found = found || (text.rfind(said, 0) == 0 &&
+                      text.find("messages were not acknowledged") != std::string::npos);
+  }
+  EXPECT_TRUE(found) << run.dump(1);
+}
+
 TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceiverLeaves) {
   const ScratchDir dir("bye");
   Child sender = slow_capture(dir, "insecure: true");

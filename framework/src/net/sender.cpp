@@ -410,10 +410,15 @@ bool NetworkSender::done() {
       drain_deadline_ = now + std::chrono::milliseconds(config_.drain_timeout_ms);
     }
     if (now >= *drain_deadline_) {
-      log("stopping without the acknowledgement of " +
+      const std::string why =
+          "stopped without the acknowledgement of " +
           std::to_string(config_.receivers - std::min(complete, config_.receivers)) +
           " receiver(s); " + std::to_string(next_sequence_ - lowest(&Session::acked)) +
-          " messages were not acknowledged");
+          " messages were not acknowledged";
+      log(why);
+      // What no receiver holds is not delivered: the run is not complete,
+      // whatever its own nodes wrote (before: published as complete).
+      shared_.mark_partial("stream '" + config_.stream + "': " + why);
       return true;
     }
   }
