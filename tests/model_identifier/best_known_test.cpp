@@ -1,9 +1,10 @@
 // Our ARMA fits reach the best optimum known for every candidate: the
 // highest llf of several statsmodels fits (default, maxiter 1000, warm
 // starts from the neighbouring orders and the other trend), made by
-// tests/fixtures/model_identifier/make_best_known.py on eight series,
+// tests/fixtures/model_identifier/make_best_known.py on twenty-six series,
 // uncentered records, a random walk, a trending AR(1), sunspots and Nile
-// among them. Our likelihood at statsmodels' parameters equals its llf, so
+// among them (eighteen added later, to check the searches on series they
+// were not tuned on). Our likelihood at statsmodels' parameters equals its llf, so
 // both sides are compared on the same function.
 #include <gtest/gtest.h>
 
