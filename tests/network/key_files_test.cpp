@@ -1,6 +1,7 @@
 // Key files of secure network streams (docs/network.md): a secret key that
 // other users can read or write is not used, a secret .key file given as a
-// trusted (public) key is refused, and keygen needs a file name.
+// trusted (public) key is refused, `validate` reads them as the run will,
+// and keygen needs a file name.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -62,6 +63,50 @@ TEST(KeyFiles, APublicKeyFileGivenAsTheSecretOneIsRefused) {
                   " holds only a public key: a secret_key_file is this host's own .key file "
                   "(driftflow keygen writes both); its .pub goes to the peers");
   }
+}
+
+// validate reads the key files the run will read: one of the wrong kind
+// or open to others is refused at the binding's line (exit 2; before:
+// found only when the links were made, exit 1), one absent on this host is
+// said and allowed (a graph is often checked away from its host).
+TEST(KeyFiles, ValidateReadsTheKeyFilesTheRunWillRead) {
+  const testing::ScratchDir dir("key_files_validate");
+  const auto [secret, pub] = write_key_pair(dir / "host");
+  const auto graph = [&](const fs::path& secret_file, const fs::path& trusted_file) {
+    testing::write_text(
+        dir / "g.pbtxt",
+        "name: \"g\"\nnode { name: \"source\" plugin: \"mems_sim_source\" output_stream: "
+        "\"raw\" }\nnetwork { stream: \"raw\" endpoint: \"tcp://127.0.0.1:5555\" mode: BIND "
+        "secret_key_file: \"" +
+            secret_file.string() + "\" trusted_key_file: \"" + trusted_file.string() + "\" }\n");
+    return testing::run_cli({"validate", (dir / "g.pbtxt").string()});
+  };
+  const std::string at = (dir / "g.pbtxt").string() + ":3:1: network stream 'raw': ";
+  const auto good = graph(secret, pub);
+  EXPECT_EQ(good.exit_code, 0) << good.out;
+  EXPECT_EQ(good.out.find("warning"), std::string::npos) << good.out;
+
+  const auto swapped = graph(pub, secret);
+  EXPECT_EQ(swapped.exit_code, 2) << swapped.out;
+  EXPECT_NE(swapped.out.find(at + pub.string() + " holds only a public key"), std::string::npos)
+      << swapped.out;
+  EXPECT_NE(swapped.out.find(at + secret.string() + " holds a secret key"), std::string::npos)
+      << swapped.out;
+
+  fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  const auto open = graph(secret, pub);
+  EXPECT_EQ(open.exit_code, 2) << open.out;
+  EXPECT_NE(open.out.find(at + secret.string() + ": the secret key is open to other users"),
+            std::string::npos)
+      << open.out;
+
+  const auto absent = graph(dir / "elsewhere.key", pub);
+  EXPECT_EQ(absent.exit_code, 0) << absent.out;
+  EXPECT_NE(
+      absent.out.find("driftflow: warning: " + at + "key file " + (dir / "elsewhere.key").string() +
+                      " does not exist here; the run needs it"),
+      std::string::npos)
+      << absent.out;
 }
 
 TEST(KeyFiles, KeygenNeedsAFileName) {

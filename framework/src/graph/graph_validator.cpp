@@ -2,6 +2,7 @@
 // is checked here, so a graph either starts correct or does not start.
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <set>
@@ -11,6 +12,7 @@
 #include "graph/graph_model.hpp"
 #include "graph/stream_units.hpp"
 #include "host/close_matches.hpp"
+#include "net/security.hpp"
 #include "net/stream_binding.hpp"
 
 namespace driftflow {
@@ -267,10 +269,36 @@ void order_nodes(ResolvedGraph& graph, Problems& problems) {
   }
 }
 
+// The key files of a secure binding, read as the run will read them: a
+// file of the wrong kind, malformed or open to others is a problem here
+// rather than when the links are made; one that does not exist on this
+// host is said but allowed (a graph is often checked away from the host it
+// runs on, and the shipped examples name keys made with `driftflow keygen`).
+void check_key_files(const net::StreamConfig& config, const SourceLocation& where,
+                     Problems& problems, std::vector<std::string>& warnings) {
+  if (!config.secure()) return;
+  auto check = [&](const std::string& file, const std::function<void()>& read) {
+    std::error_code error;
+    if (!std::filesystem::exists(file, error)) {
+      warnings.push_back(where.prefix() + "network stream " + in_quotes(config.stream) +
+                         ": key file " + file + " does not exist here; the run needs it");
+      return;
+    }
+    try {
+      read();
+    } catch (const std::exception& e) {
+      problems.add(where, "network stream " + in_quotes(config.stream) + ": " + e.what());
+    }
+  };
+  check(config.secret_key_file, [&] { (void)net::read_secret_key_file(config.secret_key_file); });
+  for (const auto& file : config.trusted_key_files)
+    check(file, [&] { (void)net::read_public_key_file(file); });
+}
+
 // Each network binding names a stream a node produces or reads, at most
 // once, and resolves (endpoint, mode, backpressure, keys, ...) as it will
 // when the links are made, so `validate` finds what `run` would.
-void check_network(const ParsedGraph& parsed, const ResolvedGraph& graph, Problems& problems) {
+void check_network(const ParsedGraph& parsed, ResolvedGraph& graph, Problems& problems) {
   std::set<std::string> bound;
   for (int i = 0; i < parsed.config.network_size(); ++i) {
     const auto& binding = parsed.config.network(i);
@@ -290,7 +318,9 @@ void check_network(const ParsedGraph& parsed, const ResolvedGraph& graph, Proble
       continue;
     }
     try {
-      (void)net::resolve_binding(binding, stream->second.producer.has_value(), graph.name);
+      check_key_files(
+          net::resolve_binding(binding, stream->second.producer.has_value(), graph.name), where,
+          problems, graph.warnings);
     } catch (const std::exception& e) {
       problems.add(where, e.what());
     }
