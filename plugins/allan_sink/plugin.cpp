@@ -217,8 +217,11 @@ class AllanSink : public driftflow::Node {
     driftflow::write_file_atomically(beside.plot,
                                      svgplot::render_svg(allan::report_plot(results, g_, title_)));
     driftflow::write_file_atomically(beside.noise_table, allan::noise_table_csv(results, g_));
-    std::string written = json_path.string() + ", " + beside.curves.string() + ", " +
-                          beside.plot.string() + ", " + beside.noise_table.string();
+    const auto named = [&](const std::filesystem::path& file) {
+      return driftflow::result_file_name(ctx.output_dir(), file);
+    };
+    std::string written = named(json_path) + ", " + named(beside.curves) + ", " +
+                          named(beside.plot) + ", " + named(beside.noise_table);
     if (!kalibr_file_.empty()) {
       const auto kalibr_path = ctx.output_dir() / kalibr_file_;
       try {
@@ -227,7 +230,7 @@ class AllanSink : public driftflow::Node {
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error("parameter kalibr_file: " + std::string(e.what()));
       }
-      written += ", " + kalibr_path.string();
+      written += ", " + named(kalibr_path);
     }
     for (const auto& r : results) {
       const auto& b = r.summary.bias;

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <driftflow/plugin.hpp>
+#include <driftflow/result_file.hpp>
 #include <driftflow/text.hpp>
 #include <driftflow/units.hpp>
 #include <filesystem>
@@ -104,7 +105,8 @@ class CsvSink : public Node {
     std::error_code ec;
     std::filesystem::rename(temp_, final_, ec);
     if (ec) throw std::runtime_error("cannot rename " + temp_.string() + ": " + ec.message());
-    ctx.log("wrote " + std::to_string(rows_) + " rows to " + final_.string());
+    ctx.log("wrote " + std::to_string(rows_) + " rows to " +
+            driftflow::result_file_name(ctx.output_dir(), final_));
   }
 
   // A checkpoint: the rows so far are made durable in the .tmp file, and

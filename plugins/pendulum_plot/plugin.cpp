@@ -83,7 +83,7 @@ class PendulumPlot : public Node {
     f.residual = aligned("residual", base);
     f.residual_filtered = aligned("residual_filtered", base);
     write_file_atomically(ctx.output_dir() / file_, pendulum_plot::render_figure(f, title_));
-    ctx.log("wrote " + (ctx.output_dir() / file_).string());
+    ctx.log("wrote " + result_file_name(ctx.output_dir(), ctx.output_dir() / file_));
 
     const std::vector<double> truth = aligned("truth", base);
     if (truth.empty() || errors_file_.empty()) return;

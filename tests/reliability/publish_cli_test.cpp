@@ -76,6 +76,11 @@ TEST(PublishCli, ARunListsEveryFileItPublishedWithItsSha256) {
   EXPECT_EQ(manifest["files"][0]["path"], "a.csv");
   EXPECT_EQ(manifest["files"][1]["path"], "b.csv");
   EXPECT_FALSE(has_staging(out)) << "the staging folder is left behind";
+  // The log names each file as it is published, within the output folder
+  // (before: by its path in the staging folder, gone once published).
+  EXPECT_TRUE(has(r, "[sink_a] wrote 1000 rows to a.csv\n")) << r.out;
+  EXPECT_TRUE(has(r, "[sink_b] wrote 1000 rows to b.csv\n")) << r.out;
+  EXPECT_FALSE(has(r, ".staging-")) << r.out;
 }
 
 TEST(PublishCli, AFailedRunLeavesThePreviousResultsAsTheyWereAndSetsItsOwnAside) {
