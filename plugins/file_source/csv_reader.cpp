@@ -186,12 +186,17 @@ void CsvReader::resolve_columns(const std::vector<std::string>& header) {
     // A name the header holds twice (the shared IMU records name X, Y, Z
     // once per sensor) would silently pick the first: refused, with the
     // numbers to give instead.
-    if (const auto again = std::find(it + 1, header.end(), column); again != header.end()) {
+    if (std::count(it, header.end(), column) > 1) {
+      std::vector<std::string> numbers;
+      for (auto at = it; at != header.end(); at = std::find(at + 1, header.end(), column))
+        numbers.push_back(std::to_string(at - header.begin() + 1));
+      std::string listed;
+      for (std::size_t i = 0; i < numbers.size(); ++i)
+        listed += (i == 0 ? "" : i + 1 == numbers.size() ? " and " : ", ") + numbers[i];
       throw std::runtime_error(
           name_ + ": column name '" + column + "' is in header line " +
           std::to_string(guessed_header_line_ > 0 ? guessed_header_line_ : options_.header_line) +
-          " more than once (columns " + std::to_string(it - header.begin() + 1) + " and " +
-          std::to_string(again - header.begin() + 1) + "); give the column's number");
+          " more than once (columns " + listed + "); give the column's number");
     }
     column_index_.push_back(static_cast<std::size_t>(it - header.begin()));
   }

@@ -69,6 +69,15 @@ TEST(CsvReader, ANameTheHeaderHoldsTwiceIsRefusedWithBothColumnNumbers) {
   o.columns = {"5"};
   EXPECT_EQ(read_all("Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n", o),
             (std::vector<double>{4}));
+  o.columns = {"X"};  // every column of the name is listed
+  try {
+    read_all("a\nX;X;Z;X\n1;2;3;4\n", o);
+    FAIL() << "read from one of the three X columns";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.csv: column name 'X' is in header line 2 more than once (columns 1, 2 and 4); "
+                 "give the column's number");
+  }
 }
 
 TEST(CsvReader, MalformedRowIsAnErrorWithFileAndLine) {

@@ -107,6 +107,26 @@ TEST(KeyFiles, ValidateReadsTheKeyFilesTheRunWillRead) {
                       " does not exist here; the run needs it"),
       std::string::npos)
       << absent.out;
+  // Where the graph is to run, it is a problem (before: the run failed
+  // when it made its links, exit 1).
+  const auto ran =
+      testing::run_cli({"run", (dir / "g.pbtxt").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(ran.exit_code, 2) << ran.out;
+  EXPECT_NE(ran.out.find(at + "key file " + (dir / "elsewhere.key").string() +
+                         " does not exist here\n(driftflow keygen NAME writes NAME.key and "
+                         "NAME.pub)"),
+            std::string::npos)
+      << ran.out;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a refused run wrote its output folder";
+
+  // A folder where a key file belongs is said to be one (before: "the
+  // secret key is open to other users (mode 0755)").
+  fs::create_directory(dir / "keys");
+  const auto folder = graph(dir / "keys", pub);
+  EXPECT_EQ(folder.exit_code, 2) << folder.out;
+  EXPECT_NE(folder.out.find(at + (dir / "keys").string() + " is a folder, not a key file"),
+            std::string::npos)
+      << folder.out;
 }
 
 TEST(KeyFiles, KeygenNeedsAFileName) {

@@ -112,10 +112,6 @@ TEST(NetworkPeer, ReceiverFailsClearlyOnASenderWithAnotherMajorVersion) {
       << read_text(receiver.log);
 }
 
-// The end of stream, as a receiver written from docs/network.md sees it:
-// its first acknowledgement of the end is "lost" (never sent), so the
-// sender keeps waiting; the repeated one gets BYE, again for every repeat;
-// once the receiver has gone the sender exits 0 without a stop signal.
 // A sending graph stopped (SIGTERM) while no receiver holds its stream has
 // not delivered it: its run is published as partial, saying so (before:
 // "complete", the undelivered samples only counted in the log).
@@ -140,6 +136,10 @@ TEST(NetworkPeer, ASenderStoppedBeforeAnyReceiverAcknowledgedPublishesItsRunAsPa
   EXPECT_TRUE(found) << run.dump(1);
 }
 
+// The end of stream, as a receiver written from docs/network.md sees it:
+// its first acknowledgement of the end is "lost" (never sent), so the
+// sender keeps waiting; the repeated one gets BYE, again for every repeat;
+// once the receiver has gone the sender exits 0 without a stop signal.
 TEST(NetworkPeer, SenderWaitsForTheFinalAcknowledgementAndSaysByeUntilTheReceiverLeaves) {
   const ScratchDir dir("bye");
   Child sender = slow_capture(dir, "insecure: true");

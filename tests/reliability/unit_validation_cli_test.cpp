@@ -179,6 +179,14 @@ TEST(UnitValidationCli, AUnitOutsideTheTableValidatesWithAWarningThatNamesIt) {
   const testing::ScratchDir dir("rel_units_unknown");
   testing::write_text(dir / "r.csv", "1\n2\n3\n");
   const std::string file = (dir / "g.pbtxt").string();
+  // `driftflow validate` on a source `raw` of unit `unit` feeding `node`.
+  const auto validate = [&](const char* unit, const std::string& node) {
+    testing::write_text(dir / "g.pbtxt",
+                        with_record("name: \"u\"\n" + source("raw", unit) + node, dir / "r.csv"));
+    return cli_with_test_plugins({"validate", file});
+  };
+  const std::string allan =
+      "node { name: \"allan\" plugin: \"allan_sink\" input_stream: \"in:raw\"";
   struct Expected {
     const char* unit;
     std::string warning;  // "" for none
@@ -191,12 +199,7 @@ TEST(UnitValidationCli, AUnitOutsideTheTableValidatesWithAWarningThatNamesIt) {
       {"mg", ""},
   };
   for (const auto& c : cases) {
-    testing::write_text(dir / "g.pbtxt",
-                        with_record("name: \"u\"\n" + source("raw", c.unit) +
-                                        "node { name: \"allan\" plugin: \"allan_sink\" "
-                                        "input_stream: \"in:raw\" }\n",
-                                    dir / "r.csv"));
-    const auto validated = cli_with_test_plugins({"validate", file});
+    const auto validated = validate(c.unit, allan + " }\n");
     EXPECT_EQ(validated.exit_code, 0) << c.unit << ": " << validated.out;
     if (c.warning.empty()) {
       EXPECT_FALSE(has(validated, "warning")) << c.unit << ": " << validated.out;
@@ -205,6 +208,31 @@ TEST(UnitValidationCli, AUnitOutsideTheTableValidatesWithAWarningThatNamesIt) {
           << c.unit << ": " << validated.out;
     }
   }
+  // Every unit a node is given, not only a source's: allan_sink's
+  // channel_units, channel by channel.
+  const auto channel =
+      validate(nullptr, allan + " param { key: \"channel_units\" value: \"G\" } }\n");
+  EXPECT_EQ(channel.exit_code, 0) << channel.out;
+  EXPECT_TRUE(has(channel, "driftflow: warning: " + file + ":3:1: allan.channel_units: unit 'G'" +
+                               said + "did you mean 'g'?"))
+      << channel.out;
+  // Where the unit is refused, the warning says why it may have been.
+  const auto refused = validate("G",
+                                "node { name: \"sink\" plugin: \"csv_sink\" input_stream: "
+                                "\"raw\" param { key: \"unit\" value: \"mg\" } }\n");
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_TRUE(has(refused, "carries 'G', not an acceleration")) << refused.out;
+  EXPECT_TRUE(has(refused, "driftflow: warning: " + file + ":2:1: raw.unit: unit 'G'" + said +
+                               "did you mean 'g'?"))
+      << refused.out;
+  // The allan verb says it of its option, not of the graph it builds.
+  const auto verb =
+      cli_with_test_plugins({"allan", (dir / "r.csv").string(), "--rate", "100", "--unit", "G"});
+  EXPECT_TRUE(has(verb,
+                  "driftflow allan: warning: --unit G: 'G' is not a unit driftflow knows "
+                  "(docs/units.md), so nothing converts it; did you mean 'g'?"))
+      << verb.out;
+  EXPECT_FALSE(has(verb, "driftflow allan:2:1")) << verb.out;
   // A network binding's declared unit is said the same way, at its line.
   testing::write_text(dir / "g.pbtxt",
                       "name: \"u\"\nnode { name: \"sink\" plugin: \"null_sink\" "

@@ -18,7 +18,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 // file that is gone by then. A file outside it keeps its full path.
 inline std::string result_file_name(const std::filesystem::path& output_dir,
                                     const std::filesystem::path& file) {
-  const std::filesystem::path relative = file.lexically_relative(output_dir);
+  const std::filesystem::path relative =
+      file.lexically_normal().lexically_relative(output_dir.lexically_normal());
   if (relative.empty() || *relative.begin() == "..") return file.string();
   return relative.string();
 }

@@ -86,4 +86,11 @@ const char* to_string(UnitClass unit_class);
 // ("" stands for a stream without a unit); empty when all are accepted.
 std::optional<std::string> unit_not_accepted(std::string_view text, UnitClasses accepted);
 
+// The unit of the table that text outside it differs from only by its
+// case or a missing square (`G` -> `g`, `MG` -> `mg`, `m/s` -> `m/s^2`),
+// for a warning: such text may be meant (gauss, a velocity), but more
+// often it is a misspelling that nothing would convert. Empty for a unit
+// of the table, or for text close to none of them.
+std::optional<std::string> likely_meant_unit(std::string_view unit);
+
 }  // namespace driftflow

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 
@@ -218,6 +219,16 @@ std::optional<std::string> unit_not_accepted(std::string_view text, UnitClasses 
   if (units.empty()) units.emplace_back();
   for (const auto& u : units) {
     if (!(accepted & unit_bit(parse_unit(u).unit_class))) return u;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> likely_meant_unit(std::string_view unit) {
+  if (parse_unit(unit).unit_class != UnitClass::kUnknown) return std::nullopt;
+  std::string lower(unit);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const std::string& guess : {lower, lower + "^2"}) {
+    if (parse_unit(guess).unit_class != UnitClass::kUnknown) return guess;
   }
   return std::nullopt;
 }

@@ -165,7 +165,17 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
       for (const auto& line : conflicts) text += (text.empty() ? "" : "\n") + line;
       throw GraphError(text);
     }
-    for (const auto& line : graph.warnings) std::cerr << "driftflow: warning: " << line << '\n';
+    if (options.runs_here && !graph.absent_key_files.empty()) {
+      std::string text;
+      for (const auto& line : graph.absent_key_files) text += (text.empty() ? "" : "\n") + line;
+      throw GraphError(text + "\n(driftflow keygen NAME writes NAME.key and NAME.pub)");
+    }
+    for (const auto& line : graph.absent_key_files)
+      std::cerr << "driftflow: warning: " << line << "; the run needs it\n";
+    // A graph a verb builds from its options has said its own warnings.
+    if (graph.from_file) {
+      for (const auto& line : graph.warnings) std::cerr << "driftflow: warning: " << line << '\n';
+    }
     return graph;
   } catch (const GraphError& e) {
     std::cerr << e.what() << '\n';

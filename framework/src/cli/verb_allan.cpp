@@ -17,6 +17,7 @@
 #include "cli/scratch_dir.hpp"
 #include "cli/verb.hpp"
 #include "driftflow/text.hpp"
+#include "driftflow/units.hpp"
 #include "session/quoted.hpp"
 
 namespace driftflow::cli {
@@ -141,6 +142,14 @@ int allan_verb(const std::vector<std::string>& args) {
       throw std::invalid_argument("--unit " + a.unit + ": " + std::to_string(count(a.unit)) +
                                   " units for " + std::to_string(channels) +
                                   " channel(s); give one, or one per column");
+    }
+    // Said as the option, not as a line of the graph built from it.
+    for (const std::string& unit : split_units(a.unit)) {
+      if (const auto meant = likely_meant_unit(unit)) {
+        std::cerr << "driftflow allan: warning: --unit " << a.unit << ": '" << unit
+                  << "' is not a unit driftflow knows (docs/units.md), so nothing converts it; "
+                  << "did you mean '" << *meant << "'?\n";
+      }
     }
     if (!a.names.empty() && count(a.names) != channels) {
       throw std::invalid_argument("--names " + a.names + ": " + std::to_string(count(a.names)) +

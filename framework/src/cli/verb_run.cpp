@@ -9,6 +9,7 @@ namespace {
 
 int run_verb(const std::vector<std::string>& args) {
   GraphOptions options;
+  options.runs_here = true;
   auto loaded = load_graph_verb(
       args,
       "driftflow run GRAPH [--set NODE.PARAM=VALUE ...] [--out DIR] [--monitor HOST:PORT] "

@@ -93,6 +93,10 @@ struct ResolvedGraph {
   // What validation found that does not stop the run, "file:line:col: ..."
   // (a unit outside docs/units.md's table): the command line prints them.
   std::vector<std::string> warnings;
+  // Key files a secure binding names that do not exist on this host,
+  // "file:line:col: ...": a warning where the graph is only checked (it is
+  // often checked away from the host it runs on), a problem where it runs.
+  std::vector<std::string> absent_key_files;
 };
 
 // The port of that name and direction the plugin declares; nullptr when none.

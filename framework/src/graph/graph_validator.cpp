@@ -275,13 +275,14 @@ void order_nodes(ResolvedGraph& graph, Problems& problems) {
 // host is said but allowed (a graph is often checked away from the host it
 // runs on, and the shipped examples name keys made with `driftflow keygen`).
 void check_key_files(const net::StreamConfig& config, const SourceLocation& where,
-                     Problems& problems, std::vector<std::string>& warnings) {
+                     Problems& problems, std::vector<std::string>& absent) {
   if (!config.secure()) return;
   auto check = [&](const std::string& file, const std::function<void()>& read) {
     std::error_code error;
     if (!std::filesystem::exists(file, error)) {
-      warnings.push_back(where.prefix() + "network stream " + in_quotes(config.stream) +
-                         ": key file " + file + " does not exist here; the run needs it");
+      const std::string line = where.prefix() + "network stream " + in_quotes(config.stream) +
+                               ": key file " + file + " does not exist here";
+      if (std::find(absent.begin(), absent.end(), line) == absent.end()) absent.push_back(line);
       return;
     }
     try {
@@ -320,7 +321,7 @@ void check_network(const ParsedGraph& parsed, ResolvedGraph& graph, Problems& pr
     try {
       check_key_files(
           net::resolve_binding(binding, stream->second.producer.has_value(), graph.name), where,
-          problems, graph.warnings);
+          problems, graph.absent_key_files);
     } catch (const std::exception& e) {
       problems.add(where, e.what());
     }
@@ -407,6 +408,9 @@ ResolvedGraph resolve_graph(const ParsedGraph& parsed, const Registry& registry)
   if (!problems.lines.empty()) {
     std::string text;
     for (const auto& line : problems.lines) text += (text.empty() ? "" : "\n") + line;
+    // A warning may say why a problem is one (a unit `G` refused where an
+    // acceleration is expected: "did you mean 'g'?").
+    for (const auto& line : graph.warnings) text += "\ndriftflow: warning: " + line;
     throw GraphError(text);
   }
   return graph;

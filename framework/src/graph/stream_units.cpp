@@ -1,8 +1,6 @@
 #include "graph/stream_units.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <optional>
 
 #include "driftflow/params.hpp"
 #include "driftflow/units.hpp"
@@ -32,6 +30,7 @@ class UnitResolver {
       const auto& node = graph_.nodes[n];
       try {
         const Params params(node.name, node.plugin->info().params, node.params);
+        note_unknown_units(node, params);
         check_inputs(node, params);
         set_outputs(node, params);
       } catch (const std::exception& e) {
@@ -51,30 +50,32 @@ class UnitResolver {
   // it, and a port that takes only some classes refuses it. That is meant
   // for units of other quantities (`V`, a time column's `s`), but one that
   // differs from a unit of the table only by its case or a missing square
-  // (`G`, `MG`, `m/s`) is a misspelling that would pass silently and give,
-  // say, an Allan report without its mg columns: said, not refused.
+  // (`G`, `MG`, `m/s`) is more often a misspelling that would pass silently
+  // and give, say, an Allan report without its mg columns: said, not
+  // refused (likely_meant_unit).
   void note_unknown_units(const SourceLocation& where, const std::string& parameter,
                           const std::string& text) {
     for (const std::string& unit : split_units(text)) {
-      if (parse_unit(unit).unit_class != UnitClass::kUnknown) continue;
-      const auto known = nearest_known_unit(unit);
+      const auto known = likely_meant_unit(unit);
       if (!known) continue;
-      graph_.warnings.push_back(where.prefix() + parameter + ": unit " + in_quotes(unit) +
-                                " is not one driftflow knows (docs/units.md), so nothing "
-                                "converts it; did you mean " +
-                                in_quotes(*known) + "?");
+      std::string line = where.prefix() + parameter + ": unit " + in_quotes(unit) +
+                         " is not one driftflow knows (docs/units.md), so nothing converts it; "
+                         "did you mean " +
+                         in_quotes(*known) + "?";
+      if (std::find(graph_.warnings.begin(), graph_.warnings.end(), line) == graph_.warnings.end())
+        graph_.warnings.push_back(std::move(line));
     }
   }
 
-  // The table's unit a misspelling most likely meant: the same letters in
-  // lower case (`G`, `MG`, `Deg/s`), or a rate squared (`m/s`).
-  static std::optional<std::string> nearest_known_unit(const std::string& unit) {
-    std::string lower = unit;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (const std::string& guess : {lower, lower + "^2"}) {
-      if (parse_unit(guess).unit_class != UnitClass::kUnknown) return guess;
+  // Every unit a node is given: its text parameters named like one
+  // (`unit`, `gyro_unit`, `channel_units`).
+  void note_unknown_units(const ResolvedNode& node, const Params& params) {
+    for (const auto& p : node.plugin->info().params) {
+      const bool named_unit = p.name.ends_with("unit") || p.name.ends_with("units");
+      if (p.type != ParamType::kString || !named_unit) continue;
+      if (const auto text = params.optional<std::string>(p.name))
+        note_unknown_units(node.where, node.name + "." + p.name, *text);
     }
-    return std::nullopt;
   }
 
   SourceLocation binding_where(int binding) const {
@@ -189,7 +190,6 @@ class UnitResolver {
         case OutputUnit::kFromParam: {
           s.unit = params.get<std::string>(port->unit_source);
           const std::string set = node.name + "." + port->unit_source;
-          note_unknown_units(node.where, set, *s.unit);
           s.unit_hint =
               has_param(info, "scale") ? "set " + node.name + ".scale and " + set : "set " + set;
           break;

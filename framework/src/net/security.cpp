@@ -10,7 +10,17 @@
 namespace driftflow::net {
 namespace {
 
+// A folder given where a key file belongs (`keys` for `keys/host.key`).
+void refuse_folder(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw std::runtime_error(path.string() + " is a folder, not a key file (driftflow keygen " +
+                             "NAME writes NAME.key and NAME.pub)");
+  }
+}
+
 std::string key_from_file(const std::filesystem::path& path, const std::string& name) {
+  refuse_folder(path);
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open key file " + path.string());
   std::string line;
@@ -87,6 +97,7 @@ std::pair<std::filesystem::path, std::filesystem::path> write_key_pair(
 }
 
 KeyPair read_secret_key_file(const std::filesystem::path& path) {
+  refuse_folder(path);  // before its mode, which a folder's would fail
   // A public key file given for the secret one: said as that, before its
   // mode (a .pub file is open to others on purpose).
   {

@@ -410,15 +410,26 @@ bool NetworkSender::done() {
       drain_deadline_ = now + std::chrono::milliseconds(config_.drain_timeout_ms);
     }
     if (now >= *drain_deadline_) {
-      const std::string why =
-          "stopped without the acknowledgement of " +
-          std::to_string(config_.receivers - std::min(complete, config_.receivers)) +
-          " receiver(s); " + std::to_string(next_sequence_ - lowest(&Session::acked)) +
-          " messages were not acknowledged";
-      log(why);
-      // What no receiver holds is not delivered: the run is not complete,
-      // whatever its own nodes wrote (before: published as complete).
-      shared_.mark_partial("stream '" + config_.stream + "': " + why);
+      const std::uint32_t missing = config_.receivers - std::min(complete, config_.receivers);
+      std::uint32_t pending = 0;  // attached, without the whole stream
+      for (const auto& [id, s] : sessions_) pending += s.attached && !s.complete ? 1 : 0;
+      const std::string unacknowledged = std::to_string(next_sequence_ - lowest(&Session::acked)) +
+                                         " messages were not acknowledged";
+      if (missing > 0) {
+        const std::string why = "stopped without the acknowledgement of " +
+                                std::to_string(missing) + " receiver(s); " + unacknowledged;
+        log(why);
+        // What no receiver holds is not delivered: the run is not
+        // complete, whatever its own nodes wrote (before: published as
+        // complete).
+        shared_.mark_partial("stream '" + config_.stream + "': " + why);
+      } else {
+        // The receivers the binding asks for hold everything; one more
+        // that came along is not owed the stream.
+        log("stopped without the acknowledgement of " + std::to_string(pending) +
+            " receiver(s) beyond the " + std::to_string(config_.receivers) +
+            " that hold the whole stream; " + unacknowledged + " by them");
+      }
       return true;
     }
   }
