@@ -23,8 +23,9 @@ struct GraphOptions {
   std::string checkpoint_dir;     // --checkpoint DIR; empty: no checkpoints
   std::string checkpoint_every = "10s";
   bool resume = false;
-  // The graph runs here once validated (run, and the verbs that run a
-  // graph): a key file absent on this host is then a problem, not a warning.
+  // The graph runs here once validated (`run`; the graphs the allan and
+  // identify verbs build have no network bindings): a key file absent on
+  // this host is then a problem, not a warning.
   bool runs_here = false;
 };
 

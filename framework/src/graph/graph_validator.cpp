@@ -270,10 +270,12 @@ void order_nodes(ResolvedGraph& graph, Problems& problems) {
 }
 
 // The key files of a secure binding, read as the run will read them: a
-// file of the wrong kind, malformed or open to others is a problem here
-// rather than when the links are made; one that does not exist on this
-// host is said but allowed (a graph is often checked away from the host it
-// runs on, and the shipped examples name keys made with `driftflow keygen`).
+// file of the wrong kind, malformed, a folder or open to others is a
+// problem here rather than when the links are made; one that does not
+// exist on this host goes to `absent` (ResolvedGraph::absent_key_files):
+// `run` refuses it, `validate` warns (a graph is often checked away from
+// the host it runs on, and the shipped examples name keys that
+// `driftflow keygen` makes).
 void check_key_files(const net::StreamConfig& config, const SourceLocation& where,
                      Problems& problems, std::vector<std::string>& absent) {
   if (!config.secure()) return;
