@@ -131,6 +131,11 @@ void TcpProxy::run() {
         ++cuts_;
       }
     }
+    // Past the threshold, nothing more is read from the sender until the
+    // cut: the receiver's next acknowledgement may take a while (a loaded
+    // machine, a sanitizer), and a link that went on carrying data until
+    // then could pass the whole stream before the cut it was to cut.
+    const bool hold_down = armed_ && crossed;
     fds.clear();
     fds.push_back({listen_fd_, POLLIN, 0});
     for (auto& c : connections) {
@@ -139,7 +144,7 @@ void TcpProxy::run() {
                                         (c.to_client.empty() ? 0 : POLLOUT)),
                      0});
       fds.push_back({c.server,
-                     static_cast<short>((c.to_client.empty() ? POLLIN : 0) |
+                     static_cast<short>((c.to_client.empty() && !hold_down ? POLLIN : 0) |
                                         (c.to_server.empty() ? 0 : POLLOUT)),
                      0});
     }
@@ -152,7 +157,7 @@ void TcpProxy::run() {
       if (ce & (POLLIN | POLLHUP | POLLERR)) {
         alive = fill(c.client, c.to_server) && flush(c.server, c.to_server, c.to_server_at, up_);
       }
-      if (alive && (se & (POLLIN | POLLHUP | POLLERR))) {
+      if (alive && !hold_down && (se & (POLLIN | POLLHUP | POLLERR))) {
         alive = fill(c.server, c.to_client) && flush(c.client, c.to_client, c.to_client_at, down_);
       }
       if (alive && (ce & POLLOUT)) alive = flush(c.client, c.to_client, c.to_client_at, down_);

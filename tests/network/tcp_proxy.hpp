@@ -20,8 +20,9 @@ class TcpProxy {
 
   // Cuts the link once `down_bytes` have been forwarded towards the
   // connecting side and the connecting side has written something after
-  // that (for a receiver: an acknowledgement, so it surely holds data).
-  // The proxy thread itself cuts, so the cut lands at that byte count.
+  // that (for a receiver: an acknowledgement, so it surely holds data);
+  // in between, nothing more is forwarded towards it. The proxy thread
+  // itself cuts, so the cut lands within a chunk (64 KiB) of that count.
   void cut_after(std::uint64_t down_bytes);
   void cut() { cut_after(0); }
   void restore() { refusing_ = false; }
