@@ -57,27 +57,26 @@ TEST(CsvReader, ANameTheHeaderHoldsTwiceIsRefusedWithBothColumnNumbers) {
   CsvOptions o;
   o.skip_lines = 2;
   o.header_line = 2;
+  // What reading `text` with `o` is refused with; "read" when it is not.
+  const auto refusal = [&](const std::string& text) -> std::string {
+    try {
+      read_all(text, o);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "read";
+  };
+  const std::string imu = "Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n";
   o.columns = {"Z"};
-  try {
-    read_all("Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n", o);
-    FAIL() << "read from one of the two Z columns";
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(),
-                 "t.csv: column name 'Z' is in header line 2 more than once (columns 3 and 5); "
-                 "give the column's number");
-  }
+  EXPECT_EQ(refusal(imu),
+            "t.csv: column name 'Z' is in header line 2 more than once (columns 3 and 5); "
+            "give the column's number");
   o.columns = {"5"};
-  EXPECT_EQ(read_all("Time;Orientation;;Acceleration;\n;X;Z;X;Z\n0;1;2;3;4\n", o),
-            (std::vector<double>{4}));
+  EXPECT_EQ(read_all(imu, o), (std::vector<double>{4}));
   o.columns = {"X"};  // every column of the name is listed
-  try {
-    read_all("a\nX;X;Z;X\n1;2;3;4\n", o);
-    FAIL() << "read from one of the three X columns";
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(),
-                 "t.csv: column name 'X' is in header line 2 more than once (columns 1, 2 and 4); "
-                 "give the column's number");
-  }
+  EXPECT_EQ(refusal("a\nX;X;Z;X\n1;2;3;4\n"),
+            "t.csv: column name 'X' is in header line 2 more than once (columns 1, 2 and 4); "
+            "give the column's number");
 }
 
 TEST(CsvReader, MalformedRowIsAnErrorWithFileAndLine) {

@@ -159,16 +159,16 @@ std::optional<ResolvedGraph> prepare_graph(ParsedGraph parsed, const Registry& r
       attach_monitor(parsed, graph, options.monitor, monitor_params);
       graph = resolve_graph(parsed, registry);
     }
+    // One problem a line, as resolve_graph's.
+    const auto refuse = [](const std::vector<std::string>& lines, const std::string& after) {
+      std::string text;
+      for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
+      throw GraphError(text + after);
+    };
     const auto conflicts = file_use_conflicts(graph, output_folder(graph, options));
-    if (!conflicts.empty()) {
-      std::string text;
-      for (const auto& line : conflicts) text += (text.empty() ? "" : "\n") + line;
-      throw GraphError(text);
-    }
+    if (!conflicts.empty()) refuse(conflicts, "");
     if (options.runs_here && !graph.absent_key_files.empty()) {
-      std::string text;
-      for (const auto& line : graph.absent_key_files) text += (text.empty() ? "" : "\n") + line;
-      throw GraphError(text + "\n(driftflow keygen NAME writes NAME.key and NAME.pub)");
+      refuse(graph.absent_key_files, "\n(driftflow keygen NAME writes NAME.key and NAME.pub)");
     }
     for (const auto& line : graph.absent_key_files)
       std::cerr << "driftflow: warning: " << line << "; the run needs it\n";

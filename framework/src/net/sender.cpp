@@ -388,14 +388,14 @@ void NetworkSender::on_events() {
 bool NetworkSender::done() {
   if (!producer_ended_) return false;
   std::uint32_t complete = 0;
-  bool attached_pending = false;
+  std::uint32_t pending = 0;  // attached, without the whole stream
   bool staying = false;
   for (const auto& [id, s] : sessions_) {
     if (s.complete) ++complete;
-    if (s.attached && !s.complete) attached_pending = true;
+    if (s.attached && !s.complete) ++pending;
     staying = staying || (s.complete && !s.left);
   }
-  if (complete >= config_.receivers && !attached_pending) {
+  if (complete >= config_.receivers && pending == 0) {
     // The receivers hold everything: wait (bounded) until they have heard
     // BYE and gone, as send_byes() says why.
     const auto now = std::chrono::steady_clock::now();
@@ -411,8 +411,6 @@ bool NetworkSender::done() {
     }
     if (now >= *drain_deadline_) {
       const std::uint32_t missing = config_.receivers - std::min(complete, config_.receivers);
-      std::uint32_t pending = 0;  // attached, without the whole stream
-      for (const auto& [id, s] : sessions_) pending += s.attached && !s.complete ? 1 : 0;
       const std::string unacknowledged = std::to_string(next_sequence_ - lowest(&Session::acked)) +
                                          " messages were not acknowledged";
       if (missing > 0) {
