@@ -76,40 +76,83 @@ bool backtrack(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, d
   return false;
 }
 
+// Evaluates x + steps[j] d for j < trials in one batch; returns the j of
+// the lowest value that passes Armijo's condition and is below `below`
+// (then in `value`), or -1.
+int best_of_batch(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx,
+                  double slope, const double* steps, int trials, double below, double& value) {
+  const Eigen::Index k = x.size();
+  f.points.resize(static_cast<std::size_t>(trials * k));
+  f.values.resize(static_cast<std::size_t>(trials));
+  for (int j = 0; j < trials; ++j)
+    Eigen::Map<Eigen::VectorXd>(f.points.data() + j * k, k) = x + steps[j] * d;
+  f.batch(f.points, f.values);
+  f.evaluations += trials;
+  int chosen = -1;
+  for (int j = 0; j < trials; ++j) {
+    const double v = Counted::finite_or_inf(f.values[static_cast<std::size_t>(j)]);
+    if (v <= fx + 1e-4 * steps[j] * slope && v < below) {
+      chosen = j;
+      below = value = v;
+    }
+  }
+  return chosen;
+}
+
+void take_point(const Counted& f, Eigen::Index k, int chosen, Eigen::VectorXd& x_new) {
+  x_new = Eigen::Map<const Eigen::VectorXd>(f.points.data() + chosen * k, k);
+}
+
+constexpr int kTrials = 4;
+
+// The longest trial step of a first batch was the best, several
+// iterations running: the line may fall further. Where the objective is
+// concave along it (flat stretches of the likelihood far from the optimum,
+// where the gradient grows on the way) BFGS skips its update and its
+// steps keep one length, so the search would crawl there at four times a
+// step per iteration: on an uncentered record the AR(1) fits crossed such
+// a stretch in 900 iterations. Steps of 2-16, then 32-256, then 512-4096
+// times the accepted one cross it in a few batches.
+constexpr int kExtensions = 3;
+constexpr int kStreakBeforeExtending = 2;
+
+void extend(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx, double slope,
+            double& step, Eigen::VectorXd& x_new, double& f_new) {
+  for (int e = 0; e < kExtensions; ++e) {
+    double steps[kTrials];
+    for (int j = 0; j < kTrials; ++j) steps[j] = step * static_cast<double>(2 << j);
+    const int chosen = best_of_batch(f, x, d, fx, slope, steps, kTrials, f_new, f_new);
+    if (chosen < 0) return;
+    step = steps[chosen];
+    take_point(f, x.size(), chosen, x_new);
+    if (chosen != kTrials - 1) return;
+  }
+}
+
 // With a batch objective the trial steps cost about one evaluation four at
 // a time, so the search also looks beyond the full step: 4, 2, 1, 1/2, then
 // on halving; of the steps of a batch that pass Armijo's condition the
 // lowest value wins. On the long curved valleys of over-parameterized
 // ARMA likelihoods (near-cancelling roots, roots near the unit circle) the
 // one-step-at-a-time search crawls for hundreds of iterations; this one
-// takes up to 4 times its step where the valley allows.
+// takes up to 4 times its step where the valley allows, and more after a
+// streak of such steps (extend). took_longest: the step of 4 won.
 bool backtrack_batched(Counted& f, const Eigen::VectorXd& x, const Eigen::VectorXd& d, double fx,
-                       double slope, double& step, Eigen::VectorXd& x_new, double& f_new) {
-  constexpr int kTrials = 4;
-  const Eigen::Index k = x.size();
+                       double slope, double& step, Eigen::VectorXd& x_new, double& f_new,
+                       bool may_extend, bool& took_longest) {
+  took_longest = false;
   step *= 4;
   for (int ls = 0; ls < kBacktracks; ls += kTrials) {
     const int trials = std::min(kTrials, kBacktracks - ls);
     double steps[kTrials];
-    f.points.resize(static_cast<std::size_t>(trials * k));
-    f.values.resize(static_cast<std::size_t>(trials));
-    for (int j = 0; j < trials; ++j) {
-      steps[j] = j == 0 ? step : steps[j - 1] * 0.5;
-      Eigen::Map<Eigen::VectorXd>(f.points.data() + j * k, k) = x + steps[j] * d;
-    }
-    f.batch(f.points, f.values);
-    f.evaluations += trials;
-    int chosen = -1;
-    for (int j = 0; j < trials; ++j) {
-      const double value = Counted::finite_or_inf(f.values[static_cast<std::size_t>(j)]);
-      if (value <= fx + 1e-4 * steps[j] * slope && (chosen < 0 || value < f_new)) {
-        chosen = j;
-        f_new = value;
-      }
-    }
+    for (int j = 0; j < trials; ++j) steps[j] = j == 0 ? step : steps[j - 1] * 0.5;
+    const int chosen = best_of_batch(f, x, d, fx, slope, steps, trials,
+                                     std::numeric_limits<double>::infinity(), f_new);
     if (chosen >= 0) {
       step = steps[chosen];
-      x_new = Eigen::Map<const Eigen::VectorXd>(f.points.data() + chosen * k, k);
+      take_point(f, x.size(), chosen, x_new);
+      took_longest = ls == 0 && chosen == 0;
+      if (took_longest && may_extend) extend(f, x, d, fx, slope, step, x_new, f_new);
       return true;
     }
     step = steps[trials - 1] * 0.5;
@@ -137,6 +180,7 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
   gradient(f, x, options.difference_step, g);
   bool first_update = true;
   int stalls = 0;
+  int longest_streak = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
     result.iterations = it;
     if (g.lpNorm<Eigen::Infinity>() < options.gradient_tolerance) {
@@ -152,8 +196,12 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
     }
     double step = 1.0;
     double f_new = std::numeric_limits<double>::infinity();
-    const bool accepted = f.batch ? backtrack_batched(f, x, d, fx, slope, step, x_new, f_new)
-                                  : backtrack(f, x, d, fx, slope, step, x_new, f_new);
+    bool took_longest = false;
+    const bool accepted =
+        f.batch ? backtrack_batched(f, x, d, fx, slope, step, x_new, f_new,
+                                    longest_streak >= kStreakBeforeExtending, took_longest)
+                : backtrack(f, x, d, fx, slope, step, x_new, f_new);
+    longest_streak = took_longest ? longest_streak + 1 : 0;
     if (!accepted) {
       if (h.isIdentity()) break;  // steepest descent also failed: stuck
       h.setIdentity();
@@ -173,6 +221,10 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
       const Eigen::VectorXd hy = h * y;
       h += rho *
            ((1.0 + rho * y.dot(hy)) * s * s.transpose() - hy * s.transpose() - s * hy.transpose());
+    } else if (step > 1) {
+      // No curvature along s (the objective is concave there): keep the
+      // length of the step that worked, or the next one starts as short.
+      h *= step;
     }
     const double decrease = fx - f_new;
     x = x_new;
