@@ -93,13 +93,14 @@ bool vector_kernels() {
 // lane's gain is steady or the record ends.
 template <int R, int C>
 void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
-  double phi[C][R], ay[C][R], a1[C][R], k[C][R], wv[C][R], mm[C], f_prev[C], inv_f_prev[C];
+  double phi[C][R], ay[C][R], a1[C][R], k[C][R], kbar[C][R], wv[C][R], mm[C], f_prev[C],
+      inv_f_prev[C];
   Sums sums[C];
   LogSum logf[C];
   for (int l = 0; l < C; ++l) {
     for (int i = 0; i < R; ++i) {
       phi[l][i] = f[l]->phi[i], ay[l][i] = f[l]->ay[i], a1[l][i] = f[l]->a1[i];
-      k[l][i] = f[l]->k[i], wv[l][i] = f[l]->wv[i];
+      k[l][i] = f[l]->k[i], kbar[l][i] = f[l]->kbar[i], wv[l][i] = f[l]->wv[i];
     }
     mm[l] = f[l]->mm, f_prev[l] = f[l]->f_prev, inv_f_prev[l] = f[l]->inv_f_prev;
     sums[l] = f[l]->sums, logf[l] = f[l]->logf;
@@ -109,26 +110,25 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
   const std::size_t n = y.size();
   std::size_t t = f[0]->next;
   for (; t < n && !any_steady; ++t) {
-    const double yt = y[t];
+    const double yt = y[t] - shift;
     for (int l = 0; l < C; ++l) {
       const double w0 = wv[l][0], mw0 = mm[l] * w0;
       const double fl = f_prev[l] + mw0 * w0;
       const double inv_f = 1.0 / fl;
       double tw0[R];
       for (int i = 0; i < R; ++i) tw0[i] = phi[l][i] * w0 + (i + 1 < R ? wv[l][i + 1] : 0.0);
-      for (int i = 0; i < R; ++i) k[l][i] = (k[l][i] * f_prev[l] + tw0[i] * mw0) * inv_f;
-      mm[l] += mw0 * mw0 * inv_f_prev[l];
-      double w_max = 0;
       for (int i = 0; i < R; ++i) {
-        wv[l][i] = tw0[i] - k[l][i] * w0;
-        w_max = std::max(w_max, std::abs(wv[l][i]));
+        kbar[l][i] += tw0[i] * mw0;
+        k[l][i] = kbar[l][i] * inv_f;
       }
+      mm[l] += mw0 * mw0 * inv_f_prev[l];
+      for (int i = 0; i < R; ++i) wv[l][i] = tw0[i] - k[l][i] * w0;
       f_prev[l] = fl;
       inv_f_prev[l] = inv_f;
       // Filter::update with by_f = x * inv_f.
-      const double vy = yt - shift - ay[l][0];
+      const double vy = yt - ay[l][0];
       sums[l].syy += vy * vy * inv_f;
-      logf[l].add(fl);
+      logf[l].add(fl, t);
       const double a0 = ay[l][0];
       for (int i = 0; i < R; ++i)
         ay[l][i] = phi[l][i] * a0 + (i + 1 < R ? ay[l][i + 1] : 0.0) + k[l][i] * vy;
@@ -140,9 +140,13 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
         for (int i = 0; i < R; ++i)
           a1[l][i] = phi[l][i] * b0 + (i + 1 < R ? a1[l][i + 1] : 0.0) + k[l][i] * v1;
       }
-      if (std::abs(mm[l]) * w_max * w_max <= 1e-15 * std::max(1.0, fl)) {
-        steady[l] = true;
-        any_steady = true;
+      if (detail::tests_steady(t)) {
+        double w_max = 0;
+        for (int i = 0; i < R; ++i) w_max = std::max(w_max, std::abs(wv[l][i]));
+        if (std::abs(mm[l]) * w_max * w_max <= 1e-15 * std::max(1.0, fl)) {
+          steady[l] = true;
+          any_steady = true;
+        }
       }
     }
   }
@@ -150,6 +154,7 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
     Filter<R>& out = *f[l];
     for (int i = 0; i < R; ++i) {
       out.ay[i] = ay[l][i], out.a1[i] = a1[l][i], out.k[i] = k[l][i], out.wv[i] = wv[l][i];
+      out.kbar[i] = kbar[l][i];
     }
     out.mm = mm[l], out.f_prev = f_prev[l], out.inv_f_prev = inv_f_prev[l];
     out.sums = sums[l], out.logf = logf[l];
@@ -166,30 +171,31 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
 // record spends most of its samples in, on plain arrays.
 template <int R, int C>
 void steady_lanes(Filter<R>* const* f, std::span<const double> y, double shift, bool ones) {
-  double ay[C][R], a1[C][R], phi[C][R], k[C][R], syy[C], sy1[C], s11[C];
+  double ay[C][R], a1[C][R], closed[C][R], k[C][R], syy[C], sy1[C], s11[C];
   for (int l = 0; l < C; ++l) {
     for (int i = 0; i < R; ++i) {
-      ay[l][i] = f[l]->ay[i], a1[l][i] = f[l]->a1[i], phi[l][i] = f[l]->phi[i];
+      ay[l][i] = f[l]->ay[i], a1[l][i] = f[l]->a1[i], closed[l][i] = f[l]->closed[i];
       k[l][i] = f[l]->k[i];
     }
     syy[l] = f[l]->syy, sy1[l] = f[l]->sy1, s11[l] = f[l]->s11;
   }
   const std::size_t n = y.size();
   for (std::size_t t = f[0]->next; t < n; ++t) {
-    const double yt = y[t];
+    const double yt = y[t] - shift;
     for (int l = 0; l < C; ++l) {
-      const double vy = yt - shift - ay[l][0];
+      const double vy = yt - ay[l][0];
       syy[l] += vy * vy;
+      // Filter::steady_step.
       const double a0 = ay[l][0];
-      for (int i = 0; i + 1 < R; ++i) ay[l][i] = phi[l][i] * a0 + ay[l][i + 1] + k[l][i] * vy;
-      ay[l][R - 1] = phi[l][R - 1] * a0 + k[l][R - 1] * vy;
+      for (int i = 0; i + 1 < R; ++i) ay[l][i] = (ay[l][i + 1] + k[l][i] * yt) + closed[l][i] * a0;
+      ay[l][R - 1] = k[l][R - 1] * yt + closed[l][R - 1] * a0;
       if (ones) {
         const double v1 = 1.0 - a1[l][0];
         sy1[l] += vy * v1;
         s11[l] += v1 * v1;
         const double b0 = a1[l][0];
-        for (int i = 0; i + 1 < R; ++i) a1[l][i] = phi[l][i] * b0 + a1[l][i + 1] + k[l][i] * v1;
-        a1[l][R - 1] = phi[l][R - 1] * b0 + k[l][R - 1] * v1;
+        for (int i = 0; i + 1 < R; ++i) a1[l][i] = (a1[l][i + 1] + k[l][i]) + closed[l][i] * b0;
+        a1[l][R - 1] = k[l][R - 1] + closed[l][R - 1] * b0;
       }
     }
   }
@@ -245,7 +251,7 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   Filter<R>* f = filters.data();
   const std::size_t n = y.size();
   std::size_t steady_from[kMaxLanes];
-  const bool vectors = vector_kernels() && lanes > 1 && !raw && !fvals;
+  const bool vectors = vector_kernels() && !raw && !fvals;
   // P_0: one LU of the Lyapunov system per transition, shared by
   // consecutive lanes with the same phi (a gradient's probes of the MA
   // coordinates, which come one after the other); the same P_0 to the bit.
@@ -288,7 +294,7 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
     for (std::size_t l = 0; l < lanes; ++l)
       if (f[l].phase == Phase::kChandrasekhar && f[l].next == at) group[count++] = &f[l];
     if (count == 0) break;
-    if (count > 1 && vectors) {
+    if (vectors) {
       detail::chandrasekhar_avx2<R>(group, count, y, shift, ones);
     } else {
       on_chunks<R, ChandrasekharKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
@@ -307,7 +313,7 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   }
   for (std::size_t g = 0; g < count; ++g)
     while (group[g]->next < furthest) group[g]->steady_step(y, shift, ones, nullptr);
-  if (count > 1 && vectors) {
+  if (count > 0 && vectors) {
     detail::steady_avx2<R>(group, count, y, shift, ones);
   } else if (count > 0) {
     on_chunks<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);

@@ -24,6 +24,14 @@ using V = double __attribute__((vector_size(32)));
 using Bits = long long __attribute__((vector_size(32)));
 
 #define DRIFTFLOW_AVX2 __attribute__((target("avx2")))
+// The loops of a step over the state and the vectors unrolled whole, so
+// that the state stays in registers from step to step instead of going
+// through memory (up to twice as fast where the state is large).
+#if defined(__clang__)
+#define DRIFTFLOW_UNROLL _Pragma("unroll")
+#else
+#define DRIFTFLOW_UNROLL _Pragma("GCC unroll 16")
+#endif
 // The helpers are inlined into the kernels, so no vector crosses a call.
 #define DRIFTFLOW_AVX2_INLINE __attribute__((target("avx2"), always_inline))
 
@@ -36,17 +44,17 @@ DRIFTFLOW_AVX2_INLINE inline V abs_of(V x) {
 DRIFTFLOW_AVX2_INLINE inline V max_of(V a, V b) { return a < b ? b : a; }
 DRIFTFLOW_AVX2_INLINE inline int mask_of(Bits m) { return _mm256_movemask_pd((__m256d)m); }
 
-// LogSum::add for four lanes: F into each lane's product, a lane's block
-// of 16 products (or one about to overflow) flushed into its sum of logs.
-DRIFTFLOW_AVX2_INLINE inline void add_log_block(V& product, V f, int* pending, double* log_sum) {
+// LogSum::add for four lanes at step t: F into each lane's product, the
+// products flushed into their sums of logs where a block ends (all lanes),
+// or where one is about to overflow.
+DRIFTFLOW_AVX2_INLINE inline void add_log(V& product, V f, std::size_t t, double* log_sum) {
   product = product * f;
-  bool flush = mask_of(product > splat(1e150)) != 0;
-  for (int e = 0; e < kLanes; ++e) flush |= ++pending[e] == 16;
-  if (flush) {
+  const bool block_end = ends_log_block(t);
+  if (block_end || mask_of(product > splat(1e150)) != 0) {
     for (int e = 0; e < kLanes; ++e) {
-      if (pending[e] == 16 || product[e] > 1e150) {
+      if (block_end || product[e] > 1e150) {
         log_sum[e] += std::log(product[e]);
-        product[e] = 1, pending[e] = 0;
+        product[e] = 1;
       }
     }
   }
@@ -64,7 +72,6 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
                                    std::span<const double> y, double shift, bool ones) {
   V phi[R], sel[R], ay[R], a1[R], k[R], wv[R], p[R][R], noise, mm, f_prev, syy, sy1, s11, product;
   double log_sum[kLanes];
-  int pending[kLanes];
   for (int e = 0; e < kLanes; ++e) {
     const Filter<R>& in = *f[static_cast<std::size_t>(e) < count ? e : 0];
     for (int i = 0; i < R; ++i) {
@@ -74,7 +81,7 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     }
     noise[e] = in.noise, mm[e] = in.mm, f_prev[e] = in.f_prev;
     syy[e] = in.sums.syy, sy1[e] = in.sums.sy1, s11[e] = in.sums.s11, log_sum[e] = in.logf.sum;
-    product[e] = in.logf.product, pending[e] = in.logf.pending;
+    product[e] = in.logf.product;
   }
   const V one = splat(1.0), zero = splat(0.0), minus_one = splat(-1.0), tolerance = splat(1e-15);
   const V shift_v = splat(shift);
@@ -85,42 +92,58 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
   while (t < n && !steady && !settled && t < kRiccatiSteps) {
     const V fv = p[0][0] + noise;
     V m[R];
+    DRIFTFLOW_UNROLL
     for (int i = 0; i < R; ++i) m[i] = p[i][0];
+    DRIFTFLOW_UNROLL
     for (int i = 0; i < R; ++i) k[i] = (phi[i] * m[0] + (i + 1 < R ? m[i + 1] : zero)) / fv;
     if (t == 0) {
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i) wv[i] = k[i] * fv;
       mm = minus_one / fv;
     } else {
       const V w0 = wv[0];
       mm = mm + mm * mm * w0 * w0 / f_prev;
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i) wv[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : zero) - k[i] * w0;
     }
     f_prev = fv;
     // Filter::update with by_f = x / f.
     const V vy = splat(y[t]) - shift_v - ay[0];
     syy = syy + vy * vy / fv;
-    add_log_block(product, fv, pending, log_sum);
+    add_log(product, fv, t, log_sum);
     const V a0 = ay[0];
+    DRIFTFLOW_UNROLL
     for (int i = 0; i < R; ++i) ay[i] = phi[i] * a0 + (i + 1 < R ? ay[i + 1] : zero) + k[i] * vy;
     if (ones) {
       const V v1 = one - a1[0];
       sy1 = sy1 + vy * v1 / fv;
       s11 = s11 + v1 * v1 / fv;
       const V b0 = a1[0];
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i) a1[i] = phi[i] * b0 + (i + 1 < R ? a1[i + 1] : zero) + k[i] * v1;
     }
-    V w[R][R], tw[R][R];
-    for (int j = 0; j < R; ++j)
-      for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / fv;
-    for (int j = 0; j < R; ++j)
-      for (int i = 0; i < R; ++i) tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : zero);
+    // The upper triangles of Filter::riccati.
+    V w[R][R], tw[R][R], mf[R];
+    DRIFTFLOW_UNROLL
+    for (int j = 0; j < R; ++j) mf[j] = m[j] / fv;
+    DRIFTFLOW_UNROLL
+    for (int i = 0; i < R; ++i)
+      for (int j = i; j < R; ++j) w[i][j] = p[i][j] - m[i] * mf[j];
+    DRIFTFLOW_UNROLL
+    for (int i = 0; i < R; ++i) {
+      tw[i][0] = phi[i] * w[0][0] + (i + 1 < R ? w[0][i + 1] : zero);
+      DRIFTFLOW_UNROLL
+      for (int j = i + 1; j < R; ++j) tw[i][j] = phi[i] * w[0][j] + w[i + 1][j];
+    }
     V change = zero, scale = one;
-    for (int j = 0; j < R; ++j) {
-      for (int i = 0; i < R; ++i) {
+    DRIFTFLOW_UNROLL
+    for (int i = 0; i < R; ++i) {
+      DRIFTFLOW_UNROLL
+      for (int j = i; j < R; ++j) {
         const V v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : zero) + sel[i] * sel[j];
         change = max_of(change, abs_of(v - p[i][j]));
         scale = max_of(scale, abs_of(v));
-        p[i][j] = v;
+        p[i][j] = p[j][i] = v;
       }
     }
     ++t;
@@ -135,7 +158,7 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
     }
     out.mm = mm[e], out.f_prev = f_prev[e];
     out.sums.syy = syy[e], out.sums.sy1 = sy1[e], out.sums.s11 = s11[e];
-    out.logf.sum = log_sum[e], out.logf.product = product[e], out.logf.pending = pending[e];
+    out.logf.sum = log_sum[e], out.logf.product = product[e];
     out.next = t;
     out.end_riccati((steady >> e) & 1, (settled >> e) & 1, n);
   }
@@ -143,34 +166,31 @@ DRIFTFLOW_AVX2 void riccati_kernel(Filter<R>* const* f, std::size_t count,
 
 // G vectors of four lanes each, stepped together: one vector's chain of
 // dependent operations (a division on it) leaves the core idle, G of them
-// overlap. Lane l is element l % 4 of vector l / 4; lanes past `count`
-// repeat lane 0.
+// overlap. Lane l is element l / G of vector l % G, so that a few lanes
+// are spread over the G chains; lanes past `count` repeat lane 0.
+// log_sum is by slot (vector g, element e at g * 4 + e).
 template <int R, int G>
 DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
                                          std::span<const double> y, double shift, bool ones) {
   constexpr int kLanesHere = G * kLanes;
-  V phi[G][R], ay[G][R], a1[G][R], k[G][R], wv[G][R];
+  V phi[G][R], ay[G][R], a1[G][R], k[G][R], kbar[G][R], wv[G][R];
   V mm[G], f_prev[G], inv_f_prev[G], syy[G], sy1[G], s11[G], product[G];
   double log_sum[kLanesHere];
-  int pending[kLanesHere];
   for (int l = 0; l < kLanesHere; ++l) {
-    const int g = l / kLanes, e = l % kLanes;
+    const int g = l % G, e = l / G;
     const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
     for (int i = 0; i < R; ++i) {
       phi[g][i][e] = in.phi[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
-      k[g][i][e] = in.k[i], wv[g][i][e] = in.wv[i];
+      k[g][i][e] = in.k[i], kbar[g][i][e] = in.kbar[i], wv[g][i][e] = in.wv[i];
     }
     mm[g][e] = in.mm, f_prev[g][e] = in.f_prev, inv_f_prev[g][e] = in.inv_f_prev;
     syy[g][e] = in.sums.syy, sy1[g][e] = in.sums.sy1, s11[g][e] = in.sums.s11;
-    product[g][e] = in.logf.product, log_sum[l] = in.logf.sum;
-    pending[l] = in.logf.pending;
+    product[g][e] = in.logf.product, log_sum[g * kLanes + e] = in.logf.sum;
   }
   const V one = splat(1.0), zero = splat(0.0), tolerance = splat(1e-15);
-  const V shift_v = splat(shift);
   int real[G];
   for (int g = 0; g < G; ++g) {
-    const int from = g * kLanes;
-    const int here = std::clamp(static_cast<int>(count) - from, 0, kLanes);
+    const int here = std::clamp((static_cast<int>(count) - g + G - 1) / G, 0, kLanes);
     real[g] = (1 << here) - 1;
   }
   int steady[G] = {};
@@ -178,27 +198,31 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
   const std::size_t n = y.size();
   std::size_t t = f[0]->next;
   for (; t < n && !any_steady; ++t) {
-    const V yt = splat(y[t]);
+    const V yt = splat(y[t] - shift);
+    DRIFTFLOW_UNROLL
     for (int g = 0; g < G; ++g) {
       const V w0 = wv[g][0], mw0 = mm[g] * w0;
       const V fl = f_prev[g] + mw0 * w0;
       const V inv_f = one / fl;
       V tw0[R];
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i) tw0[i] = phi[g][i] * w0 + (i + 1 < R ? wv[g][i + 1] : zero);
-      for (int i = 0; i < R; ++i) k[g][i] = (k[g][i] * f_prev[g] + tw0[i] * mw0) * inv_f;
-      mm[g] = mm[g] + mw0 * mw0 * inv_f_prev[g];
-      V w_max = zero;
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i) {
-        wv[g][i] = tw0[i] - k[g][i] * w0;
-        w_max = max_of(w_max, abs_of(wv[g][i]));
+        kbar[g][i] = kbar[g][i] + tw0[i] * mw0;
+        k[g][i] = kbar[g][i] * inv_f;
       }
+      mm[g] = mm[g] + mw0 * mw0 * inv_f_prev[g];
+      DRIFTFLOW_UNROLL
+      for (int i = 0; i < R; ++i) wv[g][i] = tw0[i] - k[g][i] * w0;
       f_prev[g] = fl;
       inv_f_prev[g] = inv_f;
       // Filter::update with by_f = x * inv_f.
-      const V vy = yt - shift_v - ay[g][0];
+      const V vy = yt - ay[g][0];
       syy[g] = syy[g] + vy * vy * inv_f;
-      add_log_block(product[g], fl, pending + g * kLanes, log_sum + g * kLanes);
+      add_log(product[g], fl, t, log_sum + g * kLanes);
       const V a0 = ay[g][0];
+      DRIFTFLOW_UNROLL
       for (int i = 0; i < R; ++i)
         ay[g][i] = phi[g][i] * a0 + (i + 1 < R ? ay[g][i + 1] : zero) + k[g][i] * vy;
       if (ones) {
@@ -206,24 +230,29 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
         sy1[g] = sy1[g] + vy * v1 * inv_f;
         s11[g] = s11[g] + v1 * v1 * inv_f;
         const V b0 = a1[g][0];
+        DRIFTFLOW_UNROLL
         for (int i = 0; i < R; ++i)
           a1[g][i] = phi[g][i] * b0 + (i + 1 < R ? a1[g][i + 1] : zero) + k[g][i] * v1;
       }
-      steady[g] = mask_of(abs_of(mm[g]) * w_max * w_max <= tolerance * max_of(one, fl)) & real[g];
-      any_steady |= steady[g] != 0;
+      if (tests_steady(t)) {
+        V w_max = zero;
+        DRIFTFLOW_UNROLL
+        for (int i = 0; i < R; ++i) w_max = max_of(w_max, abs_of(wv[g][i]));
+        steady[g] = mask_of(abs_of(mm[g]) * w_max * w_max <= tolerance * max_of(one, fl)) & real[g];
+        any_steady |= steady[g] != 0;
+      }
     }
   }
   for (std::size_t l = 0; l < count; ++l) {
-    const std::size_t g = l / kLanes, e = l % kLanes;
+    const std::size_t g = l % G, e = l / G;
     Filter<R>& out = *f[l];
     for (int i = 0; i < R; ++i) {
       out.ay[i] = ay[g][i][e], out.a1[i] = a1[g][i][e], out.k[i] = k[g][i][e];
-      out.wv[i] = wv[g][i][e];
+      out.kbar[i] = kbar[g][i][e], out.wv[i] = wv[g][i][e];
     }
     out.mm = mm[g][e], out.f_prev = f_prev[g][e], out.inv_f_prev = inv_f_prev[g][e];
     out.sums.syy = syy[g][e], out.sums.sy1 = sy1[g][e], out.sums.s11 = s11[g][e];
-    out.logf.product = product[g][e], out.logf.sum = log_sum[l];
-    out.logf.pending = pending[l];
+    out.logf.product = product[g][e], out.logf.sum = log_sum[g * kLanes + e];
     out.next = t;
     if (steady[g] & (1 << e)) {
       out.steady_gain();
@@ -237,38 +266,41 @@ template <int R, int G>
 DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                                   double shift, bool ones) {
   constexpr int kLanesHere = G * kLanes;
-  V phi[G][R], ay[G][R], a1[G][R], k[G][R], syy[G], sy1[G], s11[G];
+  V closed[G][R], ay[G][R], a1[G][R], k[G][R], syy[G], sy1[G], s11[G];
   for (int l = 0; l < kLanesHere; ++l) {
-    const int g = l / kLanes, e = l % kLanes;
+    const int g = l % G, e = l / G;  // as chandrasekhar_kernel
     const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
     for (int i = 0; i < R; ++i) {
-      phi[g][i][e] = in.phi[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
+      closed[g][i][e] = in.closed[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
       k[g][i][e] = in.k[i];
     }
     syy[g][e] = in.syy, sy1[g][e] = in.sy1, s11[g][e] = in.s11;
   }
-  const V one = splat(1.0), shift_v = splat(shift);
+  const V one = splat(1.0);
   const std::size_t n = y.size();
   for (std::size_t t = f[0]->next; t < n; ++t) {
-    const V yt = splat(y[t]);
+    const V yt = splat(y[t] - shift);
+    DRIFTFLOW_UNROLL
     for (int g = 0; g < G; ++g) {
-      const V vy = yt - shift_v - ay[g][0];
+      const V vy = yt - ay[g][0];
       syy[g] = syy[g] + vy * vy;
       const V a0 = ay[g][0];
-      for (int i = 0; i + 1 < R; ++i) ay[g][i] = phi[g][i] * a0 + ay[g][i + 1] + k[g][i] * vy;
-      ay[g][R - 1] = phi[g][R - 1] * a0 + k[g][R - 1] * vy;
+      DRIFTFLOW_UNROLL
+      for (int i = 0; i + 1 < R; ++i) ay[g][i] = (ay[g][i + 1] + k[g][i] * yt) + closed[g][i] * a0;
+      ay[g][R - 1] = k[g][R - 1] * yt + closed[g][R - 1] * a0;
       if (ones) {
         const V v1 = one - a1[g][0];
         sy1[g] = sy1[g] + vy * v1;
         s11[g] = s11[g] + v1 * v1;
         const V b0 = a1[g][0];
-        for (int i = 0; i + 1 < R; ++i) a1[g][i] = phi[g][i] * b0 + a1[g][i + 1] + k[g][i] * v1;
-        a1[g][R - 1] = phi[g][R - 1] * b0 + k[g][R - 1] * v1;
+        DRIFTFLOW_UNROLL
+        for (int i = 0; i + 1 < R; ++i) a1[g][i] = (a1[g][i + 1] + k[g][i]) + closed[g][i] * b0;
+        a1[g][R - 1] = k[g][R - 1] + closed[g][R - 1] * b0;
       }
     }
   }
   for (std::size_t l = 0; l < count; ++l) {
-    const std::size_t g = l / kLanes, e = l % kLanes;
+    const std::size_t g = l % G, e = l / G;
     for (int i = 0; i < R; ++i) f[l]->ay[i] = ay[g][i][e], f[l]->a1[i] = a1[g][i][e];
     f[l]->syy = syy[g][e], f[l]->sy1 = sy1[g][e], f[l]->s11 = s11[g][e];
     f[l]->next = n;
@@ -303,6 +335,8 @@ void riccati_avx2(Filter<R>* const* f, std::size_t count, std::span<const double
 template <int R>
 void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                         double shift, bool ones) {
+  // Up to four lanes in one vector: the division and the longer step of
+  // the recursions keep two vectors' worth of work waiting on the ports.
   if (count <= 4) {
     chandrasekhar_kernel<R, 1>(f, count, y, shift, ones);
   } else if (count <= 8) {
@@ -314,9 +348,9 @@ void chandrasekhar_avx2(Filter<R>* const* f, std::size_t count, std::span<const 
 template <int R>
 void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                  bool ones) {
-  if (count <= 4) {
-    steady_kernel<R, 1>(f, count, y, shift, ones);
-  } else if (count <= 8) {
+  // Two vectors from two lanes on: a steady step is short, and its chain
+  // (a product and a sum) leaves room for a second one beside it.
+  if (count <= 8) {
     steady_kernel<R, 2>(f, count, y, shift, ones);
   } else {
     steady_kernel<R, 3>(f, count, y, shift, ones);

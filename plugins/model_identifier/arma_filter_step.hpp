@@ -70,25 +70,30 @@ constexpr std::size_t kRiccatiSteps = 64;
 constexpr double kSettled = 1e-5;
 constexpr bool settle_point(std::size_t step) { return step == 8 || step == 16 || step == 32; }
 
-// Sum of log F_t: one log per block of 16 products. F_t >= 1 (P_t >=
+// Sum of log F_t: one log per block of 64 products, the blocks ending at
+// the same steps t (t % 64 == 63) in every filter, so that the lanes of a
+// vector flush together and need no count of their own. F_t >= 1 (P_t >=
 // R R', R_0 = 1), so a product never underflows; it is flushed once above
 // 1e150, before it could overflow (an F_t above 1e158 would need a
 // variance no stationary model of the transform's domain reaches).
 // Of doubles or of dual numbers (S).
+constexpr bool ends_log_block(std::size_t t) { return (t & 63) == 63; }
 template <class S>
 struct LogSumOf {
   S sum = 0, product = 1;
-  int pending = 0;
-  void add(const S& f) {
+  void add(const S& f, std::size_t t) {
     product *= f;
-    if (++pending == 16 || value(product) > 1e150) flush();
+    if (ends_log_block(t) || value(product) > 1e150) flush();
   }
   void flush() {
     using std::log;
-    if (pending > 0) sum += log(product);
-    product = 1, pending = 0;
+    sum += log(product);
+    product = 1;
   }
 };
+// The Chandrasekhar steps test whether the gain is steady at every 8th
+// step only: the test (the largest element of W) costs a sixth of a step.
+constexpr bool tests_steady(std::size_t t) { return (t & 7) == 7; }
 using LogSum = LogSumOf<double>;
 
 inline double magnitude(double x) { return std::abs(x); }
@@ -114,21 +119,29 @@ struct Filter {
   // P_0), kept alongside the Riccati steps for the switch:
   //   M_t = M_{t-1} + M_{t-1}^2 W_{t-1,0}^2 / F_{t-1},  W_t = T W_{t-1} - K_t W_{t-1,0}.
   S wv[R], mm, f_prev, inv_f_prev;
+  // K_t F_t (= T P_t Z'), carried by the Chandrasekhar steps: K_t is then
+  // one product with 1 / F_t away.
+  S kbar[R];
   S p[R][R];  // the state covariance of the Riccati steps
   SumsOf<S> sums;
   LogSumOf<S> logf;
   Phase phase;
   std::size_t next;  // the next step to run
   // Steady state: F and K fixed, each step O(r); the sums of the steady
-  // steps are kept apart and divided by F once at the end.
+  // steps are kept apart and divided by F once at the end. closed is the
+  // first column of T - K Z: a steady step is a_{t+1} = (T - K Z) a_t +
+  // K y_t, whose chain from a_t to a_{t+1} is a product and a sum (of
+  // a_{t,i+1} + K_i y_t, known beforehand), where T a_t + K v_t with v_t
+  // = y_t - a_{t,0} has three operations on it.
   S f_steady, syy, sy1, s11;
+  S closed[R];
 
   // `s`: a System, or a TangentSystem for S = Dual.
   template <class Sys>
   void init(const Sys& s) {
     for (int i = 0; i < R; ++i) {
       phi[i] = s.phi[i], sel[i] = s.sel[i];
-      ay[i] = a1[i] = k[i] = wv[i] = 0;
+      ay[i] = a1[i] = k[i] = wv[i] = kbar[i] = 0;
     }
     noise = s.noise;
     mm = f_prev = inv_f_prev = 0;
@@ -147,7 +160,7 @@ struct Filter {
               ByF by_f, double* raw, double* fvals) {
     const S vy = y[step] - shift - ay[0];
     sums.syy += by_f(vy * vy);
-    logf.add(f);
+    logf.add(f, step);
     if (raw) raw[step] = value(vy);
     if (fvals) fvals[step] = value(f);
     const S a0 = ay[0];
@@ -181,14 +194,15 @@ struct Filter {
   }
 
   // The Riccati steps, P <- T (P - m m' / F) T' + R R', from `next` until P
-  // has converged or settled (kSettled), or kRiccatiSteps, or the end. Divisions by F, not
-  // products with 1/F: without measurement noise F = P00, and P00 - P00
-  // P00 / F is then 0 as in exact arithmetic, where P00 P00 (1/F) leaves a
-  // residue of an ulp of P00; near a unit root (P00 ~ 1e8) that roughened
-  // the likelihood enough for central differences to stall (9 candidates
-  // of the nine benchmark series not converged instead of 4).
+  // has converged or settled (kSettled), or kRiccatiSteps, or the end.
+  // Divisions by F, not products with 1/F: without measurement noise F =
+  // P00, and P00 - P00 (P00 / F) is then 0 as in exact arithmetic (P00 / F
+  // is 1), where P00 P00 (1/F) leaves a residue of an ulp of P00; near a
+  // unit root (P00 ~ 1e8) that roughened the likelihood enough for central
+  // differences to stall (9 candidates of the nine benchmark series not
+  // converged instead of 4).
   void riccati(std::span<const double> y, double shift, bool ones, double* raw, double* fvals) {
-    S w[R][R], tw[R][R], m[R];
+    S w[R][R], tw[R][R], m[R], mf[R];
     const std::size_t n = y.size();
     std::size_t t = next;
     bool steady = false, settled = false;
@@ -208,18 +222,22 @@ struct Filter {
       f_prev = f;
       update(
           y, t, shift, ones, f, [&f](const S& x) { return x / f; }, raw, fvals);
-      for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i) w[i][j] = p[i][j] - m[i] * m[j] / f;
-      for (int j = 0; j < R; ++j)
-        for (int i = 0; i < R; ++i)
-          tw[i][j] = phi[i] * w[0][j] + (i + 1 < R ? w[i + 1][j] : S(0.0));
+      // W = P - m m' / F and the new P = T W T' + R R' are symmetric:
+      // their upper triangles (j >= i), and of T W the entries they read.
+      for (int j = 0; j < R; ++j) mf[j] = m[j] / f;
+      for (int i = 0; i < R; ++i)
+        for (int j = i; j < R; ++j) w[i][j] = p[i][j] - m[i] * mf[j];
+      for (int i = 0; i < R; ++i) {
+        tw[i][0] = phi[i] * w[0][0] + (i + 1 < R ? w[0][i + 1] : S(0.0));
+        for (int j = i + 1; j < R; ++j) tw[i][j] = phi[i] * w[0][j] + w[i + 1][j];
+      }
       double change = 0, scale = 1.0;
-      for (int j = 0; j < R; ++j) {
-        for (int i = 0; i < R; ++i) {
+      for (int i = 0; i < R; ++i) {
+        for (int j = i; j < R; ++j) {
           const S v = tw[i][0] * phi[j] + (j + 1 < R ? tw[i][j + 1] : S(0.0)) + sel[i] * sel[j];
           change = std::max(change, magnitude(v - p[i][j]));
           scale = std::max(scale, magnitude(v));
-          p[i][j] = v;
+          p[i][j] = p[j][i] = v;
         }
       }
       ++t;
@@ -237,6 +255,7 @@ struct Filter {
       f_steady = p[0][0] + noise;
       for (int i = 0; i < R; ++i)
         k[i] = (phi[i] * p[0][0] + (i + 1 < R ? p[i + 1][0] : S(0.0))) / f_steady;
+      close_loop();
       phase = next < n ? Phase::kSteady : Phase::kDone;
     } else if (next >= n || next >= kRiccatiSteps || settled) {
       // Settled, or not converged after kRiccatiSteps (an MA root near the
@@ -244,6 +263,7 @@ struct Filter {
       // outlast the record): the Chandrasekhar recursions carry F_t and K_t
       // on in O(r) per step instead of the O(r^2) Riccati step.
       inv_f_prev = 1.0 / f_prev;
+      for (int i = 0; i < R; ++i) kbar[i] = k[i] * f_prev;
       phase = next < n ? Phase::kChandrasekhar : Phase::kDone;
     }
   }
@@ -258,20 +278,26 @@ struct Filter {
     const S inv_f = 1.0 / f;
     S tw0[R];
     for (int i = 0; i < R; ++i) tw0[i] = phi[i] * w0 + (i + 1 < R ? wv[i + 1] : S(0.0));
-    for (int i = 0; i < R; ++i) k[i] = (k[i] * f_prev + tw0[i] * mw0) * inv_f;
-    mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
-    double w_max = 0;
     for (int i = 0; i < R; ++i) {
-      wv[i] = tw0[i] - k[i] * w0;
-      w_max = std::max(w_max, magnitude(wv[i]));
+      kbar[i] += tw0[i] * mw0;
+      k[i] = kbar[i] * inv_f;
     }
+    mm += mw0 * mw0 * inv_f_prev;  // no division on the step-to-step chain
+    for (int i = 0; i < R; ++i) wv[i] = tw0[i] - k[i] * w0;
     f_prev = f;
     inv_f_prev = inv_f;
     update(
         y, t, shift, ones, f, [&inv_f](const S& x) { return x * inv_f; }, raw, fvals);
     next = t + 1;
-    if (magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f))) steady_gain();
+    if (tests_steady(t) && is_steady(f)) steady_gain();
     if (next == y.size() && phase == Phase::kChandrasekhar) phase = Phase::kDone;
+  }
+
+  // Whether the next increment of P, M W W', is below rounding of F.
+  bool is_steady(const S& f) const {
+    double w_max = 0;
+    for (int i = 0; i < R; ++i) w_max = std::max(w_max, magnitude(wv[i]));
+    return magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f));
   }
 
   // The gain is steady: the next step's F and K, which the steady state
@@ -281,27 +307,33 @@ struct Filter {
     f_steady = f_prev + mw1 * w1;
     for (int i = 0; i < R; ++i) {
       const S tw1 = phi[i] * w1 + (i + 1 < R ? wv[i + 1] : S(0.0));
-      k[i] = (k[i] * f_prev + tw1 * mw1) / f_steady;
+      k[i] = (kbar[i] + tw1 * mw1) / f_steady;
     }
+    close_loop();
     phase = Phase::kSteady;
+  }
+
+  void close_loop() {
+    for (int i = 0; i < R; ++i) closed[i] = phi[i] - k[i];
   }
 
   // One steady step at t == next.
   void steady_step(std::span<const double> y, double shift, bool ones, double* raw) {
     const std::size_t t = next;
-    const S vy = y[t] - shift - ay[0];
+    const double yt = y[t] - shift;
+    const S vy = yt - ay[0];
     syy += vy * vy;
     if (raw) raw[t] = value(vy);
     const S a0 = ay[0];
-    for (int i = 0; i + 1 < R; ++i) ay[i] = phi[i] * a0 + ay[i + 1] + k[i] * vy;
-    ay[R - 1] = phi[R - 1] * a0 + k[R - 1] * vy;
+    for (int i = 0; i + 1 < R; ++i) ay[i] = (ay[i + 1] + k[i] * yt) + closed[i] * a0;
+    ay[R - 1] = k[R - 1] * yt + closed[R - 1] * a0;
     if (ones) {
       const S v1 = 1.0 - a1[0];
       sy1 += vy * v1;
       s11 += v1 * v1;
       const S b0 = a1[0];
-      for (int i = 0; i + 1 < R; ++i) a1[i] = phi[i] * b0 + a1[i + 1] + k[i] * v1;
-      a1[R - 1] = phi[R - 1] * b0 + k[R - 1] * v1;
+      for (int i = 0; i + 1 < R; ++i) a1[i] = (a1[i + 1] + k[i]) + closed[i] * b0;
+      a1[R - 1] = k[R - 1] + closed[R - 1] * b0;
     }
     next = t + 1;
   }
