@@ -3,8 +3,6 @@
 
 #include <cmath>
 
-#include "arma_filter.hpp"
-#include "arma_filter_step.hpp"
 #include "arma_fit.hpp"
 #include "arma_likelihood.hpp"
 #include "arma_transform.hpp"
@@ -49,30 +47,6 @@ TEST(Kernels, StationarityTransformMatchesStatsmodelsAndRoundTrips) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], u[i], 1e-12);
   const double unit_root[1] = {1.0};
   EXPECT_FALSE(is_stationary(unit_root));
-}
-
-TEST(Kernels, StationaryCovarianceIsTheArma11ClosedFormAndSolvesTheLyapunovEquation) {
-  // ARMA(1,1), unit innovation variance, Harvey's form (r = 2): alpha_t =
-  // (y_t, theta e_t), so P_0 = [[gamma(0), theta], [theta, theta^2]] with
-  // gamma(0) = (1 + 2 phi theta + theta^2) / (1 - phi^2) (Box & Jenkins).
-  const double phi = 0.7, theta = -0.4;
-  const double ar[1] = {phi}, ma[1] = {theta};
-  const arma_filter::System s11 = arma_filter::make_system(ar, ma);
-  const arma_filter::detail::Mat p = arma_filter::detail::stationary_covariance(s11);
-  EXPECT_NEAR(p(0, 0), (1 + 2 * phi * theta + theta * theta) / (1 - phi * phi), 1e-14);
-  EXPECT_NEAR(p(0, 1), theta, 1e-15);
-  EXPECT_NEAR(p(1, 0), theta, 1e-15);
-  EXPECT_NEAR(p(1, 1), theta * theta, 1e-15);
-  // ARMA(3,3) (r = 4): P = T P T' + R R' to rounding.
-  const double ar3[3] = {0.5, 0.2, -0.3}, ma3[3] = {0.4, -0.2, 0.1};
-  const arma_filter::System s33 = arma_filter::make_system(ar3, ma3);
-  const arma_filter::detail::Mat p33 = arma_filter::detail::stationary_covariance(s33);
-  const arma_filter::detail::Mat t = arma_filter::detail::companion(s33);
-  arma_filter::detail::Mat rr(4, 4);
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) rr(i, j) = s33.sel[i] * s33.sel[j];
-  const arma_filter::detail::Mat residual = p33 - t * p33 * t.transpose() - rr;
-  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-14 * p33.cwiseAbs().maxCoeff());
 }
 
 TEST(Kernels, Ar1LikelihoodHasClosedForm) {
