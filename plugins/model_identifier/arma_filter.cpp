@@ -5,6 +5,8 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <utility>
 
 #include "arma_filter_avx2.hpp"
@@ -58,51 +60,18 @@ Mat LyapunovSolver::solve(const Mat& rhs) const {
   return p;
 }
 
-Mat stationary_covariance(const System& s) {
-  // y_t = sum phi_j y_{t-j} + e_t + sum theta_j e_{t-j} with unit variance,
-  // phi_j = s.phi[j - 1] (j = 1..r), theta_j = s.sel[j] (theta_0 = 1).
-  const int r = s.r;
-  auto phi = [&s, r](int j) { return j >= 1 && j <= r ? s.phi[j - 1] : 0.0; };
-  auto theta = [&s, r](int j) { return j >= 0 && j < r ? s.sel[j] : 0.0; };
-  // psi_k = Cov(y_t, e_{t-k}), the MA(infinity) weights.
-  double psi[kMaxState + 1];
-  for (int k = 0; k <= r; ++k) {
-    psi[k] = theta(k);
-    for (int i = 1; i <= k; ++i) psi[k] += phi(i) * psi[k - i];
-  }
-  // gamma(h) - sum_j phi_j gamma(|h - j|) = sum_{j >= h} theta_j psi_{j-h},
-  // h = 0..r (Brockwell & Davis, (3.3.8)).
-  using Small =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState + 1, kMaxState + 1>;
-  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxState + 1, 1>;
-  Small a = Small::Identity(r + 1, r + 1);
-  Column c = Column::Zero(r + 1);
-  for (int h = 0; h <= r; ++h) {
-    for (int j = 1; j <= r; ++j) a(h, std::abs(h - j)) -= phi(j);
-    for (int j = h; j < r; ++j) c[h] += theta(j) * psi[j - h];
-  }
-  const Column gamma = a.partialPivLu().solve(c);
-  // alpha_t[j] = sum_{k <= r-1-j} phi_{j+1+k} y_{t-1-k} + theta_{j+k} e_{t-k},
-  // so its covariance with y_t = alpha_t[0] is the first row; the rest
-  // follows from P = T P T' + R R' entry by entry, from the bottom right:
-  // P[i][j] = phi_{i+1} phi_{j+1} P00 + phi_{i+1} P[0][j+1] + phi_{j+1}
-  // P[i+1][0] + P[i+1][j+1] + theta_i theta_j.
-  Mat p(r, r);
-  for (int j = 0; j < r; ++j) {
-    double v = 0;
-    for (int k = 0; k <= r - 1 - j; ++k) v += phi(j + 1 + k) * gamma[k + 1] + theta(j + k) * psi[k];
-    p(0, j) = p(j, 0) = v;
-  }
-  for (int i = r - 1; i >= 1; --i) {
-    for (int j = r - 1; j >= i; --j) {
-      const double below = i + 1 < r && j + 1 < r ? p(i + 1, j + 1) : 0.0;
-      const double v = phi(i + 1) * phi(j + 1) * p(0, 0) +
-                       phi(i + 1) * (j + 1 < r ? p(0, j + 1) : 0.0) +
-                       phi(j + 1) * (i + 1 < r ? p(i + 1, 0) : 0.0) + below + theta(i) * theta(j);
-      p(i, j) = p(j, i) = v;
-    }
-  }
-  return p;
+Mat stationary_covariance(const System& s, const LyapunovSolver& solver) {
+  Mat rr(s.r, s.r);
+  for (int j = 0; j < s.r; ++j)
+    for (int i = 0; i < s.r; ++i) rr(i, j) = s.sel[i] * s.sel[j];
+  return solver.solve(rr);
+}
+
+bool same_transition(const System& a, const System& b) {
+  // Bits, not values: -0.0 and 0.0 build the same system, but only equal
+  // bits promise the same LU.
+  return a.r == b.r &&
+         std::memcmp(a.phi, b.phi, sizeof(double) * static_cast<std::size_t>(a.r)) == 0;
 }
 
 }  // namespace detail
@@ -283,7 +252,14 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   const std::size_t n = y.size();
   std::size_t steady_from[kMaxLanes];
   const bool vectors = vector_kernels() && !raw && !fvals;
-  for (std::size_t l = 0; l < lanes; ++l) f[l].start(systems[l], n);
+  // P_0: one LU of the Lyapunov system per transition, shared by
+  // consecutive lanes with the same phi (a gradient's probes of the MA
+  // coordinates, which come one after the other); the same P_0 to the bit.
+  std::optional<detail::LyapunovSolver> solver;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    if (!solver || !detail::same_transition(systems[l], systems[l - 1])) solver.emplace(systems[l]);
+    f[l].start(systems[l], *solver, n);
+  }
   if (vectors) {
     Filter<R>* all[kMaxLanes];
     for (std::size_t l = 0; l < lanes; ++l) all[l] = &f[l];

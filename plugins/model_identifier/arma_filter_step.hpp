@@ -22,8 +22,8 @@ using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, 
 // The companion transition T of `s`.
 Mat companion(const System& s);
 
-// Solves P = T P T' + Q for P with Q symmetric: the derivatives of P_0
-// (arma_tangent_filter.cpp), whose right-hand sides are symmetric. The unknowns are P's upper
+// Solves P = T P T' + Q for P with Q symmetric (every Q here is: R R' and
+// the right-hand sides of its derivatives). The unknowns are P's upper
 // triangle, r (r + 1) / 2 of them instead of vec(P)'s r^2, and each row of
 // the system has at most four entries besides its one, since the companion
 // T has two nonzeros per row: for ARMA(3,3) (r = 4) a 10 x 10 LU instead of
@@ -48,14 +48,12 @@ class LyapunovSolver {
   Eigen::PartialPivLU<Square> lu_;
 };
 
-// Unconditional state covariance, the P of P = T P T' + R R', from the
-// autocovariances of the ARMA process (one (r + 1)-square system) instead
-// of the Lyapunov system's r (r + 1) / 2 unknowns: two to three times
-// faster, and closer to the exact P near the unit circle (against the same
-// formula in long double on 2,000 random stationary ARMA(p, q), p, q <= 3:
-// at most 1.1e-5 of P's scale off where the LU is 3.0e-5 off, at scales up
-// to 7e10).
-Mat stationary_covariance(const System& s);
+// Unconditional state covariance, P = T P T' + R R', with a solver made
+// for s's transition (which depends on phi only: the probes of a gradient
+// that move theta share it).
+Mat stationary_covariance(const System& s, const LyapunovSolver& solver);
+// Whether a and b have the same transition T, to the bit.
+bool same_transition(const System& a, const System& b);
 
 // Riccati steps before the Chandrasekhar recursions take over (models that
 // converge sooner, pure AR among them, never leave them). Fewer would be
@@ -178,9 +176,9 @@ struct Filter {
   }
 
   // The stationary P_0: the Riccati steps start here.
-  void start(const System& s, std::size_t n) {
+  void start(const System& s, const LyapunovSolver& solver, std::size_t n) {
     init(s);
-    const Mat p0 = stationary_covariance(s);
+    const Mat p0 = stationary_covariance(s, solver);
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < R; ++j) p[i][j] = p0(i, j);
     phase = n > 0 ? Phase::kRiccati : Phase::kDone;

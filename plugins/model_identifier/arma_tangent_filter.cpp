@@ -26,7 +26,7 @@ void stationary_covariance_tangents(const TangentSystem& s, Dual (&p0)[R][R]) {
   Mat dt = Mat::Zero(R, R), dr(R, 1), sel(R, 1);
   for (int i = 0; i < R; ++i) sel(i, 0) = values.sel[i];
   // The plain filter's P_0, to the bit.
-  const Mat p = detail::stationary_covariance(values);
+  const Mat p = stationary_covariance(values, solver);
   for (int i = 0; i < R; ++i)
     for (int j = 0; j < R; ++j) p0[i][j] = Dual(p(i, j));
   const Mat tp = t * p;
