@@ -350,7 +350,9 @@ void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double>
                  bool ones) {
   // Two vectors from two lanes on: a steady step is short, and its chain
   // (a product and a sum) leaves room for a second one beside it.
-  if (count <= 8) {
+  if (count == 1) {
+    steady_kernel<R, 1>(f, count, y, shift, ones);
+  } else if (count <= 8) {
     steady_kernel<R, 2>(f, count, y, shift, ones);
   } else {
     steady_kernel<R, 3>(f, count, y, shift, ones);

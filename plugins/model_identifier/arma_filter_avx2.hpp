@@ -5,8 +5,9 @@
 // it, leaves the core idle), running Filter<R>'s Chandrasekhar and
 // steady-state steps operation for operation (the build never fuses a
 // multiply and an add), so that each point's sums are the scalar filter's
-// to the bit. Spare lanes of the last register repeat the first point and
-// their results are dropped. Called only where have_avx2().
+// to the bit. Lane l is element l / G of register l % G; the spare
+// elements repeat the first point and their results are dropped. Called
+// only where have_avx2().
 #include <cstddef>
 #include <span>
 

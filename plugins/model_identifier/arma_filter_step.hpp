@@ -269,7 +269,8 @@ struct Filter {
   }
 
   // One Chandrasekhar step at t == next; switches to the steady state once
-  // the next increment of P (M W W') is below rounding.
+  // the next increment of P (M W W') is below rounding, tested at every
+  // 8th step (tests_steady).
   void chandrasekhar(std::span<const double> y, double shift, bool ones, double* raw,
                      double* fvals) {
     const std::size_t t = next;

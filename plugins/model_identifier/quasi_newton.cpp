@@ -179,6 +179,9 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
   Eigen::VectorXd g(k), g_new(k), d(k), x_new(k), s(k), y(k);
   gradient(f, x, options.difference_step, g);
   bool first_update = true;
+  // h has had no BFGS update since it was last reset (a multiple of the
+  // identity): a failed line search along it is a failed steepest descent.
+  bool descent_only = true;
   int stalls = 0;
   int longest_streak = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -203,9 +206,10 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
                 : backtrack(f, x, d, fx, slope, step, x_new, f_new);
     longest_streak = took_longest ? longest_streak + 1 : 0;
     if (!accepted) {
-      if (h.isIdentity()) break;  // steepest descent also failed: stuck
+      if (descent_only) break;  // steepest descent also failed: stuck
       h.setIdentity();
       first_update = true;
+      descent_only = true;
       continue;
     }
     gradient(f, x_new, options.difference_step, g_new);
@@ -214,15 +218,18 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
       if (first_update) {
-        h *= sy / y.squaredNorm();  // Nocedal & Wright (6.20)
+        // Nocedal & Wright (6.20), whatever the steps below made of h.
+        h = Eigen::MatrixXd::Identity(k, k) * (sy / y.squaredNorm());
         first_update = false;
       }
+      descent_only = false;
       const double rho = 1.0 / sy;
       const Eigen::VectorXd hy = h * y;
       h += rho *
            ((1.0 + rho * y.dot(hy)) * s * s.transpose() - hy * s.transpose() - s * hy.transpose());
     } else if (step > 1) {
-      // No curvature along s (the objective is concave there): keep the
+      // No positive curvature measured along s (the objective concave
+      // there, or a gradient probe past the domain's edge): keep the
       // length of the step that worked, or the next one starts as short.
       h *= step;
     }

@@ -38,7 +38,8 @@ using BatchObjective =
 // Minimizes `f` from `x0`. Non-finite values count as +infinity. With
 // `batch`, gradients and line searches are evaluated through it, and the
 // line search, whose trial steps then cost about one evaluation four at a
-// time, also tries steps of 4 and 2 (quasi_newton.cpp says why).
+// time, also tries steps of 4 and 2, and after a streak of winning steps
+// of 4 steps up to 4096 times as long (quasi_newton.cpp says why).
 QuasiNewtonResult minimize_bfgs(const Objective& f, std::vector<double> x0,
                                 const QuasiNewtonOptions& options = {},
                                 const BatchObjective& batch = {});
