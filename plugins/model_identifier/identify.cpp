@@ -38,6 +38,32 @@ bool arma11_noise_split(double phi, double theta, double sigma2, NoiseSplit& out
   return true;
 }
 
+std::size_t choose_best(std::span<const double> x, std::span<const ArmaFit> candidates,
+                        Criterion criterion, std::vector<double>& standardized,
+                        std::vector<std::string>& notes) {
+  std::vector<ArmaFit> left(candidates.begin(), candidates.end());
+  std::vector<std::size_t> index(candidates.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  while (!left.empty()) {
+    const std::size_t at = best_fit(left, criterion);
+    const ArmaFit& fit = left[at];
+    std::vector<double> raw;
+    ArmaLikelihood(x, fit.p, fit.q, fit.constant)
+        .residuals(fit.ar, fit.ma, fit.mean, fit.sigma2, raw, standardized);
+    const auto bad = std::find_if(standardized.begin(), standardized.end(),
+                                  [](double v) { return !std::isfinite(v); });
+    if (bad == standardized.end()) return index[at];
+    notes.push_back("ARMA(" + std::to_string(fit.p) + "," + std::to_string(fit.q) + ") trend " +
+                    std::string(fit.trend()) + " not chosen: its residual at sample " +
+                    std::to_string(bad - standardized.begin()) +
+                    " is not finite at its optimum (llf " + std::to_string(fit.llf) +
+                    "), a likelihood the filter did not compute to precision");
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(at));
+    index.erase(index.begin() + static_cast<std::ptrdiff_t>(at));
+  }
+  throw std::invalid_argument("no ARMA candidate has finite residuals at its optimum");
+}
+
 Identification identify(std::span<const double> x_in, const IdentifyOptions& options) {
   if (options.max_p < 0 || options.max_q < 0 || options.max_p > kMaxArmaOrder ||
       options.max_q > kMaxArmaOrder) {
@@ -117,7 +143,8 @@ Identification identify(std::span<const double> x_in, const IdentifyOptions& opt
   }
   tests.join();
   if (tests_failed) std::rethrow_exception(tests_failed);
-  out.best = best_fit(out.candidates, options.criterion);
+  std::vector<double> standardized;
+  out.best = choose_best(x, out.candidates, options.criterion, standardized, out.notes);
 
   // Study's least-squares AR(1): regression of a_{i+1} on a_i, a centered.
   double num = 0, den = 0;
@@ -130,9 +157,6 @@ Identification identify(std::span<const double> x_in, const IdentifyOptions& opt
   out.ar1_ls = num / den;
 
   const ArmaFit& best = out.candidates[out.best];
-  const ArmaLikelihood likelihood(x, best.p, best.q, best.constant);
-  std::vector<double> raw, standardized;
-  likelihood.residuals(best.ar, best.ma, best.mean, best.sigma2, raw, standardized);
   // statsmodels test_serial_correlation("ljungbox") default: min(10, n/5)
   // lags, no degrees-of-freedom adjustment.
   out.ljung_box = ljung_box(standardized, std::min<int>(10, static_cast<int>(n / 5)), 0);

@@ -60,7 +60,20 @@ struct Identification {
   double ar1_ls = 0;   // sum a_i a_{i+1} / sum_{i<n-1} a_i^2 of the centered window
   LjungBox ljung_box;  // standardized residuals of the best model
   NoiseSplit noise;
+  // Candidates passed over for the best, each with why (choose_best).
+  std::vector<std::string> notes;
 };
+
+// The candidate of the smallest criterion whose standardized residuals at
+// its optimum are all finite, and those residuals. A search that ends
+// where the filter has lost its precision (roots on the unit circle to
+// within 1e-10) can report a likelihood the data do not support, and its
+// residuals then overflow: such a candidate is passed over, with a note
+// in `notes`, instead of failing the identification. Throws
+// std::invalid_argument when no candidate has finite residuals.
+std::size_t choose_best(std::span<const double> x, std::span<const ArmaFit> candidates,
+                        Criterion criterion, std::vector<double>& standardized,
+                        std::vector<std::string>& notes);
 
 // Smallest window identify() accepts for the given orders.
 std::size_t minimum_samples(int max_p, int max_q);

@@ -46,6 +46,9 @@ nlohmann::json to_json(const Identification& id) {
                  {"aic", best.aic}, {"bic", best.bic},       {"ar", best.ar},
                  {"ma", best.ma},   {"constant", best.mean}, {"sigma2", best.sigma2}};
   out["ar1_ls"] = id.ar1_ls;
+  // Only when a candidate was passed over, so that the file of an
+  // ordinary identification keeps its keys.
+  if (!id.notes.empty()) out["notes"] = id.notes;
   out["ljung_box"] = {{"lags", id.ljung_box.lags},
                       {"df", id.ljung_box.df},
                       {"statistic", id.ljung_box.statistic},

@@ -206,6 +206,7 @@ class ModelIdentifier : public driftflow::Node {
     std::snprintf(line, sizeof line, "window %zu samples: best ARMA(%d,%d) trend %s, AIC %.3f",
                   count, best.p, best.q, best.constant ? "c" : "n", best.aic);
     ctx.log(line);
+    for (const std::string& note : id.notes) ctx.log(note);
   }
 
   void forward_released(driftflow::Context& ctx) {
