@@ -194,6 +194,7 @@ QuasiNewtonResult minimize_bfgs(const Objective& objective, std::vector<double> 
     double slope = g.dot(d);
     if (!(slope < 0)) {  // not a descent direction: restart from steepest descent
       h.setIdentity();
+      descent_only = true;
       d = -g;
       slope = g.dot(d);
     }
