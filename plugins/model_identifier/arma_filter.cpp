@@ -140,13 +140,9 @@ void chandrasekhar_lanes(Filter<R>* const* f, std::span<const double> y, double 
         for (int i = 0; i < R; ++i)
           a1[l][i] = phi[l][i] * b0 + (i + 1 < R ? a1[l][i + 1] : 0.0) + k[l][i] * v1;
       }
-      if (detail::tests_steady(t)) {
-        double w_max = 0;
-        for (int i = 0; i < R; ++i) w_max = std::max(w_max, std::abs(wv[l][i]));
-        if (std::abs(mm[l]) * w_max * w_max <= 1e-15 * std::max(1.0, fl)) {
-          steady[l] = true;
-          any_steady = true;
-        }
+      if (detail::tests_steady(t) && detail::increment_below_rounding(mm[l], wv[l], fl)) {
+        steady[l] = true;
+        any_steady = true;
       }
     }
   }

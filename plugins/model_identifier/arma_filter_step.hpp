@@ -99,6 +99,15 @@ using LogSum = LogSumOf<double>;
 inline double magnitude(double x) { return std::abs(x); }
 inline double magnitude(const Dual& x) { return std::abs(x.v); }
 
+// Whether the next increment of P, M W W' (M = mm, W = wv), is below
+// rounding of F: the Chandrasekhar steps' switch to the steady state.
+template <int R, class S>
+bool increment_below_rounding(const S& mm, const S (&wv)[R], const S& f) {
+  double w_max = 0;
+  for (int i = 0; i < R; ++i) w_max = std::max(w_max, magnitude(wv[i]));
+  return magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f));
+}
+
 enum class Phase { kRiccati, kChandrasekhar, kSteady, kDone };
 
 // One point's filter. R, the state dimension, is fixed so that the
@@ -290,15 +299,8 @@ struct Filter {
     update(
         y, t, shift, ones, f, [&inv_f](const S& x) { return x * inv_f; }, raw, fvals);
     next = t + 1;
-    if (tests_steady(t) && is_steady(f)) steady_gain();
+    if (tests_steady(t) && increment_below_rounding(mm, wv, f)) steady_gain();
     if (next == y.size() && phase == Phase::kChandrasekhar) phase = Phase::kDone;
-  }
-
-  // Whether the next increment of P, M W W', is below rounding of F.
-  bool is_steady(const S& f) const {
-    double w_max = 0;
-    for (int i = 0; i < R; ++i) w_max = std::max(w_max, magnitude(wv[i]));
-    return magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f));
   }
 
   // The gain is steady: the next step's F and K, which the steady state
