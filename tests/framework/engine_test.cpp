@@ -1,7 +1,11 @@
 // The engine: end of stream through chains, fan-out, failures, stop.
 #include <gtest/gtest.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <csignal>
+#include <fstream>
 #include <thread>
 
 #include "test_support.hpp"
@@ -123,6 +127,15 @@ node { name: "sink" plugin: "csv_sink" input_stream: "b" }
   }
 }
 
+// A run into `dir` that stops when `stop` is set, with its log dropped.
+RunOptions quiet_stoppable_run(const std::filesystem::path& dir, const std::atomic<int>& stop) {
+  RunOptions options;
+  options.output_dir = dir;
+  options.stop_signal = &stop;
+  options.log = [](const std::string&) {};
+  return options;
+}
+
 TEST(Engine, StopRequestDrainsAndLetsTheSinkWrite) {
   const testing::ScratchDir dir("stop");
   const Registry registry = testing::test_registry();
@@ -134,10 +147,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
                                                     "stop.pbtxt"),
                                    registry);
   std::atomic<int> stop{0};
-  RunOptions options;
-  options.output_dir = dir;
-  options.stop_signal = &stop;
-  options.log = [](const std::string&) {};
+  const RunOptions options = quiet_stoppable_run(dir, stop);
   // Stops once the sink has opened its file, or at the deadline: a run
   // that never gets there must fail the test, not wait for ever.
   std::atomic<bool> sink_opened{false};
@@ -153,6 +163,71 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
   const auto values = first_column(dir / "a.csv");
   ASSERT_FALSE(values.empty());
   EXPECT_EQ(values, counting(values.size())) << "what was produced arrived whole, in order";
+}
+
+// The threads of this process that block `signal`, from the kernel's view of
+// each (/proc/self/task/TID/status, SigBlk: a hex mask, bit N-1 for signal N).
+struct ThreadMasks {
+  std::vector<long> blocking;
+  std::vector<long> taking;
+};
+
+ThreadMasks thread_masks(int signal) {
+  ThreadMasks masks;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream status(task.path() / "status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("SigBlk:", 0) != 0) continue;
+      const unsigned long long blocked = std::stoull(line.substr(7), nullptr, 16);
+      const long tid = std::stol(task.path().filename().string());
+      ((blocked >> (signal - 1)) & 1u ? masks.blocking : masks.taking).push_back(tid);
+    }
+  }
+  return masks;
+}
+
+// A stop signal that lands on a worker interrupts its system call (ZeroMQ
+// reports EINTR as an error) and fails the run instead of stopping it: the
+// run's threads take none, the thread that started the run takes them all.
+TEST(Engine, NoThreadOfARunTakesTheStopSignals) {
+  const testing::ScratchDir dir("masks");
+  const Registry registry = testing::test_registry();
+  const auto graph = resolve_graph(parse_graph_text(R"(
+node { name: "src" plugin: "test_counter" output_stream: "a"
+       param { key: "samples" value: "1000000000" } param { key: "sleep_ms" value: "1" } }
+node { name: "other" plugin: "test_counter" output_stream: "b"
+       param { key: "samples" value: "1000000000" } param { key: "sleep_ms" value: "1" } }
+node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_file" value: "a.csv" } }
+node { name: "sink_b" plugin: "csv_sink" input_stream: "b" param { key: "report_file" value: "b.csv" } }
+)",
+                                                    "masks.pbtxt"),
+                                   registry);
+  std::atomic<int> stop{0};
+  const RunOptions options = quiet_stoppable_run(dir, stop);
+  const long runner = syscall(SYS_gettid);
+  std::atomic<long> watcher{0};
+  ThreadMasks during;
+  std::thread stopper([&] {
+    watcher = syscall(SYS_gettid);
+    testing::wait_until([&] { return std::filesystem::exists(dir / "a.csv.tmp"); });
+    for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+      const auto masks = thread_masks(signal);
+      if (signal == SIGTERM) during = masks;
+      for (long tid : masks.taking) {
+        EXPECT_TRUE(tid == runner || tid == watcher)
+            << "thread " << tid << " of the run takes signal " << signal;
+      }
+    }
+    stop = 15;
+  });
+  const auto result = run_graph(graph, options);
+  stopper.join();
+  EXPECT_EQ(result.exit_code, 128 + 15) << result.error;
+  EXPECT_GE(result.threads, 2u);
+  EXPECT_GE(during.blocking.size(), result.threads) << "the masks were read while the run ran";
+  EXPECT_NE(std::find(during.taking.begin(), during.taking.end(), runner), during.taking.end())
+      << "the thread that started the run still takes the signals";
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "engine/node_runner.hpp"
 #include "net/protocol.hpp"
 #include "runtime/malloc_policy.hpp"
+#include "runtime/run_thread.hpp"
 
 namespace driftflow {
 namespace {
@@ -256,16 +257,20 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
     return shared.result();
   }
 
-  network->start();
   std::vector<std::thread> workers;
-  for (auto& runner : runners) {
-    if (runner->is_source()) {
-      workers.emplace_back([&runner] { runner->run_source(); });
-    } else if (runner->queues() != nullptr) {
-      workers.emplace_back([&runner] { runner->run_queued(); });
+  {
+    // Stop signals go to this thread, which only waits (run_thread.hpp).
+    const StopSignalsBlocked blocked;
+    network->start();
+    for (auto& runner : runners) {
+      if (runner->is_source()) {
+        workers.emplace_back([&runner] { runner->run_source(); });
+      } else if (runner->queues() != nullptr) {
+        workers.emplace_back([&runner] { runner->run_queued(); });
+      }
     }
+    for (auto& input : network_inputs) workers.emplace_back([&input] { input->run(); });
   }
-  for (auto& input : network_inputs) workers.emplace_back([&input] { input->run(); });
   const std::size_t threads = workers.size();
   for (auto& worker : workers) worker.join();
   network->finish();

@@ -6,6 +6,7 @@
 #include "driftflow/messages.pb.h"
 #include "net/envelope_frames.hpp"
 #include "runtime/envelope_codec.hpp"
+#include "runtime/run_thread.hpp"
 #include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {
@@ -44,7 +45,7 @@ void NetworkReceiver::add_consumer(const std::string& endpoint, int high_water_m
 }
 
 void NetworkReceiver::start() {
-  thread_ = std::thread([this] { run(); });
+  thread_ = start_run_thread([this] { run(); });
 }
 
 void NetworkReceiver::join() {

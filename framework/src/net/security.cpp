@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "runtime/run_thread.hpp"
+
 namespace driftflow::net {
 namespace {
 
@@ -158,7 +160,7 @@ void ZapHandler::allow(const std::string& domain, const std::string& stream,
 }
 
 void ZapHandler::start() {
-  thread_ = std::thread([this] { run(); });
+  thread_ = start_run_thread([this] { run(); });
 }
 
 // RFC 27 (ZAP): request = version, request id, domain, address, identity,

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "runtime/envelope_codec.hpp"
+#include "runtime/run_thread.hpp"
 #include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {
@@ -67,7 +68,7 @@ zmq::socket_t NetworkSender::producer_link(int high_water_mark) {
 }
 
 void NetworkSender::start() {
-  thread_ = std::thread([this] { run(); });
+  thread_ = start_run_thread([this] { run(); });
 }
 
 void NetworkSender::join() {

@@ -1,8 +1,6 @@
 #include "results/run_folder.hpp"
 
 #include <fcntl.h>
-#include <pthread.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -16,6 +14,7 @@
 
 #include "driftflow/result_file.hpp"
 #include "results/sha256.hpp"
+#include "runtime/run_thread.hpp"
 
 namespace driftflow::results {
 namespace fs = std::filesystem;
@@ -47,24 +46,6 @@ std::string manifest_text(const RunManifest& manifest) {
   // Replaced, not thrown: a path or a message need not be valid UTF-8.
   return to_json(manifest).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
-
-// Signals wait while a run publishes: a second Ctrl-C (which exits at once)
-// must not land between the first rename and run.json.
-class SignalsHeld {
- public:
-  SignalsHeld() {
-    sigset_t held;
-    sigemptyset(&held);
-    for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, signal);
-    pthread_sigmask(SIG_BLOCK, &held, &previous_);
-  }
-  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-  SignalsHeld(const SignalsHeld&) = delete;
-  SignalsHeld& operator=(const SignalsHeld&) = delete;
-
- private:
-  sigset_t previous_{};
-};
 
 // Every regular file under `root`, as paths relative to it, sorted.
 std::vector<std::string> files_under(const fs::path& root) {
@@ -352,7 +333,9 @@ void RunFolder::move_into_place(const RunManifest& manifest, const std::vector<s
     read.insert(fs::path(input.value("path", std::string())).lexically_normal());
   }
   FolderLock lock(output_dir_);
-  const SignalsHeld signals;
+  // Signals wait while a run publishes: a second Ctrl-C (which exits at
+  // once) must not land between the first rename and run.json.
+  const StopSignalsBlocked signals;
   std::optional<RunManifest> previous;
   try {
     previous = read_manifest(output_dir_);

@@ -1,0 +1,41 @@
+// The threads of a running graph, started with the stop signals blocked.
+#pragma once
+
+#include <pthread.h>
+
+#include <csignal>
+#include <thread>
+#include <utility>
+
+namespace driftflow {
+
+// SIGINT, SIGTERM and SIGHUP ask a run to stop; their handler only sets the
+// stop flag that sources and network loops read. Landing on a worker, a
+// signal would also interrupt whatever system call that worker is in, and
+// ZeroMQ reports an interrupted poll or receive as an error (EINTR): the run
+// would fail instead of stopping. So every thread of a run starts with them
+// blocked (a thread inherits its creator's mask) and the signals go to the
+// thread that started the run, which only waits for the others.
+class StopSignalsBlocked {
+ public:
+  StopSignalsBlocked() {
+    sigset_t stop;
+    sigemptyset(&stop);
+    for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, signal);
+    pthread_sigmask(SIG_BLOCK, &stop, &previous_);
+  }
+  ~StopSignalsBlocked() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  StopSignalsBlocked(const StopSignalsBlocked&) = delete;
+  StopSignalsBlocked& operator=(const StopSignalsBlocked&) = delete;
+
+ private:
+  sigset_t previous_{};
+};
+
+template <class Function>
+std::thread start_run_thread(Function&& function) {
+  const StopSignalsBlocked blocked;
+  return std::thread(std::forward<Function>(function));
+}
+
+}  // namespace driftflow
