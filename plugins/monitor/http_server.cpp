@@ -9,6 +9,7 @@
 #include <boost/beast/websocket.hpp>
 #include <cctype>
 #include <cstdio>
+#include <driftflow/run_thread.hpp>
 #include <future>
 #include <optional>
 #include <stdexcept>
@@ -356,7 +357,8 @@ HttpServer::HttpServer(ServerOptions options, SnapshotFn snapshot, std::string p
   }
   state_->accept_next();
   state_->tick();
-  state_->thread = std::thread([state = state_.get()] { state->io.run(); });
+  // Started from a node's constructor: with the stop signals blocked.
+  state_->thread = driftflow::start_run_thread([state = state_.get()] { state->io.run(); });
 }
 
 HttpServer::~HttpServer() {

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <deque>
 #include <driftflow/live_figures.hpp>
+#include <driftflow/run_thread.hpp>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -141,7 +142,9 @@ MonitorHub::MonitorHub(const HubOptions& options) : state_(std::make_unique<Stat
   s->server = std::make_unique<HttpServer>(
       options.server, [s] { return s->snapshot(); }, kPageHtml);
   s->serving.store(s->server.get());
-  s->analyst = std::thread([s] { s->analyse(); });
+  // From the node's constructor, on the thread that builds the nodes: the
+  // thread is started with the stop signals blocked (run_thread.hpp).
+  s->analyst = driftflow::start_run_thread([s] { s->analyse(); });
 }
 
 MonitorHub::~MonitorHub() {

@@ -1,11 +1,9 @@
 // The engine: end of stream through chains, fan-out, failures, stop.
 #include <gtest/gtest.h>
-#include <sys/syscall.h>
-#include <unistd.h>
+#include <pthread.h>
 
 #include <atomic>
 #include <csignal>
-#include <fstream>
 #include <thread>
 
 #include "test_support.hpp"
@@ -165,32 +163,15 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
   EXPECT_EQ(values, counting(values.size())) << "what was produced arrived whole, in order";
 }
 
-// The threads of this process that block `signal`, from the kernel's view of
-// each (/proc/self/task/TID/status, SigBlk: a hex mask, bit N-1 for signal N).
-struct ThreadMasks {
-  std::vector<long> blocking;
-  std::vector<long> taking;
-};
-
-ThreadMasks thread_masks(int signal) {
-  ThreadMasks masks;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream status(task.path() / "status");
-    std::string line;
-    while (std::getline(status, line)) {
-      if (line.rfind("SigBlk:", 0) != 0) continue;
-      const unsigned long long blocked = std::stoull(line.substr(7), nullptr, 16);
-      const long tid = std::stol(task.path().filename().string());
-      ((blocked >> (signal - 1)) & 1u ? masks.blocking : masks.taking).push_back(tid);
-    }
-  }
-  return masks;
-}
-
 // A stop signal that lands on a worker interrupts its system call (ZeroMQ
 // reports EINTR as an error) and fails the run instead of stopping it: the
 // run's threads take none, the thread that started the run takes them all.
 TEST(Engine, NoThreadOfARunTakesTheStopSignals) {
+  // This thread must take them, whatever mask the test was started with.
+  sigset_t stop_signals, inherited;
+  sigemptyset(&stop_signals);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop_signals, signal);
+  pthread_sigmask(SIG_UNBLOCK, &stop_signals, &inherited);
   const testing::ScratchDir dir("masks");
   const Registry registry = testing::test_registry();
   const auto graph = resolve_graph(parse_graph_text(R"(
@@ -205,14 +186,23 @@ node { name: "sink_b" plugin: "csv_sink" input_stream: "b" param { key: "report_
                                    registry);
   std::atomic<int> stop{0};
   const RunOptions options = quiet_stoppable_run(dir, stop);
-  const long runner = syscall(SYS_gettid);
+  const long runner = testing::this_thread_id();
   std::atomic<long> watcher{0};
-  ThreadMasks during;
+  testing::ThreadMasks during;
+  bool running = false;
   std::thread stopper([&] {
-    watcher = syscall(SYS_gettid);
-    testing::wait_until([&] { return std::filesystem::exists(dir / "a.csv.tmp"); });
+    watcher = testing::this_thread_id();
+    // Both workers have run (each sink opened its file) and the thread that
+    // started them has left the start-up, where it too holds the signals.
+    const auto started = [&] {
+      const auto masks = testing::thread_masks(SIGTERM);
+      return std::filesystem::exists(dir / "a.csv.tmp") &&
+             std::filesystem::exists(dir / "b.csv.tmp") &&
+             std::find(masks.taking.begin(), masks.taking.end(), runner) != masks.taking.end();
+    };
+    running = testing::wait_until(started);
     for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
-      const auto masks = thread_masks(signal);
+      const auto masks = testing::thread_masks(signal);
       if (signal == SIGTERM) during = masks;
       for (long tid : masks.taking) {
         EXPECT_TRUE(tid == runner || tid == watcher)
@@ -223,11 +213,11 @@ node { name: "sink_b" plugin: "csv_sink" input_stream: "b" param { key: "report_
   });
   const auto result = run_graph(graph, options);
   stopper.join();
+  pthread_sigmask(SIG_SETMASK, &inherited, nullptr);
+  ASSERT_TRUE(running) << "the run never got going";
   EXPECT_EQ(result.exit_code, 128 + 15) << result.error;
-  EXPECT_GE(result.threads, 2u);
+  EXPECT_EQ(result.threads, 2u);
   EXPECT_GE(during.blocking.size(), result.threads) << "the masks were read while the run ran";
-  EXPECT_NE(std::find(during.taking.begin(), during.taking.end(), runner), during.taking.end())
-      << "the thread that started the run still takes the signals";
 }
 
 }  // namespace

@@ -1,13 +1,17 @@
 // MonitorHub: which monitor nodes share a page, what a page shows of the
-// streams its nodes add, and the end of a run.
+// streams its nodes add, the end of a run, and that its threads leave the
+// stop signals to the thread that started the run.
 #include "monitor_hub.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <csignal>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "http_get.hpp"
+#include "thread_masks.hpp"
 
 namespace {
 
@@ -91,6 +95,24 @@ TEST(MonitorHub, TextThatIsNotUtf8IsShownNotFatal) {
   EXPECT_EQ(j["streams"][0]["name"],
             "temp \xef\xbf\xbd"
             "C");  // U+FFFD
+}
+
+// A hub is made in a node's constructor, on the thread that builds the
+// nodes and later takes the stop signals; its server and analysis threads
+// must not take them (a signal there would interrupt their calls instead
+// of reaching the handler that stops the run).
+TEST(MonitorHub, ItsThreadsLeaveTheStopSignalsToTheRun) {
+  using driftflow::testing::thread_masks;
+  const std::vector<long> before = thread_masks(SIGTERM).taking;
+  const auto joined = monitor::MonitorHub::join(options(""));
+  ASSERT_TRUE(joined.started);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    for (long tid : thread_masks(signal).taking) {
+      EXPECT_NE(std::find(before.begin(), before.end(), tid), before.end())
+          << "thread " << tid << ", started with the hub, takes signal " << signal;
+    }
+  }
+  EXPECT_GE(thread_masks(SIGTERM).blocking.size(), 2u) << "the server and the analysis thread";
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ foreach(name wrong_abi no_abi no_factory)
 endforeach()
 
 add_library(driftflow_test_support STATIC
-  scratch_dir.cpp process.cpp files.cpp in_process_graph.cpp)
+  scratch_dir.cpp process.cpp files.cpp in_process_graph.cpp thread_masks.cpp)
 target_include_directories(driftflow_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(driftflow_test_support
   PUBLIC GTest::gtest driftflow::host nlohmann_json::nlohmann_json)

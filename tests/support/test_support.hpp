@@ -4,3 +4,4 @@
 #include "in_process_graph.hpp"
 #include "process.hpp"
 #include "scratch_dir.hpp"
+#include "thread_masks.hpp"

@@ -8,13 +8,13 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "driftflow/run_thread.hpp"
 #include "engine/network_input.hpp"
 #include "engine/network_link.hpp"
 #include "engine/network_links.hpp"
 #include "engine/node_runner.hpp"
 #include "net/protocol.hpp"
 #include "runtime/malloc_policy.hpp"
-#include "runtime/run_thread.hpp"
 
 namespace driftflow {
 namespace {
@@ -259,7 +259,7 @@ RunResult run_graph(const ResolvedGraph& graph, const RunOptions& options) {
 
   std::vector<std::thread> workers;
   {
-    // Stop signals go to this thread, which only waits (run_thread.hpp).
+    // Stop signals go to this thread, which only waits (driftflow/run_thread.hpp).
     const StopSignalsBlocked blocked;
     network->start();
     for (auto& runner : runners) {

@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "driftflow/messages.pb.h"
+#include "driftflow/run_thread.hpp"
 #include "net/envelope_frames.hpp"
 #include "runtime/envelope_codec.hpp"
-#include "runtime/run_thread.hpp"
 #include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "runtime/run_thread.hpp"
+#include "driftflow/run_thread.hpp"
 
 namespace driftflow::net {
 namespace {

@@ -4,8 +4,8 @@
 #include <atomic>
 #include <random>
 
+#include "driftflow/run_thread.hpp"
 #include "runtime/envelope_codec.hpp"
-#include "runtime/run_thread.hpp"
 #include "runtime/tsan_handoff.hpp"
 
 namespace driftflow::net {

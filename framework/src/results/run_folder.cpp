@@ -13,8 +13,8 @@
 #include <stdexcept>
 
 #include "driftflow/result_file.hpp"
+#include "driftflow/run_thread.hpp"
 #include "results/sha256.hpp"
-#include "runtime/run_thread.hpp"
 
 namespace driftflow::results {
 namespace fs = std::filesystem;
@@ -193,7 +193,10 @@ class FolderLock {
  public:
   explicit FolderLock(const fs::path& dir) {
     fd_ = ::open((dir / ".publish.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+    // A stop signal while another run publishes is no reason to publish
+    // unlocked: the wait goes on.
+    while (fd_ >= 0 && ::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+    }
   }
   ~FolderLock() {
     if (fd_ >= 0) ::close(fd_);

@@ -1,4 +1,8 @@
-// The threads of a running graph, started with the stop signals blocked.
+// The threads of a running graph, started with the stop signals blocked:
+// the engine's, the network layer's, and any a plugin starts itself (a
+// thread a node starts from its worker inherits the worker's mask; one it
+// starts in its constructor, on the thread that builds the nodes, must be
+// started with start_run_thread).
 #pragma once
 
 #include <pthread.h>
