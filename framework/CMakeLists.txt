@@ -32,7 +32,8 @@ target_include_directories(driftflow
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(driftflow
-  PUBLIC protobuf::libprotobuf Boost::headers
+  # Threads: the plugin API starts threads (driftflow/run_thread.hpp).
+  PUBLIC protobuf::libprotobuf Boost::headers Threads::Threads
   PRIVATE Boost::filesystem ${CMAKE_DL_LIBS})
 # Warnings as errors on our sources only; generated code is protoc's.
 set_source_files_properties(${api_srcs} PROPERTIES COMPILE_OPTIONS "${DRIFTFLOW_WARNING_FLAGS}")

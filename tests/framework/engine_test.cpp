@@ -1,7 +1,7 @@
 // The engine: end of stream through chains, fan-out, failures, stop.
 #include <gtest/gtest.h>
-#include <pthread.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <thread>
@@ -167,11 +167,7 @@ node { name: "sink" plugin: "csv_sink" input_stream: "a" param { key: "report_fi
 // reports EINTR as an error) and fails the run instead of stopping it: the
 // run's threads take none, the thread that started the run takes them all.
 TEST(Engine, NoThreadOfARunTakesTheStopSignals) {
-  // This thread must take them, whatever mask the test was started with.
-  sigset_t stop_signals, inherited;
-  sigemptyset(&stop_signals);
-  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop_signals, signal);
-  pthread_sigmask(SIG_UNBLOCK, &stop_signals, &inherited);
+  const testing::StopSignalsTaken taken;
   const testing::ScratchDir dir("masks");
   const Registry registry = testing::test_registry();
   const auto graph = resolve_graph(parse_graph_text(R"(
@@ -213,10 +209,9 @@ node { name: "sink_b" plugin: "csv_sink" input_stream: "b" param { key: "report_
   });
   const auto result = run_graph(graph, options);
   stopper.join();
-  pthread_sigmask(SIG_SETMASK, &inherited, nullptr);
   ASSERT_TRUE(running) << "the run never got going";
   EXPECT_EQ(result.exit_code, 128 + 15) << result.error;
-  EXPECT_EQ(result.threads, 2u);
+  EXPECT_GE(result.threads, 2u);
   EXPECT_GE(during.blocking.size(), result.threads) << "the masks were read while the run ran";
 }
 

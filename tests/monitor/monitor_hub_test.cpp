@@ -103,6 +103,7 @@ TEST(MonitorHub, TextThatIsNotUtf8IsShownNotFatal) {
 // of reaching the handler that stops the run).
 TEST(MonitorHub, ItsThreadsLeaveTheStopSignalsToTheRun) {
   using driftflow::testing::thread_masks;
+  const driftflow::testing::StopSignalsTaken taken;
   const std::vector<long> before = thread_masks(SIGTERM).taking;
   const auto joined = monitor::MonitorHub::join(options(""));
   ASSERT_TRUE(joined.started);

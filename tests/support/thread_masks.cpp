@@ -1,5 +1,6 @@
 #include "thread_masks.hpp"
 
+#include <pthread.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -26,5 +27,14 @@ ThreadMasks thread_masks(int signal) {
 }
 
 long this_thread_id() { return static_cast<long>(::syscall(SYS_gettid)); }
+
+StopSignalsTaken::StopSignalsTaken() {
+  sigset_t stop;
+  sigemptyset(&stop);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, signal);
+  pthread_sigmask(SIG_UNBLOCK, &stop, &previous_);
+}
+
+StopSignalsTaken::~StopSignalsTaken() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
 
 }  // namespace driftflow::testing

@@ -2,7 +2,8 @@
 // A node is one instance of a plugin in a graph. It sees batches, models
 // and its parameters, never sockets or threads: the engine calls it from
 // whichever worker runs it (never from two at once) and hands what it
-// emits to every consumer of the output stream.
+// emits to every consumer of the output stream. Threads a node starts
+// itself it starts with start_run_thread (driftflow/run_thread.hpp).
 //
 // Call order, per node:
 //   source (no inputs): produce() until it returns false or stop is

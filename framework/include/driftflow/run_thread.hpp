@@ -1,13 +1,12 @@
+#pragma once
 // The threads of a running graph, started with the stop signals blocked:
 // the engine's, the network layer's, and any a plugin starts itself (a
 // thread a node starts from its worker inherits the worker's mask; one it
 // starts in its constructor, on the thread that builds the nodes, must be
 // started with start_run_thread).
-#pragma once
-
 #include <pthread.h>
+#include <signal.h>
 
-#include <csignal>
 #include <thread>
 #include <utility>
 
@@ -20,6 +19,9 @@ namespace driftflow {
 // would fail instead of stopping. So every thread of a run starts with them
 // blocked (a thread inherits its creator's mask) and the signals go to the
 // thread that started the run, which only waits for the others.
+//
+// StopSignalsBlocked blocks them in the calling thread for its lifetime,
+// then restores the mask it found (a run also holds it while it publishes).
 class StopSignalsBlocked {
  public:
   StopSignalsBlocked() {
@@ -36,6 +38,8 @@ class StopSignalsBlocked {
   sigset_t previous_{};
 };
 
+// A std::thread running `function` that takes none of the stop signals;
+// the calling thread's mask is as it was when this returns.
 template <class Function>
 std::thread start_run_thread(Function&& function) {
   const StopSignalsBlocked blocked;

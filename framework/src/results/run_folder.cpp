@@ -193,8 +193,8 @@ class FolderLock {
  public:
   explicit FolderLock(const fs::path& dir) {
     fd_ = ::open((dir / ".publish.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    // A stop signal while another run publishes is no reason to publish
-    // unlocked: the wait goes on.
+    // A stop signal while another run holds the lock is no reason to go on
+    // without it: the wait goes on.
     while (fd_ >= 0 && ::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
     }
   }
