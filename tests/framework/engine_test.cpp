@@ -6,6 +6,7 @@
 #include <csignal>
 #include <thread>
 
+#include "driftflow/run_thread.hpp"
 #include "test_support.hpp"
 
 namespace driftflow {
@@ -197,7 +198,7 @@ node { name: "sink_b" plugin: "csv_sink" input_stream: "b" param { key: "report_
              std::find(masks.taking.begin(), masks.taking.end(), runner) != masks.taking.end();
     };
     running = testing::wait_until(started);
-    for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    for (int signal : kStopSignals) {
       const auto masks = testing::thread_masks(signal);
       if (signal == SIGTERM) during = masks;
       for (long tid : masks.taking) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "driftflow/run_thread.hpp"
 #include "http_get.hpp"
 #include "thread_masks.hpp"
 
@@ -107,7 +108,7 @@ TEST(MonitorHub, ItsThreadsLeaveTheStopSignalsToTheRun) {
   const std::vector<long> before = thread_masks(SIGTERM).taking;
   const auto joined = monitor::MonitorHub::join(options(""));
   ASSERT_TRUE(joined.started);
-  for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+  for (int signal : driftflow::kStopSignals) {
     for (long tid : thread_masks(signal).taking) {
       EXPECT_NE(std::find(before.begin(), before.end(), tid), before.end())
           << "thread " << tid << ", started with the hub, takes signal " << signal;

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include "driftflow/run_thread.hpp"
+
 namespace driftflow::testing {
 
 ThreadMasks thread_masks(int signal) {
@@ -29,9 +31,7 @@ ThreadMasks thread_masks(int signal) {
 long this_thread_id() { return static_cast<long>(::syscall(SYS_gettid)); }
 
 StopSignalsTaken::StopSignalsTaken() {
-  sigset_t stop;
-  sigemptyset(&stop);
-  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, signal);
+  const sigset_t stop = stop_signal_set();
   pthread_sigmask(SIG_UNBLOCK, &stop, &previous_);
 }
 

@@ -19,15 +19,22 @@ namespace driftflow {
 // would fail instead of stopping. So every thread of a run starts with them
 // blocked (a thread inherits its creator's mask) and the signals go to the
 // thread that started the run, which only waits for the others.
-//
-// StopSignalsBlocked blocks them in the calling thread for its lifetime,
-// then restores the mask it found (a run also holds it while it publishes).
+inline constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+// kStopSignals as a signal set.
+inline sigset_t stop_signal_set() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int signal : kStopSignals) sigaddset(&set, signal);
+  return set;
+}
+
+// Blocks the stop signals in the calling thread for its lifetime, then
+// restores the mask it found (a run also holds it while it publishes).
 class StopSignalsBlocked {
  public:
   StopSignalsBlocked() {
-    sigset_t stop;
-    sigemptyset(&stop);
-    for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, signal);
+    const sigset_t stop = stop_signal_set();
     pthread_sigmask(SIG_BLOCK, &stop, &previous_);
   }
   ~StopSignalsBlocked() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/verb.hpp"
+#include "driftflow/run_thread.hpp"
 
 namespace driftflow::cli {
 
@@ -57,10 +58,9 @@ int main(int argc, char** argv) {
   struct sigaction action {};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  // A dropped ssh session is a request to stop, as SIGTERM is.
-  sigaction(SIGHUP, &action, nullptr);
+  // SIGINT, SIGTERM, and SIGHUP: a dropped ssh session is a request to
+  // stop, as SIGTERM is.
+  for (int signal : driftflow::kStopSignals) sigaction(signal, &action, nullptr);
   // A reader that goes away (`driftflow identify x | head`) makes writes
   // fail with EPIPE instead of killing the process before it cleans up.
   std::signal(SIGPIPE, SIG_IGN);
