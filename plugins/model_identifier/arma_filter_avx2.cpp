@@ -262,11 +262,57 @@ DRIFTFLOW_AVX2 void chandrasekhar_kernel(Filter<R>* const* f, std::size_t count,
   }
 }
 
+// One steady step of G vectors at y_t - shift = yt (Filter::steady_step).
+// kOnes: with the series of ones; kOnesFixed: its state a1 is at a fixed
+// point of the step, so its innovation is the constant v1 and a1 is not
+// stepped.
+template <int R, int G, bool kOnes, bool kOnesFixed>
+DRIFTFLOW_AVX2_INLINE inline void steady_vectors(const V (&closed)[G][R], const V (&k)[G][R],
+                                                 V (&ay)[G][R], V (&a1)[G][R], V (&syy)[G],
+                                                 V (&sy1)[G], V (&s11)[G], const V (&v1)[G], V yt) {
+  const V one = splat(1.0);
+  DRIFTFLOW_UNROLL
+  for (int g = 0; g < G; ++g) {
+    const V vy = yt - ay[g][0];
+    syy[g] = syy[g] + vy * vy;
+    const V a0 = ay[g][0];
+    DRIFTFLOW_UNROLL
+    for (int i = 0; i + 1 < R; ++i) ay[g][i] = (ay[g][i + 1] + k[g][i] * yt) + closed[g][i] * a0;
+    ay[g][R - 1] = k[g][R - 1] * yt + closed[g][R - 1] * a0;
+    if constexpr (kOnes) {
+      const V v1_here = kOnesFixed ? v1[g] : one - a1[g][0];
+      sy1[g] = sy1[g] + vy * v1_here;
+      s11[g] = s11[g] + v1_here * v1_here;
+      if constexpr (!kOnesFixed) {
+        const V b0 = a1[g][0];
+        DRIFTFLOW_UNROLL
+        for (int i = 0; i + 1 < R; ++i) a1[g][i] = (a1[g][i + 1] + k[g][i]) + closed[g][i] * b0;
+        a1[g][R - 1] = k[g][R - 1] + closed[g][R - 1] * b0;
+      }
+    }
+  }
+}
+
+// Whether every lane's a1 is the same, bit for bit, as `before`.
+template <int R, int G>
+DRIFTFLOW_AVX2_INLINE inline bool unchanged(const V (&a1)[G][R], const V (&before)[G][R]) {
+  int same = 0xf;
+  DRIFTFLOW_UNROLL
+  for (int g = 0; g < G; ++g) {
+    DRIFTFLOW_UNROLL
+    for (int i = 0; i < R; ++i) same &= mask_of((Bits)a1[g][i] == (Bits)before[g][i]);
+  }
+  return same == 0xf;
+}
+
+// Every 64th step of the series of ones, whether its state stopped moving.
+constexpr bool tests_ones_fixed(std::size_t t) { return (t & 63) == 63; }
+
 template <int R, int G>
 DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::span<const double> y,
                                   double shift, bool ones) {
   constexpr int kLanesHere = G * kLanes;
-  V closed[G][R], ay[G][R], a1[G][R], k[G][R], syy[G], sy1[G], s11[G];
+  V closed[G][R], ay[G][R], a1[G][R], k[G][R], syy[G], sy1[G], s11[G], v1[G] = {};
   for (int l = 0; l < kLanesHere; ++l) {
     const int g = l % G, e = l / G;  // as chandrasekhar_kernel
     const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
@@ -276,28 +322,37 @@ DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::s
     }
     syy[g][e] = in.syy, sy1[g][e] = in.sy1, s11[g][e] = in.s11;
   }
-  const V one = splat(1.0);
   const std::size_t n = y.size();
-  for (std::size_t t = f[0]->next; t < n; ++t) {
-    const V yt = splat(y[t] - shift);
-    DRIFTFLOW_UNROLL
-    for (int g = 0; g < G; ++g) {
-      const V vy = yt - ay[g][0];
-      syy[g] = syy[g] + vy * vy;
-      const V a0 = ay[g][0];
-      DRIFTFLOW_UNROLL
-      for (int i = 0; i + 1 < R; ++i) ay[g][i] = (ay[g][i + 1] + k[g][i] * yt) + closed[g][i] * a0;
-      ay[g][R - 1] = k[g][R - 1] * yt + closed[g][R - 1] * a0;
-      if (ones) {
-        const V v1 = one - a1[g][0];
-        sy1[g] = sy1[g] + vy * v1;
-        s11[g] = s11[g] + v1 * v1;
-        const V b0 = a1[g][0];
+  std::size_t t = f[0]->next;
+  if (!ones) {
+    for (; t < n; ++t)
+      steady_vectors<R, G, false, false>(closed, k, ay, a1, syy, sy1, s11, v1, splat(y[t] - shift));
+  } else {
+    // The series of ones is constant, so its state a1 converges to a fixed
+    // point of the step (at the rate of the MA roots). Once a step leaves
+    // a1 as it was, to the bit, every later step would too: v1 is then a
+    // constant and a1 is no longer stepped, a third less work in a step
+    // with a mean and the same sums to the bit.
+    bool fixed = false;
+    for (; t < n && !fixed; ++t) {
+      if (tests_ones_fixed(t)) {
+        V before[G][R];
         DRIFTFLOW_UNROLL
-        for (int i = 0; i + 1 < R; ++i) a1[g][i] = (a1[g][i + 1] + k[g][i]) + closed[g][i] * b0;
-        a1[g][R - 1] = k[g][R - 1] + closed[g][R - 1] * b0;
+        for (int g = 0; g < G; ++g) {
+          DRIFTFLOW_UNROLL
+          for (int i = 0; i < R; ++i) before[g][i] = a1[g][i];
+        }
+        steady_vectors<R, G, true, false>(closed, k, ay, a1, syy, sy1, s11, v1,
+                                          splat(y[t] - shift));
+        fixed = unchanged<R, G>(a1, before);
+      } else {
+        steady_vectors<R, G, true, false>(closed, k, ay, a1, syy, sy1, s11, v1,
+                                          splat(y[t] - shift));
       }
     }
+    for (int g = 0; g < G; ++g) v1[g] = splat(1.0) - a1[g][0];
+    for (; t < n; ++t)
+      steady_vectors<R, G, true, true>(closed, k, ay, a1, syy, sy1, s11, v1, splat(y[t] - shift));
   }
   for (std::size_t l = 0; l < count; ++l) {
     const std::size_t g = l % G, e = l / G;

@@ -117,6 +117,49 @@ TEST_P(BatchedLikelihoodPath, EveryPointEqualsItsOwnProfileToTheBit) {
   }
 }
 
+// The AVX2 kernels take shortcuts the scalar lanes do not (the steady
+// steps stop stepping the series of ones once its state is at a fixed
+// point): each must leave every sum as the scalar lanes make it, to the
+// bit, on models whose steady state begins early (MA root 0.3) and late.
+TEST(BatchedLikelihood, TheVectorKernelsGiveTheScalarLanesBits) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> e(0.0, 0.05);
+  std::vector<double> y(5000);
+  double level = 0;
+  // Near zero, so that the GLS correction sy1 / s11 shows in every bit of the mean.
+  for (double& v : y) v = 0.02 + (level = 0.5 * level + e(rng));
+  for (const auto& [p, q] : {std::pair{1, 0}, {0, 1}, {1, 1}, {2, 2}, {3, 3}}) {
+    for (const bool constant : {false, true}) {
+      const ArmaLikelihood likelihood(y, p, q, constant);
+      std::vector<double> phis, thetas;
+      for (const double b : {0.2, 0.9, 0.5}) {
+        for (const double a : {0.3, 0.97, 0.6}) {
+          const std::vector<double> phi = ar_of(p, b), theta = ma_of(q, a);
+          phis.insert(phis.end(), phi.begin(), phi.end());
+          thetas.insert(thetas.end(), theta.begin(), theta.end());
+        }
+      }
+      for (const std::size_t count : {std::size_t{1}, std::size_t{4}, std::size_t{9}}) {
+        std::vector<ArmaLikelihood::Profile> vectors(count), scalar(count);
+        const auto phi = std::span<const double>(phis).first(count * p);
+        const auto theta = std::span<const double>(thetas).first(count * q);
+        likelihood.profiles(phi, theta, vectors);
+        arma_filter::allow_vector_kernels(false);
+        likelihood.profiles(phi, theta, scalar);
+        arma_filter::allow_vector_kernels(true);
+        for (std::size_t i = 0; i < count; ++i) {
+          const std::string where = "ARMA(" + std::to_string(p) + "," + std::to_string(q) +
+                                    (constant ? ") c" : ") n") + ", point " + std::to_string(i) +
+                                    " of " + std::to_string(count);
+          EXPECT_EQ(vectors[i].llf, scalar[i].llf) << where;
+          EXPECT_EQ(vectors[i].mean, scalar[i].mean) << where;
+          EXPECT_EQ(vectors[i].sigma2, scalar[i].sigma2) << where;
+        }
+      }
+    }
+  }
+}
+
 TEST(BatchedLikelihood, ProfilesRefusesCoefficientCountsThatDoNotMatchThePoints) {
   const std::vector<double> y(100, 1.0);
   const ArmaLikelihood likelihood(y, 2, 1, true);
