@@ -6,11 +6,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <utility>
 
 #include "arma_filter_avx2.hpp"
 #include "arma_filter_step.hpp"
+#include "arma_initial_state.hpp"
+#include "arma_transform.hpp"
 
 namespace model_identifier::arma_filter {
 
@@ -83,6 +86,7 @@ using detail::LogSum;
 using detail::Phase;
 
 std::atomic<bool> vectors_allowed{true};
+std::atomic<bool> augmented_allowed{true};
 
 bool vector_kernels() {
   return vectors_allowed.load(std::memory_order_relaxed) && detail::have_avx2();
@@ -240,9 +244,65 @@ struct SteadyKernel {
   }
 };
 
+// Whether the Kalman gain of `s` would still be converging after n more
+// steps: an MA root of modulus rho at least rho_0, rho_0^(2 n) =
+// 1e-15 (the gain's increments shrink as rho^2t, and the Chandrasekhar
+// steps end below 1e-15), yet invertible. There the augmented form
+// (arma_initial_state.hpp) is exact at about a steady step's cost, where
+// the Chandrasekhar steps would run the whole record at three to four.
+// Tested by the partial autocorrelations of theta(z / rho_0) and theta(z).
+// Below this many steps the Chandrasekhar steps cost less than the
+// augmented form's products of small matrices at its end (Nile, 100
+// samples: 60 % slower without this floor).
+constexpr std::size_t kLeastAugmentedSteps = 256;
+bool gain_outlasts(const System& s, std::size_t n) {
+  if (s.noise != 0 || s.r < 2 || n < kLeastAugmentedSteps) return false;
+  const double rho0 = std::pow(10.0, -7.5 / static_cast<double>(n));
+  double scaled[kMaxState], plain[kMaxState];
+  double power = 1;
+  for (int j = 1; j < s.r; ++j) {
+    power *= rho0;
+    plain[j - 1] = -s.sel[j];
+    scaled[j - 1] = -s.sel[j] / power;
+  }
+  const std::size_t q = static_cast<std::size_t>(s.r - 1);
+  return !is_stationary(std::span<const double>(scaled, q)) &&
+         is_stationary(std::span<const double>(plain, q));
+}
+
+// The sums of a filter that ran the augmented form; false where they
+// are not to be trusted (a V that is not a covariance, sums that are not
+// positive), and the Chandrasekhar steps then run instead.
+template <int R>
+bool finish_augmented(Filter<R>& f, const System& s, std::size_t n, bool ones, Sums& out) {
+  double v[R][R];
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < R; ++j) v[i][j] = f.p[i][j] - s.sel[i] * s.sel[j];
+  const detail::InitialStateTerms terms =
+      detail::initial_state_terms<R>(f.closed, v, f.uy, f.u1, n - f.augmented_from, ones);
+  out = f.finish(n, n, nullptr);  // the Riccati steps' sums
+  out.logf += terms.logdet;
+  out.syy += f.syy - terms.yy;
+  out.sy1 += f.sy1 - terms.y1;
+  out.s11 += f.s11 - terms.o11;
+  return std::isfinite(out.logf) && out.syy > 0 && (!ones || out.s11 > 0);
+}
+
+// The lanes of f[0..lanes) in `phase` at the earliest step any of them is
+// at, into group; their count.
+template <int R>
+std::size_t furthest_behind(Filter<R>* f, std::size_t lanes, Phase phase, Filter<R>** group) {
+  std::size_t at = std::numeric_limits<std::size_t>::max(), count = 0;
+  for (std::size_t l = 0; l < lanes; ++l)
+    if (f[l].phase == phase) at = std::min(at, f[l].next);
+  for (std::size_t l = 0; l < lanes; ++l)
+    if (f[l].phase == phase && f[l].next == at) group[count++] = &f[l];
+  return count;
+}
+
 template <int R>
 void run_lanes(const System* systems, std::size_t lanes, std::span<const double> y, double shift,
-               bool ones, Sums* out, double* raw, double* fvals) {
+               bool ones, Sums* out, double* raw, double* fvals, bool may_augment) {
   std::array<Filter<R>, kMaxLanes> filters;
   Filter<R>* f = filters.data();
   const std::size_t n = y.size();
@@ -261,7 +321,27 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
     for (std::size_t l = 0; l < lanes; ++l) all[l] = &f[l];
     detail::riccati_avx2<R>(all, lanes, y, shift, ones);
   } else {
-    for (std::size_t l = 0; l < lanes; ++l) f[l].riccati(y, shift, ones, raw, fvals);
+    for (std::size_t l = 0; l < lanes; ++l)
+      if (f[l].phase == Phase::kRiccati) f[l].riccati(y, shift, ones, raw, fvals);
+  }
+  // Where the gain would not converge within the record, the augmented
+  // form instead of the Chandrasekhar steps; the lanes that begin it at one
+  // step (they end their Riccati steps at 8, 16, 32 or 64) run together.
+  if (may_augment && !raw && !fvals && augmented_allowed.load(std::memory_order_relaxed)) {
+    for (std::size_t l = 0; l < lanes; ++l)
+      if (f[l].phase == Phase::kChandrasekhar && gain_outlasts(systems[l], n - f[l].next))
+        f[l].start_augmented();
+    for (;;) {
+      Filter<R>* group[kMaxLanes];
+      const std::size_t count = furthest_behind(f, lanes, Phase::kAugmented, group);
+      if (count == 0) break;
+      if (vectors) {
+        detail::augmented_avx2<R>(group, count, y, shift, ones);
+      } else {
+        for (std::size_t g = 0; g < count; ++g)
+          while (group[g]->phase == Phase::kAugmented) group[g]->augmented_step(y, shift, ones);
+      }
+    }
   }
   for (std::size_t l = 0; l < lanes; ++l)
     steady_from[l] = f[l].phase == Phase::kSteady ? f[l].next : n;
@@ -282,13 +362,8 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   // time, so those of one four can be ahead of another's: each round takes
   // the lanes furthest behind.)
   for (;;) {
-    std::size_t at = n;
-    for (std::size_t l = 0; l < lanes; ++l)
-      if (f[l].phase == Phase::kChandrasekhar) at = std::min(at, f[l].next);
     Filter<R>* group[kMaxLanes];
-    std::size_t count = 0;
-    for (std::size_t l = 0; l < lanes; ++l)
-      if (f[l].phase == Phase::kChandrasekhar && f[l].next == at) group[count++] = &f[l];
+    const std::size_t count = furthest_behind(f, lanes, Phase::kChandrasekhar, group);
     if (count == 0) break;
     if (vectors) {
       detail::chandrasekhar_avx2<R>(group, count, y, shift, ones);
@@ -314,7 +389,27 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   } else if (count > 0) {
     on_chunks<R, SteadyKernel>(std::span<Filter<R>* const>(group, count), y, shift, ones);
   }
-  for (std::size_t l = 0; l < lanes; ++l) out[l] = f[l].finish(n, steady_from[l], fvals);
+  System again[kMaxLanes];
+  std::size_t again_lane[kMaxLanes], redo = 0;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    if (!f[l].augmented) {
+      out[l] = f[l].finish(n, steady_from[l], fvals);
+    } else if (!finish_augmented(f[l], systems[l], n, ones, out[l])) {
+      again[redo] = systems[l];
+      again_lane[redo++] = l;
+    }
+  }
+  if (redo > 0) {
+    Sums redone[kMaxLanes];
+    run_lanes<R>(again, redo, y, shift, ones, redone, nullptr, nullptr, false);
+    for (std::size_t i = 0; i < redo; ++i) out[again_lane[i]] = redone[i];
+  }
+}
+
+template <int R>
+void run_lanes_of(const System* systems, std::size_t lanes, std::span<const double> y, double shift,
+                  bool ones, Sums* out, double* raw, double* fvals) {
+  run_lanes<R>(systems, lanes, y, shift, ones, out, raw, fvals, true);
 }
 
 using LanesFn = void (*)(const System*, std::size_t, std::span<const double>, double, bool, Sums*,
@@ -322,13 +417,14 @@ using LanesFn = void (*)(const System*, std::size_t, std::span<const double>, do
 
 template <int... Rs>
 constexpr auto make_table(std::integer_sequence<int, Rs...>) {
-  return std::array<LanesFn, sizeof...(Rs)>{&run_lanes<Rs + 1>...};
+  return std::array<LanesFn, sizeof...(Rs)>{&run_lanes_of<Rs + 1>...};
 }
 constexpr auto kLanes = make_table(std::make_integer_sequence<int, kMaxState>{});
 
 }  // namespace
 
 void allow_vector_kernels(bool allowed) { vectors_allowed.store(allowed); }
+void allow_augmented_form(bool allowed) { augmented_allowed.store(allowed); }
 
 System make_system(std::span<const double> phi, std::span<const double> theta) {
   System s;

@@ -57,4 +57,9 @@ void run_filters(const System* systems, int count, std::span<const double> y, do
 // of the path a processor without AVX2 takes.
 void allow_vector_kernels(bool allowed);
 
+// Whether filters whose gain would not converge within the record may run
+// the augmented form (arma_initial_state.hpp; default true); false runs
+// the Chandrasekhar steps there: for tests that hold one against the other.
+void allow_augmented_form(bool allowed);
+
 }  // namespace model_identifier::arma_filter

@@ -36,4 +36,10 @@ template <int R>
 void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                  bool ones);
 
+// The augmented form's steps of f[0..count) (count <= kMaxLanes, all at
+// their first step) to the end.
+template <int R>
+void augmented_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
+                    bool ones);
+
 }  // namespace model_identifier::arma_filter::detail

@@ -2,7 +2,9 @@
 // One parameter point's Kalman filter of the ARMA state-space form, step by
 // step (internal to arma_filter.cpp and its vector kernels): the Riccati
 // steps from the stationary covariance, the Chandrasekhar steps while the
-// gain has not converged, the steady state after. The lanes of
+// gain has not converged, the steady state after; or, after the Riccati
+// steps, where the gain would not converge within the record, the
+// augmented form (arma_initial_state.hpp). The lanes of
 // arma_filter.cpp and arma_filter_avx2.cpp run the same arithmetic on
 // several points at once.
 #include <Eigen/Dense>
@@ -108,7 +110,9 @@ bool increment_below_rounding(const S& mm, const S (&wv)[R], const S& f) {
   return magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f));
 }
 
-enum class Phase { kRiccati, kChandrasekhar, kSteady, kDone };
+// kAugmented: the innovations recursion from the first sample, its initial
+// state integrated out at the end (arma_initial_state.hpp).
+enum class Phase { kRiccati, kChandrasekhar, kSteady, kAugmented, kDone };
 
 // One point's filter. R, the state dimension, is fixed so that the
 // covariance step (the cost of the transient, which on near-non-invertible
@@ -144,6 +148,13 @@ struct Filter {
   // = y_t - a_{t,0} has three operations on it.
   S f_steady, syy, sy1, s11;
   S closed[R];
+  // The augmented form (start_augmented), from step augmented_from on:
+  // h_t = Z C^(t - augmented_from) (C = T - K Z) and u = sum of h_t' v_t
+  // for the series and for the series of ones; the sums v'v of both run in
+  // syy, sy1 and s11.
+  S hv[R], uy[R], u1[R];
+  bool augmented;
+  std::size_t augmented_from;
 
   // `s`: a System, or a TangentSystem for S = Dual.
   template <class Sys>
@@ -159,6 +170,8 @@ struct Filter {
     phase = Phase::kDone;
     next = 0;
     f_steady = syy = sy1 = s11 = 0;
+    augmented = false;
+    augmented_from = 0;
   }
 
   // The measurement update at a step with innovation variance f, shared by
@@ -318,6 +331,40 @@ struct Filter {
 
   void close_loop() {
     for (int i = 0; i < R; ++i) closed[i] = phi[i] - k[i];
+  }
+
+  // After the Riccati steps, instead of the Chandrasekhar steps: the
+  // augmented form (arma_initial_state.hpp) from step `next`, with the gain
+  // K = T R of a known state; p keeps P_next, from which the state's
+  // remaining uncertainty is taken at the end.
+  void start_augmented() {
+    for (int i = 0; i < R; ++i) {
+      k[i] = phi[i] + (i + 1 < R ? sel[i + 1] : S(0.0));
+      hv[i] = uy[i] = u1[i] = 0;
+    }
+    hv[0] = 1.0;
+    close_loop();
+    augmented = true;
+    augmented_from = next;
+    phase = Phase::kAugmented;
+  }
+
+  // One step of the augmented form at t == next (the vector kernels run
+  // the same arithmetic): u += h v, the steady step with F = 1, h <- h C.
+  void augmented_step(std::span<const double> y, double shift, bool ones) {
+    const S vy = (y[next] - shift) - ay[0], v1 = 1.0 - a1[0];
+    for (int j = 0; j < R; ++j) {
+      uy[j] += hv[j] * vy;
+      if (ones) u1[j] += hv[j] * v1;
+    }
+    steady_step(y, shift, ones, nullptr);
+    // (h C)_0 = sum of h_i C_i0, the newest h_0 last (the shortest chain
+    // from step to step); (h C)_j = h_{j-1}.
+    S h0 = hv[R - 1] * closed[R - 1];
+    for (int i = R - 2; i >= 0; --i) h0 = h0 + hv[i] * closed[i];
+    for (int j = R - 1; j > 0; --j) hv[j] = hv[j - 1];
+    hv[0] = h0;
+    if (next == y.size()) phase = Phase::kDone;
   }
 
   // One steady step at t == next.

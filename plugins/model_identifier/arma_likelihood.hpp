@@ -10,7 +10,10 @@
 // Speed: the filter runs with sigma^2 = 1 and both the variance and the mean
 // are concentrated out (the innovations are affine in mu, with the same
 // F_t, so mu has a closed-form GLS maximizer); once P_t has converged the
-// filter switches to its steady state, which costs O(r) per sample.
+// filter switches to its steady state, which costs O(r) per sample, and
+// where it would not converge within the record (an MA root near the unit
+// circle) the state's remaining uncertainty is integrated out instead
+// (arma_initial_state.hpp), also at O(r) per sample.
 #include <span>
 #include <vector>
 

@@ -66,13 +66,21 @@ TEST_P(BatchedLikelihoodPath, EveryPointEqualsItsOwnProfileToTheBit) {
   for (const auto& [p, q] : {std::pair{1, 0}, {0, 1}, {1, 1}, {2, 2}, {3, 2}, {3, 3}}) {
     for (const bool constant : {false, true}) {
       const ArmaLikelihood likelihood(y, p, q, constant);
-      std::vector<double> phis, thetas;
+      std::vector<double> phis, thetas, by_steps_tolerance;
       std::size_t points = 0;
       for (const double b : {0.2, 0.9, 0.99, 0.5}) {
         for (const double a : {0.3, 0.97, 0.999, 0.6}) {
           const std::vector<double> phi = ar_of(p, b), theta = ma_of(q, a);
           phis.insert(phis.end(), phi.begin(), phi.end());
           thetas.insert(thetas.end(), theta.begin(), theta.end());
+          // With a triple AR root at 0.99 and the MA root 0.999 the profile
+          // integrates the state out after its Riccati steps
+          // (arma_initial_state.hpp), while the steps below run the
+          // Chandrasekhar recursions from an ill-conditioned P_0 to the end,
+          // which drift by 2e-6 of the llf (on initial_state_test.cpp's
+          // series with the exact llf: 1.6e-6 off there, the augmented
+          // form 3.5e-7).
+          by_steps_tolerance.push_back(p == 3 && b == 0.99 && a == 0.999 ? 1e-5 : 1e-9);
           ++points;
         }
       }
@@ -108,7 +116,8 @@ TEST_P(BatchedLikelihoodPath, EveryPointEqualsItsOwnProfileToTheBit) {
                 by_steps -= 0.5 * (std::log(2 * std::numbers::pi * variance) +
                                    standardized[t] * standardized[t]);
               }
-              EXPECT_NEAR(by_steps, alone.llf, 1e-9 * std::abs(alone.llf)) << where;
+              EXPECT_NEAR(by_steps, alone.llf, by_steps_tolerance[point] * std::abs(alone.llf))
+                  << where;
             }
           }
         }
@@ -119,8 +128,10 @@ TEST_P(BatchedLikelihoodPath, EveryPointEqualsItsOwnProfileToTheBit) {
 
 // The AVX2 kernels take shortcuts the scalar lanes do not (the steady
 // steps stop stepping the series of ones once its state is at a fixed
-// point): each must leave every sum as the scalar lanes make it, to the
-// bit, on models whose steady state begins early (MA root 0.3) and late.
+// point) and run the augmented form (arma_initial_state.hpp) in kernels
+// of their own: each must leave every sum as the scalar lanes make it, to
+// the bit, on models whose steady state begins early (MA root 0.3), late
+// (0.97) and never within the record (0.999: the augmented form).
 TEST(BatchedLikelihood, TheVectorKernelsGiveTheScalarLanesBits) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> e(0.0, 0.05);
@@ -133,13 +144,14 @@ TEST(BatchedLikelihood, TheVectorKernelsGiveTheScalarLanesBits) {
       const ArmaLikelihood likelihood(y, p, q, constant);
       std::vector<double> phis, thetas;
       for (const double b : {0.2, 0.9, 0.5}) {
-        for (const double a : {0.3, 0.97, 0.6}) {
+        for (const double a : {0.3, 0.97, 0.999, 0.6}) {
           const std::vector<double> phi = ar_of(p, b), theta = ma_of(q, a);
           phis.insert(phis.end(), phi.begin(), phi.end());
           thetas.insert(thetas.end(), theta.begin(), theta.end());
         }
       }
-      for (const std::size_t count : {std::size_t{1}, std::size_t{4}, std::size_t{9}}) {
+      for (const std::size_t count :
+           {std::size_t{1}, std::size_t{4}, std::size_t{9}, std::size_t{12}}) {
         std::vector<ArmaLikelihood::Profile> vectors(count), scalar(count);
         const auto phi = std::span<const double>(phis).first(count * p);
         const auto theta = std::span<const double>(thetas).first(count * q);
