@@ -248,7 +248,7 @@ struct SteadyKernel {
 // steps: an MA root of modulus rho at least rho_0, rho_0^(2 n) =
 // 1e-15 (the gain's increments shrink as rho^2t, and the Chandrasekhar
 // steps end below 1e-15), yet invertible. There the augmented form
-// (arma_initial_state.hpp) is exact at about a steady step's cost, where
+// (arma_initial_state.hpp) is exact at about one and a half steady steps, where
 // the Chandrasekhar steps would run the whole record at three to four.
 // Tested by the partial autocorrelations of theta(z / rho_0) and theta(z).
 // Below this many steps the Chandrasekhar steps cost less than the
@@ -271,8 +271,12 @@ bool gain_outlasts(const System& s, std::size_t n) {
 }
 
 // The sums of a filter that ran the augmented form; false where they
-// are not to be trusted (a V that is not a covariance, sums that are not
-// positive), and the Chandrasekhar steps then run instead.
+// are not to be trusted, and the Chandrasekhar steps then run instead:
+// initial_state_terms refused (a V that is not a covariance, an h that
+// grew), or the sum of squares the likelihood keeps (with a mean, after
+// its GLS correction sy1^2 / s11) lost more than kMostCancelled of the
+// digits of the sums it came from.
+constexpr double kMostCancelled = 1e-10;
 template <int R>
 bool finish_augmented(Filter<R>& f, const System& s, std::size_t n, bool ones, Sums& out) {
   double v[R][R];
@@ -285,7 +289,10 @@ bool finish_augmented(Filter<R>& f, const System& s, std::size_t n, bool ones, S
   out.syy += f.syy - terms.yy;
   out.sy1 += f.sy1 - terms.y1;
   out.s11 += f.s11 - terms.o11;
-  return std::isfinite(out.logf) && out.syy > 0 && (!ones || out.s11 > 0);
+  if (!std::isfinite(out.logf) || !(out.syy > kMostCancelled * (f.syy + out.syy))) return false;
+  if (!ones) return true;
+  const double kept = out.syy - out.sy1 * (out.sy1 / out.s11);
+  return out.s11 > kMostCancelled * (f.s11 + out.s11) && kept > kMostCancelled * out.syy;
 }
 
 // The lanes of f[0..lanes) in `phase` at the earliest step any of them is

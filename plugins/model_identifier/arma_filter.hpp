@@ -48,7 +48,10 @@ using Sums = SumsOf<double>;
 // Runs the filter (sigma^2 = 1) of each of systems[0..count) on y - shift,
 // and on a series of ones when `ones` (for the GLS mean); count is 1 to
 // kMaxLanes and every system has the same r. With count == 1, raw and
-// fvals (when not null) receive the innovations and their variances F_t.
+// fvals (when not null) receive the innovations and their variances F_t;
+// those are always the Kalman filter's, step by step, where the sums of a
+// point whose gain would not converge come from the augmented form
+// (arma_initial_state.hpp): the same density, to rounding.
 void run_filters(const System* systems, int count, std::span<const double> y, double shift,
                  bool ones, Sums* out, double* raw = nullptr, double* fvals = nullptr);
 

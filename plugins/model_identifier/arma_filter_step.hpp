@@ -110,8 +110,9 @@ bool increment_below_rounding(const S& mm, const S (&wv)[R], const S& f) {
   return magnitude(mm) * w_max * w_max <= 1e-15 * std::max(1.0, value(f));
 }
 
-// kAugmented: the innovations recursion from the first sample, its initial
-// state integrated out at the end (arma_initial_state.hpp).
+// kAugmented: after the Riccati steps, the innovations recursion of a known
+// state, the state's remaining uncertainty integrated out at the end
+// (arma_initial_state.hpp).
 enum class Phase { kRiccati, kChandrasekhar, kSteady, kAugmented, kDone };
 
 // One point's filter. R, the state dimension, is fixed so that the

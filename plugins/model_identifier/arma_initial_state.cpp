@@ -16,7 +16,7 @@ using Column = Eigen::Matrix<double, R, 1>;
 
 // S = sum of (C^t)' e_1 e_1' C^t over t < n, by doubling on the bits of
 // n: S_2c = S_c + (C^c)' S_c C^c, S_c+1 = S_c + (row 0 of C^c)' (row 0 of
-// C^c). About 2 log2(n) products of R x R matrices, the same whatever the
+// C^c). Three or four products of R x R matrices per bit of n, the same whatever the
 // MA roots (near the unit circle the terms do not decay).
 template <int R>
 Square<R> sum_of_h_squares(const Square<R>& c, std::size_t n) {
@@ -32,10 +32,10 @@ Square<R> sum_of_h_squares(const Square<R>& c, std::size_t n) {
   return s;
 }
 
-}  // namespace
-
 // The largest mean square of h_t,0 accepted.
 constexpr double kMostGrowth = 1e4;
+
+}  // namespace
 
 template <int R>
 InitialStateTerms initial_state_terms(const double (&closed)[R], const double (&v)[R][R],

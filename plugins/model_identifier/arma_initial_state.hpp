@@ -24,8 +24,6 @@
 // are already absorbed: V is small and the sums above do not cancel.
 #include <cstddef>
 
-#include "arma_filter_step.hpp"
-
 namespace model_identifier::arma_filter::detail {
 
 struct InitialStateTerms {
@@ -35,7 +33,9 @@ struct InitialStateTerms {
 
 // closed: C's first column; v: V; uy, u1: the sums u of the series and
 // of the series of ones (u1 used when `ones`); m: the number of steps the
-// sums ran over. logdet is NaN where V is not a covariance. Of fixed size
+// sums ran over. logdet is NaN where the terms are not to be trusted: V
+// not a covariance, h grown far beyond 1 (kMostGrowth), I + L' S L not
+// positive definite. Of fixed size
 // R, so that the few small products cost little beside the record's steps.
 template <int R>
 InitialStateTerms initial_state_terms(const double (&closed)[R], const double (&v)[R][R],

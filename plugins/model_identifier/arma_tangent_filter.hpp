@@ -2,11 +2,15 @@
 // The ARMA Kalman filter of arma_filter.hpp run on dual numbers: the sums
 // and, beside each, its derivatives with respect to up to kTangents
 // parameters on which the AR and MA coefficients depend, in one pass.
-// The same phases as the plain filter, exact throughout: the Riccati steps
-// from the stationary P_0 (whose derivatives solve the differentiated
-// Lyapunov equation), the Chandrasekhar steps, and the steady state once
-// the gain has converged, where the derivatives of F and K are those at
-// the switch and only the state's are carried on. Internal to
+// The same phases as the plain filter's Kalman steps, exact throughout: the
+// Riccati steps from the stationary P_0 (whose derivatives solve the
+// differentiated Lyapunov equation), the Chandrasekhar steps, and the
+// steady state once the gain has converged, where the derivatives of F and
+// K are those at the switch and only the state's are carried on. Where the
+// gain would not converge within the record the plain filter integrates
+// the state out instead (arma_initial_state.hpp) and this one runs the
+// Chandrasekhar steps on: the same likelihood, its value equal to the
+// plain one's to rounding there, not to the bit. Internal to
 // ArmaLikelihood::profile_gradient.
 //
 // Its cost: on 12,000 samples one pass for ARMA(2,2) takes 1.0 ms, 30 plain

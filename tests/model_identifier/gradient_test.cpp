@@ -3,7 +3,9 @@
 // that statsmodels' complex-step score gives (gradient_reference.json, made
 // by make_gradient_reference.py beside it; near the unit circle, where
 // statsmodels' filter is off, the dense exact likelihood's), its value must be profile()'s
-// to the bit, and through the transform's Jacobian it must be the gradient
+// to the bit (at these points both run the Kalman steps: no MA root is near
+// enough to the unit circle for profile() to take the augmented form of
+// arma_initial_state.hpp), and through the transform's Jacobian it must be the gradient
 // of the search's objective.
 #include <gtest/gtest.h>
 

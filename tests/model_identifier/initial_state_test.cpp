@@ -78,5 +78,33 @@ TEST(InitialState, ProfilesAgreeWithTheChandrasekharSteps) {
   }
 }
 
+// The augmented form runs at the reference points (its sums are not the
+// Chandrasekhar steps' to the bit), and where its terms cannot be trusted
+// the Chandrasekhar steps run instead (the same bits as without it): an MA
+// root of multiplicity three at 0.9995, whose h grows as t^2.
+TEST(InitialState, RunsWhereItPaysAndGivesWayWhereItCannotBeTrusted) {
+  const std::vector<double> y = reference()["series"].get<std::vector<double>>();
+  for (const auto& c : reference()["cases"]) {
+    const std::string name = c["name"].get<std::string>();
+    if (name.find("0.99 x 3") != std::string::npos || c["mean"].get<double>() != 0.0) continue;
+    const std::vector<double> phi = c["ar"].get<std::vector<double>>();
+    const std::vector<double> theta = c["ma"].get<std::vector<double>>();
+    const ArmaLikelihood likelihood(y, static_cast<int>(phi.size()), static_cast<int>(theta.size()),
+                                    true);
+    const double augmented = likelihood.profile(phi, theta).llf;
+    const WithoutAugmentedForm chandrasekhar;
+    EXPECT_NE(augmented, likelihood.profile(phi, theta).llf) << name;
+  }
+  const double root = 0.9995;
+  const std::vector<double> phi{0.5}, theta{-3 * root, 3 * root * root, -root * root * root};
+  const ArmaLikelihood likelihood(y, 1, 3, true);
+  const ArmaLikelihood::Profile with = likelihood.profile(phi, theta);
+  const WithoutAugmentedForm chandrasekhar;
+  const ArmaLikelihood::Profile without = likelihood.profile(phi, theta);
+  EXPECT_EQ(with.llf, without.llf);
+  EXPECT_EQ(with.mean, without.mean);
+  EXPECT_TRUE(std::isfinite(with.llf));
+}
+
 }  // namespace
 }  // namespace model_identifier
