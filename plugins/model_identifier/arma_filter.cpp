@@ -244,17 +244,19 @@ struct SteadyKernel {
   }
 };
 
-// Whether the Kalman gain of `s` would still be converging after n more
-// steps: an MA root of modulus rho at least rho_0, rho_0^(2 n) =
-// 1e-15 (the gain's increments shrink as rho^2t, and the Chandrasekhar
-// steps end below 1e-15), yet invertible. There the augmented form
-// (arma_initial_state.hpp) is exact at about one and a half steady steps, where
-// the Chandrasekhar steps would run the whole record at three to four.
-// Tested by the partial autocorrelations of theta(z / rho_0) and theta(z).
 // Below this many steps the Chandrasekhar steps cost less than the
 // augmented form's products of small matrices at its end (Nile, 100
 // samples: 60 % slower without this floor).
 constexpr std::size_t kLeastAugmentedSteps = 256;
+
+// Whether the Kalman gain of `s` would still be converging after n more
+// steps: an MA root of modulus rho at least rho_0, rho_0^(2 n) = 1e-15
+// (the gain's increments shrink as rho^2t, and the Chandrasekhar steps end
+// below 1e-15), yet invertible. There the augmented form
+// (arma_initial_state.hpp) is exact at about one and a half steady steps,
+// where the Chandrasekhar steps would run the whole record at three to
+// four. Tested by the partial autocorrelations of theta(z / rho_0) and
+// theta(z).
 bool gain_outlasts(const System& s, std::size_t n) {
   if (s.noise != 0 || s.r < 2 || n < kLeastAugmentedSteps) return false;
   const double rho0 = std::pow(10.0, -7.5 / static_cast<double>(n));
