@@ -1,5 +1,5 @@
 driftflow_add_core(model_identifier_core
-  SOURCES mackinnon.cpp adf.cpp correlogram.cpp arma_transform.cpp arma_filter.cpp arma_filter_avx2.cpp arma_initial_state.cpp arma_tangent_filter.cpp arma_likelihood.cpp
+  SOURCES mackinnon.cpp adf.cpp correlogram.cpp arma_transform.cpp arma_filter.cpp arma_filter_avx2.cpp arma_augmented_avx2.cpp arma_initial_state.cpp arma_tangent_filter.cpp arma_likelihood.cpp
           quasi_newton.cpp arma_fit.cpp arma_grid.cpp perturbed_starts.cpp ar_noise_model.cpp identify.cpp
   LIBS Eigen3::Eigen Threads::Threads)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plugin.cpp")

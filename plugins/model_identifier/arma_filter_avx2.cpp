@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define DRIFTFLOW_HAVE_AVX2_KERNELS 1
-#endif
+#include "arma_vector_ops.hpp"
 
 namespace model_identifier::arma_filter::detail {
 
 #ifdef DRIFTFLOW_HAVE_AVX2_KERNELS
+
+using namespace vector_ops;
 
 bool have_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
@@ -18,31 +17,6 @@ bool have_avx2() {
 }
 
 namespace {
-
-constexpr int kLanes = 4;
-using V = double __attribute__((vector_size(32)));
-using Bits = long long __attribute__((vector_size(32)));
-
-#define DRIFTFLOW_AVX2 __attribute__((target("avx2")))
-// The loops of a step over the state and the vectors unrolled whole, so
-// that the state stays in registers from step to step instead of going
-// through memory (up to twice as fast where the state is large).
-#if defined(__clang__)
-#define DRIFTFLOW_UNROLL _Pragma("unroll")
-#else
-#define DRIFTFLOW_UNROLL _Pragma("GCC unroll 16")
-#endif
-// The helpers are inlined into the kernels, so no vector crosses a call.
-#define DRIFTFLOW_AVX2_INLINE __attribute__((target("avx2"), always_inline))
-
-DRIFTFLOW_AVX2_INLINE inline V splat(double x) { return V{x, x, x, x}; }
-DRIFTFLOW_AVX2_INLINE inline V abs_of(V x) {
-  return (V)((Bits)x & Bits{0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL,
-                            0x7fffffffffffffffLL});
-}
-// std::max(a, b) is (a < b) ? b : a.
-DRIFTFLOW_AVX2_INLINE inline V max_of(V a, V b) { return a < b ? b : a; }
-DRIFTFLOW_AVX2_INLINE inline int mask_of(Bits m) { return _mm256_movemask_pd((__m256d)m); }
 
 // LogSum::add for four lanes at step t: F into each lane's product, the
 // products flushed into their sums of logs where a block ends (all lanes),
@@ -335,20 +309,17 @@ DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::s
     // with a mean and the same sums to the bit.
     bool fixed = false;
     for (; t < n && !fixed; ++t) {
-      if (tests_ones_fixed(t)) {
-        V before[G][R];
+      const bool test = tests_ones_fixed(t);
+      V before[G][R];
+      if (test) {
         DRIFTFLOW_UNROLL
         for (int g = 0; g < G; ++g) {
           DRIFTFLOW_UNROLL
           for (int i = 0; i < R; ++i) before[g][i] = a1[g][i];
         }
-        steady_vectors<R, G, true, false>(closed, k, ay, a1, syy, sy1, s11, v1,
-                                          splat(y[t] - shift));
-        fixed = unchanged<R, G>(a1, before);
-      } else {
-        steady_vectors<R, G, true, false>(closed, k, ay, a1, syy, sy1, s11, v1,
-                                          splat(y[t] - shift));
       }
+      steady_vectors<R, G, true, false>(closed, k, ay, a1, syy, sy1, s11, v1, splat(y[t] - shift));
+      if (test) fixed = unchanged<R, G>(a1, before);
     }
     for (int g = 0; g < G; ++g) v1[g] = splat(1.0) - a1[g][0];
     for (; t < n; ++t)
@@ -357,67 +328,6 @@ DRIFTFLOW_AVX2 void steady_kernel(Filter<R>* const* f, std::size_t count, std::s
   for (std::size_t l = 0; l < count; ++l) {
     const std::size_t g = l % G, e = l / G;
     for (int i = 0; i < R; ++i) f[l]->ay[i] = ay[g][i][e], f[l]->a1[i] = a1[g][i][e];
-    f[l]->syy = syy[g][e], f[l]->sy1 = sy1[g][e], f[l]->s11 = s11[g][e];
-    f[l]->next = n;
-    f[l]->phase = Phase::kDone;
-  }
-}
-
-// Filter::augmented_step on G vectors, from the first step to the end.
-template <int R, int G>
-DRIFTFLOW_AVX2 void augmented_kernel(Filter<R>* const* f, std::size_t count,
-                                     std::span<const double> y, double shift, bool ones) {
-  constexpr int kLanesHere = G * kLanes;
-  V closed[G][R], ay[G][R], a1[G][R], k[G][R], hv[G][R], uy[G][R], u1[G][R], syy[G], sy1[G], s11[G];
-  for (int l = 0; l < kLanesHere; ++l) {
-    const int g = l % G, e = l / G;  // as chandrasekhar_kernel
-    const Filter<R>& in = *f[static_cast<std::size_t>(l) < count ? l : 0];
-    for (int i = 0; i < R; ++i) {
-      closed[g][i][e] = in.closed[i], ay[g][i][e] = in.ay[i], a1[g][i][e] = in.a1[i];
-      k[g][i][e] = in.k[i], hv[g][i][e] = in.hv[i], uy[g][i][e] = in.uy[i];
-      u1[g][i][e] = in.u1[i];
-    }
-    syy[g][e] = in.syy, sy1[g][e] = in.sy1, s11[g][e] = in.s11;
-  }
-  const V one = splat(1.0);
-  const std::size_t n = y.size();
-  for (std::size_t t = f[0]->next; t < n; ++t) {
-    const V yt = splat(y[t] - shift);
-    DRIFTFLOW_UNROLL
-    for (int g = 0; g < G; ++g) {
-      const V vy = yt - ay[g][0];
-      syy[g] = syy[g] + vy * vy;
-      DRIFTFLOW_UNROLL
-      for (int j = 0; j < R; ++j) uy[g][j] = uy[g][j] + hv[g][j] * vy;
-      const V a0 = ay[g][0];
-      DRIFTFLOW_UNROLL
-      for (int i = 0; i + 1 < R; ++i) ay[g][i] = (ay[g][i + 1] + k[g][i] * yt) + closed[g][i] * a0;
-      ay[g][R - 1] = k[g][R - 1] * yt + closed[g][R - 1] * a0;
-      if (ones) {
-        const V v1 = one - a1[g][0];
-        sy1[g] = sy1[g] + vy * v1;
-        s11[g] = s11[g] + v1 * v1;
-        DRIFTFLOW_UNROLL
-        for (int j = 0; j < R; ++j) u1[g][j] = u1[g][j] + hv[g][j] * v1;
-        const V b0 = a1[g][0];
-        DRIFTFLOW_UNROLL
-        for (int i = 0; i + 1 < R; ++i) a1[g][i] = (a1[g][i + 1] + k[g][i]) + closed[g][i] * b0;
-        a1[g][R - 1] = k[g][R - 1] + closed[g][R - 1] * b0;
-      }
-      V h0 = hv[g][R - 1] * closed[g][R - 1];
-      DRIFTFLOW_UNROLL
-      for (int i = R - 2; i >= 0; --i) h0 = h0 + hv[g][i] * closed[g][i];
-      DRIFTFLOW_UNROLL
-      for (int j = R - 1; j > 0; --j) hv[g][j] = hv[g][j - 1];
-      hv[g][0] = h0;
-    }
-  }
-  for (std::size_t l = 0; l < count; ++l) {
-    const std::size_t g = l % G, e = l / G;
-    for (int i = 0; i < R; ++i) {
-      f[l]->ay[i] = ay[g][i][e], f[l]->a1[i] = a1[g][i][e], f[l]->hv[i] = hv[g][i][e];
-      f[l]->uy[i] = uy[g][i][e], f[l]->u1[i] = u1[g][i][e];
-    }
     f[l]->syy = syy[g][e], f[l]->sy1 = sy1[g][e], f[l]->s11 = s11[g][e];
     f[l]->next = n;
     f[l]->phase = Phase::kDone;
@@ -475,15 +385,6 @@ void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double>
   }
 }
 
-template <int R>
-void augmented_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
-                    bool ones) {
-  // One vector at a time: the step carries five R-vectors of state (a, a_1,
-  // h, u, u_1), and two vectors' worth would not stay in the registers.
-  for (std::size_t first = 0; first < count; first += kLanes)
-    augmented_kernel<R, 1>(f + first, std::min<std::size_t>(kLanes, count - first), y, shift, ones);
-}
-
 #else  // no AVX2 kernels on this target: the scalar lanes run
 
 bool have_avx2() { return false; }
@@ -493,20 +394,16 @@ template <int R>
 void chandrasekhar_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
 template <int R>
 void steady_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
-template <int R>
-void augmented_avx2(Filter<R>* const*, std::size_t, std::span<const double>, double, bool) {}
 
 #endif
 
-#define DRIFTFLOW_KERNELS(R)                                                                       \
-  template void riccati_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double,   \
-                                bool);                                                             \
-  template void chandrasekhar_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>,     \
-                                      double, bool);                                               \
-  template void steady_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double,    \
-                               bool);                                                              \
-  template void augmented_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double, \
-                                  bool);
+#define DRIFTFLOW_KERNELS(R)                                                                     \
+  template void riccati_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double, \
+                                bool);                                                           \
+  template void chandrasekhar_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>,   \
+                                      double, bool);                                             \
+  template void steady_avx2<R>(Filter<R>* const*, std::size_t, std::span<const double>, double,  \
+                               bool);
 DRIFTFLOW_KERNELS(1)
 DRIFTFLOW_KERNELS(2)
 DRIFTFLOW_KERNELS(3)

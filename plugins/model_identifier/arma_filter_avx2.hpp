@@ -37,7 +37,7 @@ void steady_avx2(Filter<R>* const* f, std::size_t count, std::span<const double>
                  bool ones);
 
 // The augmented form's steps of f[0..count) (count <= kMaxLanes, all at
-// their first step) to the end.
+// their first step) to the end (arma_augmented_avx2.cpp).
 template <int R>
 void augmented_avx2(Filter<R>* const* f, std::size_t count, std::span<const double> y, double shift,
                     bool ones);
