@@ -24,6 +24,19 @@ std::uint64_t committed_id(const fs::path& dir) {
   }
 }
 
+namespace {
+
+bool finished_run(const fs::path& dir) {
+  try {
+    const auto snapshot = checkpoint::read_snapshot(dir);
+    return snapshot && snapshot->finished;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 ::testing::AssertionResult kill_after_own_checkpoint(testing::Child& child, const fs::path& dir,
                                                      std::chrono::milliseconds latest,
                                                      std::mt19937& rng, std::uint64_t& last) {
@@ -43,7 +56,19 @@ std::uint64_t committed_id(const fs::path& dir) {
   }
   testing::kill_hard(child);
   const std::uint64_t now = committed_id(dir);
-  if (now <= last) return ::testing::AssertionFailure() << "no checkpoint of its own";
+  if (now <= last) {
+    // A finished snapshot is committed_id() 0: the run published between
+    // the check above and the kill (its exit takes a while under the
+    // sanitizers), so the test's run was too short for its kill.
+    if (finished_run(dir)) {
+      return ::testing::AssertionFailure()
+             << "it finished and published before its kill: the run is too short for a kill "
+                "up to "
+             << latest.count() << " ms after its checkpoint\n"
+             << testing::read_text(child.log);
+    }
+    return ::testing::AssertionFailure() << "no checkpoint of its own";
+  }
   last = now;
   return ::testing::AssertionSuccess();
 }

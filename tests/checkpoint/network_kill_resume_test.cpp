@@ -168,10 +168,17 @@ constexpr std::size_t kCsvSamples = 400'000;
 // so that ThreadSanitizer, which builds only the file plugins, sees the
 // receiver, the checkpoint coordinator and the graph's threads meet.
 TEST(NetworkKillResume, AStreamWrittenAsItArrivesKilledTwiceEqualsAnUninterruptedCapture) {
+  // Each killed run must outlast its kill: a resumed run gets what was
+  // sent while it was down in a burst, so a run that started late can
+  // publish within the kill's random delay. Under AddressSanitizer on a
+  // loaded machine a process takes a second or more to start, which ate a
+  // 1.6 s stream (250,000 samples/s) in CI: 4 s there, 2.7 s elsewhere.
 #if defined(__SANITIZE_THREAD__)
   constexpr int kRate = 20'000;
+#elif defined(__SANITIZE_ADDRESS__)
+  constexpr int kRate = 100'000;
 #else
-  constexpr int kRate = 250'000;
+  constexpr int kRate = 150'000;
 #endif
   testing::ScratchDir scratch("net_csv");
   const fs::path dir = scratch.path();
