@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <optional>
 #include <utility>
 
 #include "arma_filter_avx2.hpp"
@@ -29,7 +28,8 @@ Mat companion(const System& s) {
   return t;
 }
 
-LyapunovSolver::LyapunovSolver(const System& s) : r_(s.r) {
+template <class Square>
+Square LyapunovSolver::system_of(const System& s) const {
   const int r = r_;
   const int m = r * (r + 1) / 2;
   Square a = Square::Identity(m, m);
@@ -48,15 +48,47 @@ LyapunovSolver::LyapunovSolver(const System& s) : r_(s.r) {
       }
     }
   }
-  lu_.compute(a);
+  return a;
 }
+
+// In place, one alternative: a default-constructed variant would first
+// clear all of its storage, the 16 KB of the largest LU, on every point.
+LyapunovSolver::Lu LyapunovSolver::factor(const System& s) const {
+  const auto fixed = [&]<int M>() {
+    return Lu(std::in_place_type<FixedLu<M>>, system_of<Eigen::Matrix<double, M, M>>(s));
+  };
+  switch (r_) {
+    case 1:
+      return fixed.template operator()<1>();
+    case 2:
+      return fixed.template operator()<3>();
+    case 3:
+      return fixed.template operator()<6>();
+    case 4:
+      return fixed.template operator()<10>();
+    default:
+      return Lu(std::in_place_type<DynamicLu>, system_of<DynamicLu::MatrixType>(s));
+  }
+}
+
+LyapunovSolver::LyapunovSolver(const System& s) : r_(s.r), lu_(factor(s)) {}
 
 Mat LyapunovSolver::solve(const Mat& rhs) const {
   const int r = r_;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
   Column b(r * (r + 1) / 2);
   for (int i = 0; i < r; ++i)
     for (int j = i; j < r; ++j) b[unknown(i, j)] = 0.5 * (rhs(i, j) + rhs(j, i));
-  const Column v = lu_.solve(b);
+  const Column v = std::visit(
+      [&](const auto& lu) -> Column {
+        constexpr int kUnknowns = std::decay_t<decltype(lu)>::MatrixType::RowsAtCompileTime;
+        if constexpr (kUnknowns == Eigen::Dynamic) {
+          return lu.solve(b);
+        } else {
+          return lu.solve(b.template head<kUnknowns>());
+        }
+      },
+      lu_);
   Mat p(r, r);
   for (int i = 0; i < r; ++i)
     for (int j = 0; j < r; ++j) p(i, j) = v[unknown(i, j)];
@@ -320,10 +352,14 @@ void run_lanes(const System* systems, std::size_t lanes, std::span<const double>
   // P_0: one LU of the Lyapunov system per transition, shared by
   // consecutive lanes with the same phi (a gradient's probes of the MA
   // coordinates, which come one after the other); the same P_0 to the bit.
-  std::optional<detail::LyapunovSolver> solver;
-  for (std::size_t l = 0; l < lanes; ++l) {
-    if (!solver || !detail::same_transition(systems[l], systems[l - 1])) solver.emplace(systems[l]);
-    f[l].start(systems[l], *solver, n);
+  // (Not a std::optional reused across the lanes: GCC clears all of its
+  // storage, the 16 KB of the largest LU, on construction.)
+  for (std::size_t l = 0; l < lanes;) {
+    const detail::LyapunovSolver solver(systems[l]);
+    do {
+      f[l].start(systems[l], solver, n);
+      ++l;
+    } while (l < lanes && detail::same_transition(systems[l], systems[l - 1]));
   }
   if (vectors) {
     Filter<R>* all[kMaxLanes];

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <span>
 #include <utility>
+#include <variant>
 
 #include "arma_filter.hpp"
 #include "dual.hpp"
@@ -43,11 +44,22 @@ class LyapunovSolver {
     if (i > j) std::swap(i, j);
     return i * r_ - i * (i - 1) / 2 + (j - i);
   }
-  using Square =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
-  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+  // The LU at a size known to the compiler for the states of the default
+  // grid (r <= 4: 1, 3, 6 or 10 unknowns), where Eigen's loops over a
+  // dynamic size cost more than their arithmetic. Its solves keep the
+  // dynamic right-hand side: at a fixed size they sum in another order,
+  // and P_0 would move by rounding.
+  template <int M>
+  using FixedLu = Eigen::PartialPivLU<Eigen::Matrix<double, M, M>>;
+  using DynamicLu = Eigen::PartialPivLU<
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>>;
+  using Lu = std::variant<FixedLu<1>, FixedLu<3>, FixedLu<6>, FixedLu<10>, DynamicLu>;
+  // I - (T (x) T) on the upper triangle, m x m.
+  template <class Square>
+  Square system_of(const System& s) const;
+  Lu factor(const System& s) const;
   int r_;
-  Eigen::PartialPivLU<Square> lu_;
+  Lu lu_;
 };
 
 // Unconditional state covariance, P = T P T' + R R', with a solver made
