@@ -51,8 +51,8 @@ Square LyapunovSolver::system_of(const System& s) const {
   return a;
 }
 
-// In place, one alternative: a default-constructed variant would first
-// clear all of its storage, the 16 KB of the largest LU, on every point.
+// The one alternative r needs, factored where lu_ keeps it (a prvalue
+// all the way): no copy of an LU, the dynamic one being 16 KB.
 LyapunovSolver::Lu LyapunovSolver::factor(const System& s) const {
   const auto fixed = [&]<int M>() {
     return Lu(std::in_place_type<FixedLu<M>>, system_of<Eigen::Matrix<double, M, M>>(s));
