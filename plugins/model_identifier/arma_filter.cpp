@@ -80,6 +80,7 @@ Mat LyapunovSolver::solve(const Mat& rhs) const {
   for (int i = 0; i < r; ++i)
     for (int j = i; j < r; ++j) b[unknown(i, j)] = 0.5 * (rhs(i, j) + rhs(j, i));
   const Column v = std::visit(
+      // -> Column: the dynamic destination keeps P_0's bits (above).
       [&](const auto& lu) -> Column {
         constexpr int kUnknowns = std::decay_t<decltype(lu)>::MatrixType::RowsAtCompileTime;
         if constexpr (kUnknowns == Eigen::Dynamic) {

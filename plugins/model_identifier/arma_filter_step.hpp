@@ -46,9 +46,10 @@ class LyapunovSolver {
   }
   // The LU at a size known to the compiler for the states of the default
   // grid (r <= 4: 1, 3, 6 or 10 unknowns), where Eigen's loops over a
-  // dynamic size cost more than their arithmetic. Its solves keep the
-  // dynamic right-hand side: at a fixed size they sum in another order,
-  // and P_0 would move by rounding.
+  // dynamic size cost more than their arithmetic. solve() solves into a
+  // vector of dynamic size: into a fixed one of at most 8, Eigen unrolls
+  // the triangular solves, which then sum in another order, and P_0 would
+  // move by rounding.
   template <int M>
   using FixedLu = Eigen::PartialPivLU<Eigen::Matrix<double, M, M>>;
   using DynamicLu = Eigen::PartialPivLU<

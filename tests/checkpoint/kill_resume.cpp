@@ -4,6 +4,7 @@
 
 #include <signal.h>
 
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -15,27 +16,23 @@ namespace driftflow::checkpoint_test {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-std::uint64_t committed_id(const fs::path& dir) {
-  try {
-    const auto snapshot = checkpoint::read_snapshot(dir);
-    return snapshot && !snapshot->finished ? snapshot->id : 0;
-  } catch (const std::exception&) {
-    return 0;  // never: the file is replaced whole
-  }
-}
-
 namespace {
 
-bool finished_run(const fs::path& dir) {
+// DIR's snapshot, or none yet.
+std::optional<checkpoint::Snapshot> snapshot_in(const fs::path& dir) {
   try {
-    const auto snapshot = checkpoint::read_snapshot(dir);
-    return snapshot && snapshot->finished;
+    return checkpoint::read_snapshot(dir);
   } catch (const std::exception&) {
-    return false;
+    return std::nullopt;  // never: the file is replaced whole
   }
 }
 
 }  // namespace
+
+std::uint64_t committed_id(const fs::path& dir) {
+  const auto snapshot = snapshot_in(dir);
+  return snapshot && !snapshot->finished ? snapshot->id : 0;
+}
 
 ::testing::AssertionResult kill_after_own_checkpoint(testing::Child& child, const fs::path& dir,
                                                      std::chrono::milliseconds latest,
@@ -57,10 +54,11 @@ bool finished_run(const fs::path& dir) {
   testing::kill_hard(child);
   const std::uint64_t now = committed_id(dir);
   if (now <= last) {
-    // A finished snapshot is committed_id() 0: the run published between
-    // the check above and the kill (its exit takes a while under the
-    // sanitizers), so the test's run was too short for its kill.
-    if (finished_run(dir)) {
+    // A finished snapshot is committed_id() 0: the run published during
+    // the random delay and was still exiting (which takes a while under
+    // the sanitizers) when it was found running, so the test's run was too
+    // short for its kill.
+    if (const auto snapshot = snapshot_in(dir); snapshot && snapshot->finished) {
       return ::testing::AssertionFailure()
              << "it finished and published before its kill: the run is too short for a kill "
                 "up to "

@@ -200,8 +200,8 @@ TEST(NetworkKillResume, AStreamWrittenAsItArrivesKilledTwiceEqualsAnUninterrupte
 // replay (docs/checkpoint.md). Before, the part received was published as
 // a complete run, and --resume was refused ("finished and published").
 TEST(NetworkKillResume, AReceiverStoppedBySigtermIsKeptForResumeAndFinishes) {
-  // Slower than the test above: the stream lasts seconds, so the signal
-  // comes long before its end.
+  // Paced so that the stream lasts seconds (4 s at 100,000 samples/s), and
+  // the signal comes long before its end.
 #if defined(__SANITIZE_THREAD__)
   constexpr int kRate = 20'000;
 #else
